@@ -51,4 +51,25 @@ run "$HFX" info "$T/nothere.hf"
 expect 1 "info missing file"
 one_line_error "info missing file"
 
+# --bounds: the box found by interval culling (a unit sphere at (2,0,0)).
+cat >"$T/ball.hf" <<'HF'
+my_model(x[3], a[1]) { array c[3]; c = [2, 0, 0]; my_model = hfSphere(x, c, 1); }
+HF
+run "$HFX" info "$T/ball.hf" --bounds
+expect 0 "info --bounds"
+out_has "found by interval culling" "info --bounds"
+# x from about 1 to 3: parse the numbers and check them to 1 %.
+line=$(grep "^bounds:" "$T/out")
+x0=$(sed -E 's/^bounds: x ([-0-9.e]+)\.\.([-0-9.e]+),.*/\1/' <<<"$line")
+x1=$(sed -E 's/^bounds: x ([-0-9.e]+)\.\.([-0-9.e]+),.*/\2/' <<<"$line")
+awk -v a="$x0" -v b="$x1" 'BEGIN { exit !(a <= 1 && a > 0.98 && b >= 3 && b < 3.02) }' ||
+  fail "info --bounds: x range $x0..$x1, want about 1..3"
+
+cat >"$T/plane.hf" <<'HF'
+my_model(x[3], a[1]) { my_model = x[3]; }
+HF
+run "$HFX" info "$T/plane.hf" --bounds
+expect 0 "info --bounds unbounded"
+out_has "unbounded" "info --bounds unbounded"
+
 finish
