@@ -36,6 +36,8 @@ class IntervalEvaluator {
   const std::shared_ptr<const Tape>& tape() const { return tape_; }
 
  private:
+  std::shared_ptr<const Tape> prune_single_assignment() const;
+
   std::shared_ptr<const Tape> tape_;
   std::vector<Interval> regs_;
   // Per instruction after eval(): 1 = operand a decides, 2 = b decides, 3 = c decides
@@ -44,6 +46,10 @@ class IntervalEvaluator {
   std::vector<uint8_t> can_fail_;
   mutable std::vector<int32_t> alias_;  // prune() scratch, identity between calls
   mutable std::vector<uint8_t> live_;   // prune() scratch, all 0 between calls
+  mutable std::vector<Instr> code_;     // prune() scratch
+  mutable std::vector<uint8_t> keep_;   // prune() scratch
+  mutable std::vector<int32_t> renamed_;  // prune() scratch
+  long decided_ = 0;  // after eval(): choices made and checks disarmed (0: prune() has nothing to do)
   bool evaluated_ = false;
   bool unbounded_ = false;
 };

@@ -94,6 +94,13 @@ Interval power(Interval b, Interval e, bool& fail) {
   return kAll;
 }
 
+// A NaN end (inf - inf) becomes the whole line on that side.
+inline Interval finite_or_whole(Interval o) {
+  if (std::isnan(o.lo)) o.lo = -kInf;
+  if (std::isnan(o.hi)) o.hi = kInf;
+  return o;
+}
+
 bool rounds(Op op) {
   switch (op) {
     case Op::Mov: case Op::Neg: case Op::Abs: case Op::Sign: case Op::Ceil: case Op::Floor: case Op::Int:
@@ -116,8 +123,9 @@ void IntervalEvaluator::retarget(std::shared_ptr<const Tape> tape) {
     regs_.resize(tape_->num_regs);
     for (size_t i = 0; i < tape_->constants().size(); ++i) regs_[i] = point(tape_->constants()[i]);
   }
-  choice_.assign(tape_->code.size(), 0);
-  can_fail_.assign(tape_->code.size(), 0);
+  // eval() writes every entry.
+  choice_.resize(tape_->code.size());
+  can_fail_.resize(tape_->code.size());
   evaluated_ = false;
 }
 
@@ -135,8 +143,62 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
   for (int i = 0; i < t.x_dim; ++i) R[t.x_regs[i]] = x[i];
   for (int i = 0; i < t.s_dim; ++i) R[t.s_in_regs[i]] = s_in ? s_in[i] : point(0);
   bool any_fail = false;
-  for (size_t pc = 0; pc < t.code.size(); ++pc) {
+  decided_ = 0;
+  uint8_t* choice_out = choice_.data();
+  uint8_t* fail_out = can_fail_.data();
+  const size_t n = t.code.size();
+  for (size_t pc = 0; pc < n; ++pc) {
     const Instr& in = t.code[pc];
+    // The arithmetic most tapes consist of, without the general path's bookkeeping (these
+    // ops raise no errors). They are correctly rounded and monotone in each operand, so
+    // endpoints computed in double contain every point value computed in double: no
+    // outward rounding is needed (libm's functions below do need it).
+    switch (in.op) {
+      case Op::Add:
+        R[in.dst] = finite_or_whole({R[in.a].lo + R[in.b].lo, R[in.a].hi + R[in.b].hi});
+        choice_out[pc] = 0, fail_out[pc] = 0;
+        continue;
+      case Op::Sub:
+        R[in.dst] = finite_or_whole({R[in.a].lo - R[in.b].hi, R[in.a].hi - R[in.b].lo});
+        choice_out[pc] = 0, fail_out[pc] = 0;
+        continue;
+      case Op::Mul:
+        R[in.dst] = finite_or_whole(in.a == in.b ? square(R[in.a]) : mul(R[in.a], R[in.b]));
+        choice_out[pc] = 0, fail_out[pc] = 0;
+        continue;
+      case Op::Square:
+        R[in.dst] = finite_or_whole(square(R[in.a]));
+        choice_out[pc] = 0, fail_out[pc] = 0;
+        continue;
+      case Op::Neg:
+        R[in.dst] = {-R[in.a].hi, -R[in.a].lo};
+        choice_out[pc] = 0, fail_out[pc] = 0;
+        continue;
+      case Op::SqrtRaw: {
+        Interval a = R[in.a];
+        R[in.dst] = {std::sqrt(std::max(a.lo, 0.0)), std::sqrt(std::max(a.hi, 0.0))};
+        choice_out[pc] = 0, fail_out[pc] = 0;
+        continue;
+      }
+      case Op::Max: {
+        Interval a = R[in.a], b = R[in.b];
+        uint8_t choice = a.lo >= b.hi ? 1 : b.lo >= a.hi ? 2 : 0;
+        R[in.dst] = {std::max(a.lo, b.lo), std::max(a.hi, b.hi)};
+        choice_out[pc] = choice, fail_out[pc] = 0;
+        decided_ += choice != 0;
+        continue;
+      }
+      case Op::Min: {
+        Interval a = R[in.a], b = R[in.b];
+        uint8_t choice = a.hi <= b.lo ? 1 : b.hi <= a.lo ? 2 : 0;
+        R[in.dst] = {std::min(a.lo, b.lo), std::min(a.hi, b.hi)};
+        choice_out[pc] = choice, fail_out[pc] = 0;
+        decided_ += choice != 0;
+        continue;
+      }
+      default:
+        break;
+    }
     Interval a = in.a >= 0 ? R[in.a] : Interval{}, b = in.b >= 0 ? R[in.b] : Interval{};
     Interval c = in.c >= 0 ? R[in.c] : Interval{};
     bool fail = false;
@@ -342,6 +404,7 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
     if (in.guard == kGuardNever) fail = false;
     choice_[pc] = choice;
     can_fail_[pc] = fail;
+    decided_ += choice != 0 || ((op_info(in.op).flags & kOpErr) && in.op != Op::Call && !fail && in.guard != kGuardNever);
     any_fail |= fail && (op_info(in.op).flags & kOpErr);
     if (in.dst >= 0 && in.op != Op::Call) R[in.dst] = out;
   }
@@ -352,9 +415,14 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
 std::shared_ptr<const Tape> IntervalEvaluator::prune() const {
   const Tape& t = *tape_;
   if (!evaluated_ || unbounded_) return tape_;
+  // No branch decided and no check disarmed: the tape (already free of dead code) stays.
+  if (decided_ == 0) return tape_;
+  if (t.single_assignment) return prune_single_assignment();
   auto out = std::make_shared<Tape>(t.without_code());
-  std::vector<Instr> code;
-  code.reserve(t.code.size());
+  // Written by index into scratch sized once (push_back costs more than the work here).
+  std::vector<Instr>& code = code_;
+  if (code.size() < t.code.size()) code.resize(t.code.size());
+  size_t m = 0;
   // Forward: a decided choice renames its result to the chosen operand (or, where
   // registers are reused, copies it); checks that cannot fire are disarmed.
   const bool rename = t.single_assignment;
@@ -368,7 +436,8 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune() const {
     for (size_t r = old; r < alias.size(); ++r) alias[r] = static_cast<int32_t>(r);
     live.resize(t.num_regs, 0);
   }
-  std::vector<int32_t> renamed;
+  std::vector<int32_t>& renamed = renamed_;
+  renamed.clear();
   auto simple = [](Op op) { return op_info(op).flags == 0 || op_info(op).flags == kOpBuiltin; };
   for (size_t pc = 0; pc < t.code.size(); ++pc) {
     Instr in = t.code[pc];
@@ -385,14 +454,14 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune() const {
     if (choice_[pc]) {
       int32_t src = choice_[pc] == 1 ? in.a : choice_[pc] == 2 ? in.b : in.c;
       if (rename) alias[in.dst] = src, renamed.push_back(in.dst);
-      else code.push_back({Op::Mov, in.dst, src, -1, -1, kGuardAlways, -1});
+      else code[m++] = {Op::Mov, in.dst, src, -1, -1, kGuardAlways, -1};
       continue;
     }
     if ((op_info(in.op).flags & kOpErr) && in.op != Op::Call && !can_fail_[pc]) {
       if (in.op == Op::Assert) continue;
       in.guard = kGuardNever;
     }
-    code.push_back(in);
+    code[m++] = in;
   }
   if (rename) {
     out->f_reg = alias[out->f_reg];
@@ -403,12 +472,14 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune() const {
   // outputs and the armed checks need.
   live[out->f_reg] = 1;
   for (int32_t r : out->s_out_regs) live[r] = 1;
-  std::vector<uint8_t> keep(code.size(), 0);
-  for (size_t i = code.size(); i-- > 0;) {
+  std::vector<uint8_t>& keep = keep_;
+  keep.assign(m, 0);
+  size_t kept = 0;
+  for (size_t i = m; i-- > 0;) {
     Instr& in = code[i];
     if (simple(in.op)) {
       if (!live[in.dst]) continue;
-      keep[i] = 1;
+      keep[i] = 1, ++kept;
       live[in.dst] = 0;
       int arity = op_info(in.op).arity;
       if (arity >= 1) live[in.a] = 1;
@@ -419,13 +490,13 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune() const {
     bool needed = (op_info(in.op).flags & kOpErr) && in.op != Op::Call && in.guard != kGuardNever;
     for_each_reg(*out, in, [](int32_t&) {}, [&](int32_t& r) { if (r >= 0 && live[r]) needed = true; });
     if (!needed) continue;
-    keep[i] = 1;
+    keep[i] = 1, ++kept;
     for_each_reg(*out, in, [](int32_t&) {}, [&](int32_t& r) { if (r >= 0) live[r] = 0; });
     for_each_reg(*out, in, [&](int32_t& r) { if (r >= 0) live[r] = 1; }, [](int32_t&) {});
   }
-  out->code.clear();
-  for (size_t i = 0; i < code.size(); ++i)
-    if (keep[i]) out->code.push_back(code[i]);
+  out->code.resize(kept);
+  for (size_t i = 0, k = 0; i < m; ++i)
+    if (keep[i]) out->code[k++] = code[i];
   // Leave the scratch clean: what is still marked live is read by a kept instruction.
   for (Instr& in : out->code) {
     if (simple(in.op)) {
@@ -439,6 +510,113 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune() const {
   }
   live[out->f_reg] = 0;
   for (int32_t r : out->s_out_regs) live[r] = 0;
+  return out;
+}
+
+// Single assignment (no register is written twice): one backward pass marks what the
+// outputs and the armed checks need, following a decided choice to its chosen operand only;
+// one forward pass over the marked instructions renames and copies them. Dead code costs a
+// flag test, which matters because most of a long tape dies in a small region. The result
+// is single assignment too, with at most as many registers.
+std::shared_ptr<const Tape> IntervalEvaluator::prune_single_assignment() const {
+  const Tape& t = *tape_;
+  const size_t n = t.code.size();
+  std::vector<int32_t>& alias = alias_;
+  std::vector<uint8_t>& live = live_;
+  if (alias.size() < static_cast<size_t>(t.num_regs)) {
+    size_t old = alias.size();
+    alias.resize(t.num_regs);
+    for (size_t r = old; r < alias.size(); ++r) alias[r] = static_cast<int32_t>(r);
+    live.resize(t.num_regs, 0);
+  }
+  auto simple = [](Op op) { return op_info(op).flags == 0 || op_info(op).flags == kOpBuiltin; };
+  // A check that cannot fire in the box is disarmed (an Assert disappears).
+  auto disarmed = [&](const Instr& in, size_t pc) {
+    return (op_info(in.op).flags & kOpErr) && in.op != Op::Call && !can_fail_[pc];
+  };
+  enum : uint8_t { kDrop = 0, kKeep = 1, kAlias = 2 };
+  std::vector<uint8_t>& keep = keep_;
+  keep.assign(n, kDrop);
+  live[t.f_reg] = 1;
+  for (int32_t r : t.s_out_regs) live[r] = 1;
+  size_t kept = 0;
+  for (size_t pc = n; pc-- > 0;) {
+    const Instr& in = t.code[pc];
+    if (uint8_t ch = choice_[pc]) {
+      if (!live[in.dst]) continue;
+      live[ch == 1 ? in.a : ch == 2 ? in.b : in.c] = 1;
+      keep[pc] = kAlias;
+      continue;
+    }
+    if (simple(in.op)) {
+      if (!live[in.dst]) continue;
+      keep[pc] = kKeep, ++kept;
+      int arity = op_info(in.op).arity;
+      if (arity >= 1) live[in.a] = 1;
+      if (arity >= 2) live[in.b] = 1;
+      if (arity >= 3) live[in.c] = 1;
+      continue;
+    }
+    Instr copy = in;
+    bool armed = (op_info(in.op).flags & kOpErr) && in.op != Op::Call && in.guard != kGuardNever;
+    if (disarmed(in, pc)) {
+      if (in.op == Op::Assert) continue;
+      copy.guard = kGuardNever;
+      armed = false;
+    }
+    bool needed = armed;
+    for_each_reg(t, copy, [](int) {}, [&](int r) { if (r >= 0 && live[r]) needed = true; });
+    if (!needed) continue;
+    keep[pc] = kKeep, ++kept;
+    for_each_reg(t, copy, [&](int r) { if (r >= 0) live[r] = 1; }, [](int) {});
+  }
+  auto out = std::make_shared<Tape>(t.without_code());
+  out->code.resize(kept);
+  std::vector<int32_t>& renamed = renamed_;
+  renamed.clear();
+  // The registers are renumbered densely after the constants (which stay where they are,
+  // shared by the family): the evaluators of a small region then touch a few kilobytes of
+  // registers instead of ones spread over the whole tape's register file.
+  int32_t next = static_cast<int32_t>(t.constants().size());
+  auto fresh = [&](int32_t& r) {
+    if (r < 0) return;
+    alias[r] = next;
+    renamed.push_back(r);
+    r = next++;
+  };
+  for (int32_t& r : out->x_regs) fresh(r);
+  for (int32_t& r : out->s_in_regs) fresh(r);
+  size_t k = 0;
+  for (size_t pc = 0; pc < n; ++pc) {
+    uint8_t what = keep[pc];
+    if (what == kDrop) continue;
+    Instr in = t.code[pc];
+    if (what == kAlias) {
+      uint8_t ch = choice_[pc];
+      int32_t src = ch == 1 ? in.a : ch == 2 ? in.b : in.c;
+      live[src] = 0;
+      alias[in.dst] = alias[src];
+      renamed.push_back(in.dst);
+      continue;
+    }
+    if (simple(in.op)) {
+      int arity = op_info(in.op).arity;
+      if (arity >= 1) live[in.a] = 0, in.a = alias[in.a];
+      if (arity >= 2) live[in.b] = 0, in.b = alias[in.b];
+      if (arity >= 3) live[in.c] = 0, in.c = alias[in.c];
+      fresh(in.dst);
+    } else {
+      if (disarmed(in, pc)) in.guard = kGuardNever;
+      for_each_reg(*out, in, [&](int32_t& r) { if (r >= 0) live[r] = 0, r = alias[r]; }, fresh);
+    }
+    out->code[k++] = in;
+  }
+  out->num_regs = next;
+  live[t.f_reg] = 0;
+  for (int32_t r : t.s_out_regs) live[r] = 0;
+  out->f_reg = alias[t.f_reg];
+  for (int32_t& r : out->s_out_regs) r = alias[r];
+  for (int32_t r : renamed) alias[r] = r;
   return out;
 }
 
