@@ -3,6 +3,8 @@
 #include <span>
 #include <string_view>
 
+#include "hfx/interval.h"
+
 namespace hfx::lib {
 
 // One argument as a kernel receives it, in the order of the HyperFun call.
@@ -20,6 +22,20 @@ struct Status {
 
 using Kernel = double (*)(Arg* args, Status& status);
 
+// One argument as an interval kernel receives it: 'r' an interval, 'a' an array of
+// intervals, 'w' the same, overwritten with the ranges of the new values, 's' the text.
+struct IntervalArg {
+  Interval value;
+  Interval* data = nullptr;
+  int size = 0;
+  const char* text = nullptr;
+};
+
+// The range of the kernel's value for all argument values inside the intervals (and the
+// ranges of its 'w' outputs). Sets may_fail when some of them may raise an error (the
+// kernel's own or the table's NaN guard); leaves it alone otherwise.
+using IntervalKernel = Interval (*)(IntervalArg* args, bool& may_fail);
+
 struct Function {
   const char* name;       // canonical spelling, e.g. "hfSphere" (matched case-insensitively)
   const char* params;     // one char per parameter: 'r' real, 'a' array, 'w' array it modifies, 's' string
@@ -29,6 +45,9 @@ struct Function {
   // The values its 's' parameters accept (matched case-insensitively; nullptr-terminated),
   // checked at compile time; nullptr: any text.
   const char* const* choices = nullptr;
+  // The interval form (core/src/library/interval_*.cpp); nullptr: the evaluator assumes
+  // any value and a possible error (docs/architecture.md lists those functions).
+  IntervalKernel interval = nullptr;
 };
 
 std::span<const Function> functions();

@@ -12,14 +12,15 @@ namespace hfx {
 inline constexpr int kMaxCallArgs = 16;
 
 // Fills args[] for `in`, reading register values with value(reg) and copying array
-// elements into `scratch` (large enough: in.c doubles). Returns the argument count.
-template <class Value>
-int gather_call_args(const Tape& t, const Instr& in, Value value, double* scratch, lib::Arg* args) {
+// elements into `scratch` (large enough: in.c elements). Returns the argument count.
+// ArgT is lib::Arg (Elem double) or lib::IntervalArg (Elem Interval).
+template <class ArgT, class Elem, class Value>
+int gather_call_args(const Tape& t, const Instr& in, Value value, Elem* scratch, ArgT* args) {
   const lib::Function& fn = lib::functions()[in.a];
   int p = in.b, nargs = 0;
   size_t used = 0;
   for (const char* k = fn.params; *k && nargs < kMaxCallArgs; ++k, ++nargs) {
-    lib::Arg& arg = args[nargs];
+    ArgT& arg = args[nargs];
     arg = {};
     if (*k == 'r') {
       arg.value = value(t.extra[p++]);
@@ -38,8 +39,8 @@ int gather_call_args(const Tape& t, const Instr& in, Value value, double* scratc
 }
 
 // Hands the modified arrays ('w') back: store(reg, value) for each output register.
-template <class Store>
-void scatter_call_outputs(const Tape& t, const Instr& in, const double* scratch, Store store) {
+template <class Elem, class Store>
+void scatter_call_outputs(const Tape& t, const Instr& in, const Elem* scratch, Store store) {
   int p = in.b;
   size_t used = 0;
   for (const char* k = lib::functions()[in.a].params; *k; ++k) {

@@ -6,53 +6,15 @@
 #include <limits>
 
 #include "compile/operands.h"
+#include "interval_call.h"
+#include "interval_math.h"
 #include "kernels.h"
 
 namespace hfx {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr Interval kAll{-kInf, kInf};
-constexpr Interval kBool{0, 1};
+using namespace interval_math;
 
-Interval hull(Interval a, Interval b) { return {std::min(a.lo, b.lo), std::max(a.hi, b.hi)}; }
-Interval point(double v) { return {v, v}; }
-bool is_point(Interval a) { return a.lo == a.hi; }
-
-// Products of endpoints; 0 * inf is taken as 0 (the limit inside a bounded box).
-double mul0(double a, double b) { return (a == 0 || b == 0) ? 0.0 : a * b; }
-Interval mul(Interval a, Interval b) {
-  double p[4] = {mul0(a.lo, b.lo), mul0(a.lo, b.hi), mul0(a.hi, b.lo), mul0(a.hi, b.hi)};
-  return {*std::min_element(p, p + 4), *std::max_element(p, p + 4)};
-}
-Interval square(Interval a) {
-  if (a.lo >= 0) return {a.lo * a.lo, a.hi * a.hi};
-  if (a.hi <= 0) return {a.hi * a.hi, a.lo * a.lo};
-  return {0, std::max(a.lo * a.lo, a.hi * a.hi)};
-}
-Interval abs(Interval a) {
-  if (a.lo >= 0) return a;
-  if (a.hi <= 0) return {-a.hi, -a.lo};
-  return {0, std::max(-a.lo, a.hi)};
-}
-// Range of sin or cos over [lo, hi]: the endpoint values, and +-1 where a peak lies
-// inside (`peak` is where the function is 1: pi/2 for sin, 0 for cos).
-template <class F>
-Interval periodic_range(Interval a, F f, double peak) {
-  if (!(a.hi - a.lo < 2 * M_PI)) return {-1, 1};
-  double lo = std::min(f(a.lo), f(a.hi)), hi = std::max(f(a.lo), f(a.hi));
-  double k = std::ceil((a.lo - peak) / (2 * M_PI));
-  if (peak + 2 * M_PI * k <= a.hi) hi = 1;
-  k = std::ceil((a.lo - peak + M_PI) / (2 * M_PI));
-  if (peak - M_PI + 2 * M_PI * k <= a.hi) lo = -1;
-  return {lo, hi};
-}
-Interval sin_range(Interval a) { return periodic_range(a, [](double v) { return std::sin(v); }, M_PI / 2); }
-Interval cos_range(Interval a) { return periodic_range(a, [](double v) { return std::cos(v); }, 0.0); }
-template <class F>
-Interval monotone(Interval a, F f) {
-  return {f(a.lo), f(a.hi)};
-}
 Interval truth(Interval a) {
   Interval m = abs(a);
   if (m.lo >= kEps) return point(1);
@@ -312,11 +274,7 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
         for (int i = lo; i <= hi; ++i) out = hull(out, R[t.extra[in.b + i - 1]]);
         break;
       }
-      case Op::Call:
-        // Library kernels have no interval form yet: unknown, may fail.
-        fail = true;
-        for_each_reg(t, in, [](int) {}, [&](int r) { if (r >= 0) R[r] = kAll; });
-        break;
+      case Op::Call: fail = eval_interval_call(t, in, R); break;
       case Op::JumpIfNot: case Op::Jump: case Op::LoopCheck: break;
     }
     if (in.op == Op::Union || in.op == Op::Inter || in.op == Op::Diff) {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "hfx/library.h"
+#include "interval_forms.h"
 #include "kernels.h"
 #include "texture.h"
 
@@ -120,6 +121,10 @@ std::span<const Function> functions() {
     std::vector<Function> v(std::begin(kFunctions), std::end(kFunctions));
     const auto tex = texture_functions();
     v.insert(v.end(), tex.begin(), tex.end());
+    for (const auto forms : {frep_interval_forms(), texture_interval_forms()})
+      for (const IntervalForm& form : forms)
+        for (Function& f : v)
+          if (form.name == f.name) f.interval = form.kernel;
     return v;
   }();
   return all;
