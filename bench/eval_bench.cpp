@@ -1,91 +1,155 @@
-// Points per second on the corpus models: the reference scalar evaluator and the batch
-// evaluator (float and double, 256-lane batches of random points).
-// Run: build/bench/hfx_bench --benchmark_filter='Scalar|Batch'
-#include "hfx/batch.h"
+// Points per second on every corpus case (../shared/corpus/expect/*.tsv: a model, its object
+// and a[] values): the reference scalar evaluator and the batch evaluator (float and double,
+// 4096 random points per call inside the box of the case's expected points).
+// Run: build/bench/hfx_bench --benchmark_filter='Scalar|Batch' --benchmark_min_time=0.2
+// Counters: tape = ops on the tape, calls = native library Calls among them.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <random>
+#include <sstream>
 
+#include "hfx/batch.h"
 #include "hfx/compile.h"
 #include "hfx/eval.h"
 #include "hfx/program.h"
 
 namespace {
 
-std::shared_ptr<const hfx::Tape> load(const std::string& model) {
-  std::vector<hfx::Diagnostic> diags;
-  auto program = hfx::Program::parse_file(std::string(HFX_SHARED_DIR) + "/corpus/models/" + model, diags);
-  if (!program) return nullptr;
-  return hfx::compile(*program, program->default_object(), {}, diags);
+struct CorpusCase {
+  std::string name;  // the expectation file's stem, e.g. lib_primitives.a3
+  std::shared_ptr<const hfx::Tape> tape;
+  std::vector<double> lo, hi;  // the box of the expected points
+  int calls = 0;
+};
+
+// Line 1 of an expectation file: "# model=M object=O a=v1,v2 dim=n sdim=k ...".
+std::map<std::string, std::string> header(const std::string& line) {
+  std::map<std::string, std::string> kv;
+  std::istringstream in(line.substr(1));
+  std::string item;
+  while (in >> item) {
+    auto eq = item.find('=');
+    if (eq != std::string::npos) kv[item.substr(0, eq)] = item.substr(eq + 1);
+  }
+  return kv;
 }
 
-void ScalarPoints(benchmark::State& state, const char* model) {
-  auto tape = load(model);
-  if (!tape) {
-    state.SkipWithError("model not found (../shared/corpus absent?)");
-    return;
+std::vector<CorpusCase> load_corpus() {
+  std::vector<CorpusCase> cases;
+  const std::string root = std::string(HFX_SHARED_DIR) + "/corpus/";
+  if (!std::filesystem::exists(root + "expect")) return cases;
+  std::vector<std::filesystem::path> files;
+  for (auto& e : std::filesystem::directory_iterator(root + "expect"))
+    if (e.path().extension() == ".tsv") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& path : files) {
+    std::ifstream in(path);
+    std::string line;
+    std::getline(in, line);
+    auto kv = header(line);
+    std::vector<hfx::Diagnostic> diags;
+    auto program = hfx::Program::parse_file(root + "models/" + kv["model"], diags);
+    if (!program) continue;
+    int object = program->find_object(kv["object"]);
+    if (object < 0) continue;
+    hfx::CompileOptions o;
+    std::istringstream as(kv["a"]);
+    for (std::string v; std::getline(as, v, ',');) o.a.push_back(std::stod(v));
+    CorpusCase c;
+    c.name = path.stem().string();
+    c.tape = hfx::compile(*program, object, o, diags);
+    if (!c.tape) continue;
+    const int dim = c.tape->x_dim;
+    c.lo.assign(dim, 1e300);
+    c.hi.assign(dim, -1e300);
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#' || line[0] == 'x') continue;
+      std::istringstream row(line);
+      for (int k = 0; k < dim; ++k) {
+        double v;
+        if (!(row >> v)) break;
+        c.lo[k] = std::min(c.lo[k], v);
+        c.hi[k] = std::max(c.hi[k], v);
+      }
+    }
+    for (int k = 0; k < dim; ++k)
+      if (!(c.lo[k] < c.hi[k])) c.lo[k] = -10, c.hi[k] = 10;
+    for (const hfx::Instr& in : c.tape->code) c.calls += in.op == hfx::Op::Call;
+    cases.push_back(std::move(c));
   }
-  hfx::ScalarEvaluator ev(tape);
+  return cases;
+}
+
+std::vector<std::vector<double>> random_points(const CorpusCase& c, size_t n) {
   std::mt19937 rng(1);
-  std::uniform_real_distribution<double> u(-10, 10);
-  std::vector<double> pts(3 * 4096);
-  for (double& v : pts) v = u(rng);
-  std::vector<double> s(tape->s_dim + 1);
+  std::vector<std::vector<double>> xs(c.tape->x_dim, std::vector<double>(n));
+  for (int k = 0; k < c.tape->x_dim; ++k) {
+    std::uniform_real_distribution<double> u(c.lo[k], c.hi[k]);
+    for (double& v : xs[k]) v = u(rng);
+  }
+  return xs;
+}
+
+void counters(benchmark::State& state, const CorpusCase& c) {
+  state.counters["tape"] = static_cast<double>(c.tape->size());
+  state.counters["calls"] = c.calls;
+}
+
+void ScalarPoints(benchmark::State& state, const CorpusCase& c) {
+  hfx::ScalarEvaluator ev(c.tape);
+  const size_t n = 4096;
+  auto xs = random_points(c, n);
+  std::vector<double> pts(n * c.tape->x_dim);
+  for (size_t i = 0; i < n; ++i)
+    for (int k = 0; k < c.tape->x_dim; ++k) pts[i * c.tape->x_dim + k] = xs[k][i];
+  std::vector<double> s(c.tape->s_dim + 1);
   size_t i = 0;
   double f, sum = 0;
   for (auto _ : state) {
-    ev.eval(&pts[3 * (i++ & 4095)], nullptr, &f, s.data(), nullptr);
+    ev.eval(&pts[c.tape->x_dim * (i++ & (n - 1))], nullptr, &f, s.data(), nullptr);
     sum += f;
   }
   benchmark::DoNotOptimize(sum);
   state.SetItemsProcessed(state.iterations());
-  state.counters["tape"] = static_cast<double>(tape->size());
+  counters(state, c);
 }
 
+// F and s[] for 4096 points per call.
 template <class T>
-void BatchPoints(benchmark::State& state, const char* model) {
-  auto tape = load(model);
-  if (!tape) {
-    state.SkipWithError("model not found (../shared/corpus absent?)");
-    return;
-  }
-  hfx::BatchEvaluator<T> ev(tape);
+void BatchPoints(benchmark::State& state, const CorpusCase& c) {
+  hfx::BatchEvaluator<T> ev(c.tape);
   const size_t n = 4096;
-  std::mt19937 rng(1);
-  std::uniform_real_distribution<double> u(-10, 10);
-  std::vector<std::vector<T>> xs(tape->x_dim, std::vector<T>(n));
-  for (auto& c : xs)
-    for (T& v : c) v = static_cast<T>(u(rng));
+  auto xd = random_points(c, n);
+  std::vector<std::vector<T>> xs(xd.size());
+  for (size_t k = 0; k < xd.size(); ++k) xs[k].assign(xd[k].begin(), xd[k].end());
   std::vector<const T*> xp;
-  for (auto& c : xs) xp.push_back(c.data());
+  for (auto& col : xs) xp.push_back(col.data());
   std::vector<T> f(n);
+  std::vector<std::vector<T>> s(c.tape->s_dim, std::vector<T>(n));
+  std::vector<T*> sp;
+  for (auto& col : s) sp.push_back(col.data());
   for (auto _ : state) {
-    ev.eval(n, xp.data(), nullptr, f.data(), nullptr, nullptr);
+    ev.eval(n, xp.data(), nullptr, f.data(), sp.empty() ? nullptr : sp.data(), nullptr);
     benchmark::DoNotOptimize(f.data());
   }
   state.SetItemsProcessed(state.iterations() * n);
+  counters(state, c);
 }
 
-#define HFX_MODELS(X)                                  \
-  X(sphere, "bench_s1_sphere.hf")                      \
-  X(csg, "bench_s2_csg.hf")                            \
-  X(gyroid, "bench_s4_gyroid.hf")                      \
-  X(superell_torus_soft, "doc_sample_superell_torus_soft.hf") \
-  X(gear, "bench_c1_gear.hf")                          \
-  X(colonnade, "bench_c2_colonnade.hf")
-void BatchFloat(benchmark::State& state, const char* model) { BatchPoints<float>(state, model); }
-void BatchDouble(benchmark::State& state, const char* model) { BatchPoints<double>(state, model); }
-#define HFX_BATCH(name, file)                   \
-  BENCHMARK_CAPTURE(BatchFloat, name, file);    \
-  BENCHMARK_CAPTURE(BatchDouble, name, file);
-HFX_MODELS(HFX_BATCH)
-
-BENCHMARK_CAPTURE(ScalarPoints, sphere, "bench_s1_sphere.hf");
-BENCHMARK_CAPTURE(ScalarPoints, csg, "bench_s2_csg.hf");
-BENCHMARK_CAPTURE(ScalarPoints, gyroid, "bench_s4_gyroid.hf");
-BENCHMARK_CAPTURE(ScalarPoints, superell_torus_soft, "doc_sample_superell_torus_soft.hf");
-BENCHMARK_CAPTURE(ScalarPoints, gear, "bench_c1_gear.hf");
-BENCHMARK_CAPTURE(ScalarPoints, colonnade, "bench_c2_colonnade.hf");
+// Registered at start-up, one per corpus case and evaluator.
+const bool kRegistered = [] {
+  static const std::vector<CorpusCase> cases = load_corpus();
+  for (const CorpusCase& c : cases) {
+    benchmark::RegisterBenchmark(("ScalarPoints/" + c.name).c_str(), [&c](benchmark::State& st) { ScalarPoints(st, c); });
+    benchmark::RegisterBenchmark(("BatchDouble/" + c.name).c_str(),
+                                 [&c](benchmark::State& st) { BatchPoints<double>(st, c); });
+    benchmark::RegisterBenchmark(("BatchFloat/" + c.name).c_str(), [&c](benchmark::State& st) { BatchPoints<float>(st, c); });
+  }
+  return true;
+}();
 
 }  // namespace

@@ -13,6 +13,16 @@ namespace hfx {
 
 using namespace interval_math;
 
+namespace {
+
+bool single_values(const Tape& t, const Instr& in, const Interval* R) {
+  bool all = true;
+  for_each_reg(t, in, [&](int r) { if (r >= 0) all = all && R[r].lo == R[r].hi; }, [](int) {});
+  return all;
+}
+
+}  // namespace
+
 bool eval_interval_call(const Tape& t, const Instr& in, Interval* R) {
   const lib::Function& fn = lib::functions()[in.a];
   if (!fn.interval) {
@@ -24,7 +34,20 @@ bool eval_interval_call(const Tape& t, const Instr& in, Interval* R) {
   lib::IntervalArg args[kMaxCallArgs];
   gather_call_args(t, in, [&](int reg) { return R[reg]; }, scratch.data(), args);
   bool fail = false;
-  Interval v = fn.interval(args, fail);
+  Interval v;
+  if (single_values(t, in, R)) {
+    // Every argument is one value: the scalar kernel is exact.
+    thread_local std::vector<double> values;
+    if (values.size() < static_cast<size_t>(in.c)) values.resize(in.c);
+    lib::Arg point_args[kMaxCallArgs];
+    gather_call_args(t, in, [&](int reg) { return R[reg].lo; }, values.data(), point_args);
+    lib::Status status;
+    v = point(fn.kernel(point_args, status));
+    fail = status.error != nullptr;
+    for (int i = 0; i < in.c; ++i) scratch[i] = point(values[i]);
+  } else {
+    v = fn.interval(args, fail);
+  }
   // NaN endpoints mean "unknown"; one ulp outwards covers libm's non-monotone rounding.
   auto clean = [](Interval a) {
     if (std::isnan(a.lo)) a.lo = -kInf;
