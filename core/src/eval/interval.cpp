@@ -2,6 +2,7 @@
 #include "hfx/interval.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -471,45 +472,61 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune() const {
   return out;
 }
 
+// Per op: its arity when it reads only a, b, c, writes dst and raises no error (the ops
+// pruning handles inline), else kComplex.
+constexpr uint8_t kComplex = 0xff;
+constexpr auto kSimpleArity = [] {
+  std::array<uint8_t, kOpCount> t{};
+  for (int i = 0; i < kOpCount; ++i) {
+    unsigned f = kOpInfo[i].flags;
+    t[i] = (f == 0 || f == kOpBuiltin) ? static_cast<uint8_t>(kOpInfo[i].arity) : kComplex;
+  }
+  return t;
+}();
+
 // Single assignment (no register is written twice): one backward pass marks what the
 // outputs and the armed checks need, following a decided choice to its chosen operand only;
 // one forward pass over the marked instructions renames and copies them. Dead code costs a
-// flag test, which matters because most of a long tape dies in a small region. The result
-// is single assignment too, with at most as many registers.
+// few loads, which matters because most of a long tape dies in a small region. The result
+// is single assignment too, with its registers renumbered densely after the constants
+// (which stay where they are, shared by the family): the evaluators of a small region then
+// touch a few kilobytes of registers, not ones spread over the whole tape's register file.
 std::shared_ptr<const Tape> IntervalEvaluator::prune_single_assignment() const {
   const Tape& t = *tape_;
   const size_t n = t.code.size();
   std::vector<int32_t>& alias = alias_;
-  std::vector<uint8_t>& live = live_;
+  std::vector<uint8_t>& live_v = live_;
   if (alias.size() < static_cast<size_t>(t.num_regs)) {
     size_t old = alias.size();
     alias.resize(t.num_regs);
     for (size_t r = old; r < alias.size(); ++r) alias[r] = static_cast<int32_t>(r);
-    live.resize(t.num_regs, 0);
+    live_v.resize(t.num_regs, 0);
   }
-  auto simple = [](Op op) { return op_info(op).flags == 0 || op_info(op).flags == kOpBuiltin; };
   // A check that cannot fire in the box is disarmed (an Assert disappears).
   auto disarmed = [&](const Instr& in, size_t pc) {
     return (op_info(in.op).flags & kOpErr) && in.op != Op::Call && !can_fail_[pc];
   };
   enum : uint8_t { kDrop = 0, kKeep = 1, kAlias = 2 };
-  std::vector<uint8_t>& keep = keep_;
-  keep.assign(n, kDrop);
+  keep_.assign(n, kDrop);
+  uint8_t* keep = keep_.data();
+  uint8_t* live = live_v.data();
+  int32_t* al = alias.data();
+  const Instr* code = t.code.data();
+  const uint8_t* choice = choice_.data();
   live[t.f_reg] = 1;
   for (int32_t r : t.s_out_regs) live[r] = 1;
   size_t kept = 0;
   for (size_t pc = n; pc-- > 0;) {
-    const Instr& in = t.code[pc];
-    if (uint8_t ch = choice_[pc]) {
+    const Instr& in = code[pc];
+    const uint8_t arity = kSimpleArity[static_cast<int>(in.op)];
+    if (arity != kComplex) {
       if (!live[in.dst]) continue;
-      live[ch == 1 ? in.a : ch == 2 ? in.b : in.c] = 1;
-      keep[pc] = kAlias;
-      continue;
-    }
-    if (simple(in.op)) {
-      if (!live[in.dst]) continue;
+      if (uint8_t ch = choice[pc]) {
+        live[ch == 1 ? in.a : ch == 2 ? in.b : in.c] = 1;
+        keep[pc] = kAlias;
+        continue;
+      }
       keep[pc] = kKeep, ++kept;
-      int arity = op_info(in.op).arity;
       if (arity >= 1) live[in.a] = 1;
       if (arity >= 2) live[in.b] = 1;
       if (arity >= 3) live[in.c] = 1;
@@ -530,51 +547,54 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune_single_assignment() const {
   }
   auto out = std::make_shared<Tape>(t.without_code());
   out->code.resize(kept);
+  Instr* dst_code = out->code.data();
+  // The original registers given new numbers, to reset alias[] at the end.
   std::vector<int32_t>& renamed = renamed_;
-  renamed.clear();
-  // The registers are renumbered densely after the constants (which stay where they are,
-  // shared by the family): the evaluators of a small region then touch a few kilobytes of
-  // registers instead of ones spread over the whole tape's register file.
+  if (renamed.size() < n + t.x_regs.size() + t.s_in_regs.size()) renamed.resize(n + t.x_regs.size() + t.s_in_regs.size());
+  int32_t* ren = renamed.data();
+  size_t nren = 0;
   int32_t next = static_cast<int32_t>(t.constants().size());
   auto fresh = [&](int32_t& r) {
     if (r < 0) return;
-    alias[r] = next;
-    renamed.push_back(r);
+    al[r] = next;
+    ren[nren++] = r;
     r = next++;
   };
   for (int32_t& r : out->x_regs) fresh(r);
   for (int32_t& r : out->s_in_regs) fresh(r);
   size_t k = 0;
   for (size_t pc = 0; pc < n; ++pc) {
-    uint8_t what = keep[pc];
+    const uint8_t what = keep[pc];
     if (what == kDrop) continue;
-    Instr in = t.code[pc];
+    Instr in = code[pc];
     if (what == kAlias) {
-      uint8_t ch = choice_[pc];
-      int32_t src = ch == 1 ? in.a : ch == 2 ? in.b : in.c;
+      const uint8_t ch = choice[pc];
+      const int32_t src = ch == 1 ? in.a : ch == 2 ? in.b : in.c;
       live[src] = 0;
-      alias[in.dst] = alias[src];
-      renamed.push_back(in.dst);
+      al[in.dst] = al[src];
+      ren[nren++] = in.dst;
       continue;
     }
-    if (simple(in.op)) {
-      int arity = op_info(in.op).arity;
-      if (arity >= 1) live[in.a] = 0, in.a = alias[in.a];
-      if (arity >= 2) live[in.b] = 0, in.b = alias[in.b];
-      if (arity >= 3) live[in.c] = 0, in.c = alias[in.c];
-      fresh(in.dst);
+    const uint8_t arity = kSimpleArity[static_cast<int>(in.op)];
+    if (arity != kComplex) {
+      if (arity >= 1) live[in.a] = 0, in.a = al[in.a];
+      if (arity >= 2) live[in.b] = 0, in.b = al[in.b];
+      if (arity >= 3) live[in.c] = 0, in.c = al[in.c];
+      al[in.dst] = next;
+      ren[nren++] = in.dst;
+      in.dst = next++;
     } else {
       if (disarmed(in, pc)) in.guard = kGuardNever;
-      for_each_reg(*out, in, [&](int32_t& r) { if (r >= 0) live[r] = 0, r = alias[r]; }, fresh);
+      for_each_reg(*out, in, [&](int32_t& r) { if (r >= 0) live[r] = 0, r = al[r]; }, fresh);
     }
-    out->code[k++] = in;
+    dst_code[k++] = in;
   }
   out->num_regs = next;
   live[t.f_reg] = 0;
   for (int32_t r : t.s_out_regs) live[r] = 0;
-  out->f_reg = alias[t.f_reg];
-  for (int32_t& r : out->s_out_regs) r = alias[r];
-  for (int32_t r : renamed) alias[r] = r;
+  out->f_reg = al[t.f_reg];
+  for (int32_t& r : out->s_out_regs) r = al[r];
+  for (size_t i = 0; i < nren; ++i) al[ren[i]] = ren[i];
   return out;
 }
 

@@ -24,7 +24,10 @@ struct Worker {
   explicit Worker(const std::shared_ptr<const Tape>& tape) : interval(tape), batch(tape) {}
   IntervalEvaluator interval;
   BatchEvaluator<float> batch;
-  std::vector<std::vector<float>> x, s;
+  std::vector<std::vector<float>> x, s, s_in;
+  std::vector<const float*> xp, sip;  // leaf() scratch: pointers into x and s_in
+  std::vector<float*> sp;
+  std::vector<Interval> box, s_box;   // tile() scratch
   std::vector<float> f;
   std::vector<int32_t> err;
   long tiles = 0, culled = 0, leaves = 0, tape_total = 0, inside = 0;
@@ -41,16 +44,19 @@ struct Job {
 
   void tile(Worker& w, const std::shared_ptr<const Tape>& t, int i0, int j0, int i1, int j1) const {
     const Tape& root = *tape;
-    std::vector<Interval> box(root.x_dim);
+    // Worker scratch: not used once the tile recurses.
+    std::vector<Interval>& box = w.box;
+    box.resize(root.x_dim);
     for (int k = 0; k < root.x_dim; ++k) {
-      double a = k < static_cast<int>(req.at.size()) ? req.at[k] : 0.0;
+      double a = sample::value_or_zero(req.at, k);
       box[k] = {a, a};
     }
     box[req.axis_u] = {u(i0), u(i1 - 1)};
     box[req.axis_v] = {v(j1 - 1), v(j0)};
-    std::vector<Interval> s_in(root.s_dim);
+    std::vector<Interval>& s_in = w.s_box;
+    s_in.resize(root.s_dim);
     for (int k = 0; k < root.s_dim; ++k) {
-      double a = k < static_cast<int>(req.s_in.size()) ? req.s_in[k] : 0.0;
+      double a = sample::value_or_zero(req.s_in, k);
       s_in[k] = {a, a};
     }
     w.interval.retarget(t);
@@ -88,48 +94,61 @@ struct Job {
 
   void leaf(Worker& w, const Tape& t, int i0, int j0, int i1, int j1) const {
     const Tape& root = *tape;
-    const size_t n = size_t(i1 - i0) * (j1 - j0);
+    const int tw = i1 - i0;
+    const size_t n = size_t(tw) * (j1 - j0);
     w.x.resize(root.x_dim);
     for (int k = 0; k < root.x_dim; ++k) {
       w.x[k].resize(n);
-      float a = static_cast<float>(k < static_cast<int>(req.at.size()) ? req.at[k] : 0.0);
-      std::fill(w.x[k].begin(), w.x[k].end(), a);
+      if (k == req.axis_u || k == req.axis_v) continue;
+      std::fill(w.x[k].begin(), w.x[k].end(), static_cast<float>(sample::value_or_zero(req.at, k)));
     }
-    size_t p = 0;
-    for (int j = j0; j < j1; ++j)
-      for (int i = i0; i < i1; ++i, ++p) {
-        w.x[req.axis_u][p] = static_cast<float>(u(i));
-        w.x[req.axis_v][p] = static_cast<float>(v(j));
-      }
-    std::vector<const float*> xp;
-    for (auto& c : w.x) xp.push_back(c.data());
-    std::vector<std::vector<float>> s_in;
-    std::vector<const float*> sip;
-    if (!req.s_in.empty())
+    // The tile's column coordinates once, then row by row.
+    float* xu = w.x[req.axis_u].data();
+    float* xv = w.x[req.axis_v].data();
+    for (int i = 0; i < tw; ++i) xu[i] = static_cast<float>(u(i0 + i));
+    for (int j = j0; j < j1; ++j) {
+      float* row_u = xu + size_t(j - j0) * tw;
+      if (j > j0) std::copy_n(xu, tw, row_u);
+      std::fill_n(xv + size_t(j - j0) * tw, tw, static_cast<float>(v(j)));
+    }
+    w.xp.clear();
+    for (auto& c : w.x) w.xp.push_back(c.data());
+    w.sip.clear();
+    if (!req.s_in.empty()) {
+      w.s_in.resize(root.s_dim);
       for (int k = 0; k < root.s_dim; ++k) {
-        s_in.emplace_back(n, static_cast<float>(k < static_cast<int>(req.s_in.size()) ? req.s_in[k] : 0.0));
-        sip.push_back(s_in.back().data());
+        w.s_in[k].assign(n, static_cast<float>(sample::value_or_zero(req.s_in, k)));
+        w.sip.push_back(w.s_in[k].data());
       }
+    }
     w.s.resize(root.s_dim);
-    std::vector<float*> sp;
+    w.sp.clear();
     for (auto& c : w.s) {
       c.resize(n);
-      sp.push_back(c.data());
+      w.sp.push_back(c.data());
     }
     w.f.resize(n);
     w.err.resize(n);
-    w.batch.eval_pruned(t, n, xp.data(), sip.empty() ? nullptr : sip.data(), w.f.data(), sp.data(), w.err.data());
+    w.batch.eval_pruned(t, n, w.xp.data(), w.sip.empty() ? nullptr : w.sip.data(), w.f.data(), w.sp.data(),
+                        w.err.data());
     ++w.leaves;
     w.tape_total += static_cast<long>(t.size());
-    p = 0;
-    for (int j = j0; j < j1; ++j)
-      for (int i = i0; i < i1; ++i, ++p) {
-        size_t q = size_t(j) * out.width + i;
-        out.f[q] = w.f[p];
-        out.error[q] = w.err[p] != kBatchOk;
-        w.inside += w.err[p] == kBatchOk && w.f[p] > 0;
-        for (int k = 0; k < root.s_dim; ++k) out.s[q * root.s_dim + k] = w.s[k][p];
+    long inside = 0;
+    for (int j = j0; j < j1; ++j) {
+      const size_t p0 = size_t(j - j0) * tw, q0 = size_t(j) * out.width + i0;
+      const float* f = w.f.data() + p0;
+      const int32_t* err = w.err.data() + p0;
+      float* of = out.f.data() + q0;
+      uint8_t* oe = out.error.data() + q0;
+      for (int i = 0; i < tw; ++i) {
+        of[i] = f[i];
+        oe[i] = err[i] != kBatchOk;
+        inside += (err[i] == kBatchOk) & (f[i] > 0);
       }
+      for (int k = 0; k < root.s_dim; ++k)
+        for (int i = 0; i < tw; ++i) out.s[(q0 + i) * root.s_dim + k] = w.s[k][p0 + i];
+    }
+    w.inside += inside;
   }
 };
 
