@@ -44,6 +44,11 @@ bool encode(FILE* out, int width, int height, const uint8_t* rgb, PngError& err)
     return false;
   }
   png_init_io(png, out);
+  // Slices are large flat areas: the Up filter and a fast zlib level compress them
+  // almost as well as the defaults at a fraction of the time (the defaults made writing a
+  // 1024^2 slice slower than computing it).
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+  png_set_compression_level(png, 3);
   png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, PNG_COLOR_TYPE_RGB,
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
