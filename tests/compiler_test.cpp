@@ -236,6 +236,24 @@ TEST(VmReader, ReportsBadLines) {
   EXPECT_EQ(d[0].loc.line, 2);
   EXPECT_NE(d[0].message.find("frobnicate"), std::string::npos);
   EXPECT_EQ(d[1].loc.line, 3);
+  EXPECT_EQ(d[0].loc.col, 4);  // the operation's column
+  EXPECT_NE(d[1].message.find("'_9'"), std::string::npos) << d[1].message;
+}
+
+TEST(VmReader, CrlfTabsCommentsAndBadConstants) {
+  std::vector<Diagnostic> d;
+  auto p = Program::parse("ok.vm", "# c\r\n\t_0\tvar-x\r\n\r\n_1 const   2.5\r\n_2 mul _0 _1\r\n", d);
+  ASSERT_TRUE(p);
+  auto t = compile(*p, 0, {}, d);
+  ASSERT_TRUE(t);
+  EXPECT_DOUBLE_EQ(eval_at(*t, {2, 0}).f, -5.0);
+  d.clear();
+  EXPECT_FALSE(Program::parse("bad.vm", "_0 const 1.5x\n_1 const\n_2\n", d));
+  ASSERT_EQ(d.size(), 3u);
+  EXPECT_NE(d[0].message.find("'1.5x'"), std::string::npos) << d[0].message;
+  EXPECT_EQ(d[1].loc.line, 2);
+  EXPECT_EQ(d[2].loc.line, 3);
+  EXPECT_EQ(d[2].loc.col, 1);
 }
 
 TEST(VmReader, Prospero) {
