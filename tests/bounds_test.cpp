@@ -120,3 +120,16 @@ TEST(Bounds, CorpusModelsContainTheirInsidePoints) {
 }
 
 }  // namespace
+
+TEST(Bounds, ExampleWithArrayWritingCalls) {
+  // Fig. 8's attributes call library functions that write arrays in place ('w'): pruning
+  // renames every register they write (this once overran a scratch array).
+  std::vector<Diagnostic> d;
+  auto p = Program::parse_file(std::string(HFX_SOURCE_DIR) + "/examples/paper_fig8_textured_union.hf", d);
+  ASSERT_TRUE(p);
+  auto tape = compile(*p, p->default_object(), {}, d);
+  ASSERT_TRUE(tape);
+  Bounds b = find_bounds(tape, {});
+  ASSERT_EQ(b.status, Bounds::Found) << b.describe();
+  EXPECT_LT(b.hi[0] - b.lo[0], 30);
+}

@@ -550,7 +550,9 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune_single_assignment() const {
   Instr* dst_code = out->code.data();
   // The original registers given new numbers, to reset alias[] at the end.
   std::vector<int32_t>& renamed = renamed_;
-  if (renamed.size() < n + t.x_regs.size() + t.s_in_regs.size()) renamed.resize(n + t.x_regs.size() + t.s_in_regs.size());
+  // Every instruction renames its dst, a Call also the outputs of its 'w' arrays (in extra).
+  const size_t most = n + t.extra.size() + t.x_regs.size() + t.s_in_regs.size();
+  if (renamed.size() < most) renamed.resize(most);
   int32_t* ren = renamed.data();
   size_t nren = 0;
   int32_t next = static_cast<int32_t>(t.constants().size());
