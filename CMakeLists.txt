@@ -23,6 +23,7 @@ set(HFX_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The shared folder
 
 add_subdirectory(core)
 add_subdirectory(colorspaces)
+add_subdirectory(plugins/povray)
 add_subdirectory(cli)
 if(HFX_BUILD_TESTS)
   enable_testing()

@@ -1,0 +1,216 @@
+// F and the attributes baked to 16-bit df3 files for models POV-Ray functions cannot hold
+// (native calls, data-dependent loops, very large models). The box sampler evaluates the
+// grid (interval culling, pruned tapes, TBB threads); this file only stores what it hands
+// over. POV-Ray reads a df3 over [0,1)^3 with sample i at i/N and wraps between the last and
+// the first sample, so the grid carries a border of two samples beyond the box on each side.
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <mutex>
+
+#include "hfx/color.h"
+#include "hfx/povray.h"
+#include "hfx/sampler.h"
+
+namespace hfx::pov {
+namespace {
+
+constexpr int kPad = 2;
+
+// Outside points take the mean of their filled 6-neighbours, a few layers deep, so that
+// trilinear lookups at the surface do not mix in the zeros hfx gives outside.
+void dilate(std::vector<float>& v, std::vector<uint8_t> filled, int nx, int ny, int nz, int layers) {
+  for (int l = 0; l < layers; ++l) {
+    std::vector<uint8_t> next = filled;
+    std::vector<float> out = v;
+    for (int k = 0; k < nz; ++k)
+      for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+          size_t p = (static_cast<size_t>(k) * ny + j) * nx + i;
+          if (filled[p]) continue;
+          double sum = 0;
+          int cnt = 0;
+          const int d[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+          for (const auto& o : d) {
+            int a = i + o[0], b = j + o[1], c = k + o[2];
+            if (a < 0 || b < 0 || c < 0 || a >= nx || b >= ny || c >= nz) continue;
+            size_t q = (static_cast<size_t>(c) * ny + b) * nx + a;
+            if (filled[q]) sum += v[q], ++cnt;
+          }
+          if (cnt) out[p] = static_cast<float>(sum / cnt), next[p] = 1;
+        }
+    v.swap(out);
+    filled.swap(next);
+  }
+}
+
+}  // namespace
+
+void write_df3(const std::string& path, int nx, int ny, int nz, const std::vector<float>& values) {
+  if (nx < 1 || ny < 1 || nz < 1 || nx > 65535 || ny > 65535 || nz > 65535)
+    throw PovError("df3: a grid of " + std::to_string(nx) + "x" + std::to_string(ny) + "x" + std::to_string(nz) +
+                   " points cannot be stored (1..65535 per axis)");
+  std::string data;
+  data.reserve(6 + values.size() * 2);
+  auto put16 = [&](unsigned v) {
+    data.push_back(static_cast<char>((v >> 8) & 0xff));
+    data.push_back(static_cast<char>(v & 0xff));
+  };
+  put16(nx), put16(ny), put16(nz);
+  for (float f : values) {
+    double c = std::isnan(f) ? 0.0 : std::clamp(static_cast<double>(f), 0.0, 1.0);
+    put16(static_cast<unsigned>(std::lround(c * 65535.0)));
+  }
+  write_file_atomic(path, data);
+}
+
+Df3Bake bake_df3(const std::shared_ptr<const Tape>& tape, const Df3Request& req) {
+  Df3Bake out;
+  double side = 0;
+  for (int a = 0; a < 3; ++a) side = std::max(side, req.hi[a] - req.lo[a]);
+  const int res = std::clamp(req.res, 8, 2048);
+  const double h = side / (res - 1);
+  int n[3];
+  for (int a = 0; a < 3; ++a) {
+    n[a] = static_cast<int>(std::ceil((req.hi[a] - req.lo[a]) / h - 1e-9)) + 1 + 2 * kPad;
+    out.n[a] = n[a];
+    out.origin[a] = req.lo[a] - kPad * h;
+  }
+  out.h = h;
+  const size_t total = static_cast<size_t>(n[0]) * n[1] * n[2];
+  out.points = static_cast<long>(total);
+  const int sd = tape->s_dim;
+  std::vector<int> used;  // attributes baked: every s[] of the model
+  for (int m = 0; m < sd; ++m) used.push_back(m);
+
+  std::vector<float> f(total, 0.0f), s(total * sd, 0.0f);
+  std::vector<uint8_t> error(total, 0), filled(total, 0);
+  BoxRequest br;
+  br.nx = n[0], br.ny = n[1], br.nz = n[2];
+  br.x0 = out.origin[0], br.y0 = out.origin[1], br.z0 = out.origin[2];
+  br.h = h;
+  br.at = req.at;
+  br.attributes = sd > 0;
+  br.threads = req.threads;
+  BoxResult r = sample_box(tape, br, [&](const BoxBlock& b) {
+    for (int c = 0; c < b.nk; ++c)
+      for (int bb = 0; bb < b.nj; ++bb)
+        for (int a = 0; a < b.ni; ++a) {
+          const size_t p = (static_cast<size_t>(b.k0 + c) * n[1] + (b.j0 + bb)) * n[0] + (b.i0 + a);
+          if (b.kind != BoxBlockKind::Evaluated) {
+            f[p] = b.value;
+            continue;
+          }
+          const size_t q = (static_cast<size_t>(c) * b.nj + bb) * b.ni + a;
+          if (b.error && b.error[q]) {
+            error[p] = 1;
+            continue;
+          }
+          f[p] = b.f[q];
+          if (b.s && b.f[q] > 0) {
+            filled[p] = 1;
+            for (int m = 0; m < sd; ++m) s[p * sd + m] = b.s[q * sd + m];
+          }
+        }
+  });
+  out.errors = r.stats.errors;
+  out.first_error = r.first_error;
+
+  // The signed field: clamped to +-band around the surface, band = 6 cells of the steepest
+  // surface gradient, so 16 bits resolve the part the isosurface uses.
+  double g = 0, fmax = 0;
+  for (int k = 0; k + 1 < n[2]; ++k)
+    for (int j = 0; j + 1 < n[1]; ++j)
+      for (int i = 0; i + 1 < n[0]; ++i) {
+        size_t p = (static_cast<size_t>(k) * n[1] + j) * n[0] + i;
+        if (error[p]) continue;
+        fmax = std::max(fmax, static_cast<double>(std::fabs(f[p])));
+        const size_t nb[3] = {p + 1, p + n[0], p + static_cast<size_t>(n[0]) * n[1]};
+        for (size_t q : nb)
+          if (!error[q] && (f[p] > 0) != (f[q] > 0)) g = std::max(g, std::fabs(static_cast<double>(f[q] - f[p])) / h);
+      }
+  double band = g > 0 ? 6 * h * g : std::max(fmax, 1.0);
+  if (fmax > 0) band = std::min(band, fmax);
+  if (!(band > 0)) band = 1;
+  std::vector<float> fs(total);
+  for (size_t p = 0; p < total; ++p) {
+    double v = error[p] ? -band : std::clamp(static_cast<double>(f[p]), -band, band);
+    fs[p] = static_cast<float>(0.5 + 0.5 * v / band);
+  }
+  // The stored field's gradient near the surface (POV-Ray's sign and units), per cell the
+  // largest change along each axis, for cells not wholly clamped.
+  double gq = 0;
+  const double unit = 2 * band / 65535.0;
+  auto q16 = [&](size_t p) { return std::lround(std::clamp(static_cast<double>(fs[p]), 0.0, 1.0) * 65535.0); };
+  for (int k = 0; k + 1 < n[2]; ++k)
+    for (int j = 0; j + 1 < n[1]; ++j)
+      for (int i = 0; i + 1 < n[0]; ++i) {
+        size_t p = (static_cast<size_t>(k) * n[1] + j) * n[0] + i;
+        const size_t sx = 1, sy = n[0], sz = static_cast<size_t>(n[0]) * n[1];
+        size_t c[8] = {p, p + sx, p + sy, p + sx + sy, p + sz, p + sz + sx, p + sz + sy, p + sz + sx + sy};
+        long lo = 65535, hi = 0;
+        long v[8];
+        for (int t = 0; t < 8; ++t) v[t] = q16(c[t]), lo = std::min(lo, v[t]), hi = std::max(hi, v[t]);
+        if (lo > 32767 || hi < 32767) continue;  // no surface in this cell
+        double dx = std::max({std::abs(v[1] - v[0]), std::abs(v[3] - v[2]), std::abs(v[5] - v[4]), std::abs(v[7] - v[6])});
+        double dy = std::max({std::abs(v[2] - v[0]), std::abs(v[3] - v[1]), std::abs(v[6] - v[4]), std::abs(v[7] - v[5])});
+        double dz = std::max({std::abs(v[4] - v[0]), std::abs(v[5] - v[1]), std::abs(v[6] - v[2]), std::abs(v[7] - v[3])});
+        gq = std::max(gq, std::sqrt(dx * dx + dy * dy + dz * dz) * unit / h);
+      }
+  out.max_gradient = gq > 0 ? 1.1 * gq + 0.05 : 1;
+
+  const std::string base = req.stem;
+  auto file_of = [&](const std::string& ch) { return base + "_" + ch + ".df3"; };
+  auto path_of = [&](const std::string& file) { return req.dir.empty() ? file : req.dir + "/" + file; };
+  write_df3(path_of(file_of("f")), n[0], n[1], n[2], fs);
+  out.channels.push_back({"f", file_of("f"), 2 * band, 0.5});
+
+  // Attributes: dilated off the surface, scaled to their range.
+  std::vector<std::vector<float>> attr(sd, std::vector<float>(total));
+  for (int m = 0; m < sd; ++m) {
+    for (size_t p = 0; p < total; ++p) attr[m][p] = s[p * sd + m];
+    dilate(attr[m], filled, n[0], n[1], n[2], 3);
+  }
+  for (int m : used) {
+    float lo = 0, hi = 0;
+    bool any = false;
+    for (size_t p = 0; p < total; ++p)
+      if (filled[p]) {
+        lo = any ? std::min(lo, attr[m][p]) : attr[m][p];
+        hi = any ? std::max(hi, attr[m][p]) : attr[m][p];
+        any = true;
+      }
+    double scale = hi > lo ? hi - lo : 1.0;
+    std::vector<float> v(total);
+    for (size_t p = 0; p < total; ++p) v[p] = static_cast<float>((attr[m][p] - lo) / scale);
+    std::string name = "s" + std::to_string(m + 1);
+    write_df3(path_of(file_of(name)), n[0], n[1], n[2], v);
+    // value = sample * scale + lo  ==  (sample - bias) * scale with bias = -lo / scale
+    out.channels.push_back({name, file_of(name), scale, -lo / scale});
+  }
+  // Colour, converted to POV-Ray's linear space by OCIO here (exact, any conversion).
+  if (req.color[0] >= 0) {
+    std::vector<float> rgb(total * 3);
+    for (size_t p = 0; p < total; ++p)
+      for (int c = 0; c < 3; ++c) rgb[p * 3 + c] = attr[req.color[c]][p];
+    if (req.to_linear && !req.to_linear->is_noop()) req.to_linear->apply(rgb.data(), total);
+    const char* names[3] = {"r", "g", "b"};
+    for (int c = 0; c < 3; ++c) {
+      std::vector<float> v(total);
+      for (size_t p = 0; p < total; ++p) v[p] = rgb[p * 3 + c];
+      write_df3(path_of(file_of(names[c])), n[0], n[1], n[2], v);
+      out.channels.push_back({names[c], file_of(names[c]), 1, 0});
+    }
+  }
+  if (req.opacity >= 0) {
+    std::vector<float> v(total);
+    for (size_t p = 0; p < total; ++p) v[p] = static_cast<float>(1.0 - std::clamp(attr[req.opacity][p], 0.0f, 1.0f));
+    write_df3(path_of(file_of("t")), n[0], n[1], n[2], v);
+    out.channels.push_back({"t", file_of("t"), 1, 0});
+  }
+  return out;
+}
+
+}  // namespace hfx::pov
