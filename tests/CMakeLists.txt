@@ -20,3 +20,14 @@ foreach(script ${HFX_CLI_TESTS})
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:hfx_cli> ${CMAKE_SOURCE_DIR} ${HFX_SHARED_DIR})
 endforeach()
 target_sources(hfx_tests PRIVATE ${CMAKE_SOURCE_DIR}/core/src/capi/hfx_capi.cpp)
+
+# POV-Ray tests (tests/pov/*.sh, real POV-Ray 3.7 headless): each a ctest case `pov.NAME`.
+add_executable(hfx_pov_mask pov/pov_mask.cpp)
+target_link_libraries(hfx_pov_mask PRIVATE hfx_core)
+target_compile_options(hfx_pov_mask PRIVATE ${HFX_WARNINGS})
+file(GLOB HFX_POV_TESTS CONFIGURE_DEPENDS pov/*.sh)
+foreach(script ${HFX_POV_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME pov.${name} COMMAND bash ${script} $<TARGET_FILE:hfx_cli> ${CMAKE_SOURCE_DIR} ${HFX_SHARED_DIR}
+           $<TARGET_FILE:hfx_pov_mask>)
+endforeach()

@@ -80,8 +80,11 @@ std::string sdl_color_helpers(const std::string& P, const ColorFit& fit) {
   std::string s;
   const double brk = kOffset / (kGamma - 1);
   const double slope = std::pow((brk + kOffset) / (1 + kOffset), kGamma) / brk;
-  s += "#declare " + P + "__decode = function(v) { select(v-" + sdl_number(brk) + ",v*" + sdl_number(slope) +
-       ",pow((v+" + sdl_number(kOffset) + ")/" + sdl_number(1 + kOffset) + "," + sdl_number(kGamma) + ")) }\n";
+  std::string ps;
+  std::string body = sdl_rename_params(P, "v", "select(v-" + sdl_number(brk) + ",v*" + sdl_number(slope) + ",pow((v+" +
+                                                   sdl_number(kOffset) + ")/" + sdl_number(1 + kOffset) + "," +
+                                                   sdl_number(kGamma) + "))", &ps);
+  s += "#declare " + P + "__decode = function(" + ps + ") { " + body + " }\n";
   for (int r = 0; r < 3; ++r) {
     std::string body = sdl_number(fit.b[r]);
     const char* names[3] = {"a", "b", "c"};
@@ -90,7 +93,8 @@ std::string sdl_color_helpers(const std::string& P, const ColorFit& fit) {
       std::string arg = fit.srgb_decode ? P + "__decode(" + names[j] + ")" : std::string(names[j]);
       body += "+" + sdl_number(fit.m[r][j]) + "*" + arg;
     }
-    s += "#declare " + P + "__mix" + std::to_string(r) + " = function(a,b,c) { " + P + "__clamp01(" + body + ") }\n";
+    std::string b2 = sdl_rename_params(P, "a,b,c", P + "__clamp01(" + body + ")", &ps);
+    s += "#declare " + P + "__mix" + std::to_string(r) + " = function(" + ps + ") { " + b2 + " }\n";
   }
   return s;
 }

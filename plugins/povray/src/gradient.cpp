@@ -30,7 +30,7 @@ ShellMax block_shell_gradient(const BoxBlock& b, double h) {
         const double f = b.f[p];
         const double gx = (b.f[px] - f) / h, gy = (b.f[py] - f) / h, gz = (b.f[pz] - f) / h;
         const double g = std::sqrt(gx * gx + gy * gy + gz * gz);
-        const double near = std::min({std::fabs(f), std::fabs(b.f[px]), std::fabs(b.f[py]), std::fabs(b.f[pz])});
+        const double near = std::min({std::fabs(f), std::fabs(double(b.f[px])), std::fabs(double(b.f[py])), std::fabs(double(b.f[pz]))});
         if (!(near <= 2 * h * g)) continue;
         ++out.cells;
         out.g = std::max(out.g, g);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 
 #include "hfx/color.h"
 #include "hfx/povray.h"
@@ -152,7 +153,7 @@ IncludeReport write_include(const std::shared_ptr<const Tape>& tape, const Inclu
         const ColorFit f = fit.value_or(ColorFit{});
         rep.color_note = (o.to_linear ? o.color_space + " -> POV-Ray linear (" + o.to_linear->to() + "): " : "no conversion: ") + f.describe();
         text += " (" + rep.color_note + ")";
-        text += "\n#declare " + P + "__clamp01 = function(a) { min(max(a,0),1) }\n" + sdl_color_helpers(P, f);
+        text += "\n" + sdl_color_helpers(P, f);
         const char* ch[3] = {"R", "G", "B"};
         std::string args;
         for (int c = 0; c < 3; ++c)
@@ -161,7 +162,7 @@ IncludeReport write_include(const std::shared_ptr<const Tape>& tape, const Inclu
           text += "#declare " + P + "_" + ch[c] + " = function(" + join(params) + ") { " + P + "__mix" +
                   std::to_string(c) + "(" + args + ") }\n";
       } else {
-        text += "\n#declare " + P + "__clamp01 = function(a) { min(max(a,0),1) }\n";
+        text += "\n";
       }
       if (transmit)
         text += "#declare " + P + "_T = function(" + join(params) + ") { 1-" + P + "__clamp01(" + P + "_s" +

@@ -3,7 +3,10 @@
 // far ends in a call of the next function of a chain, passing every value still needed as a
 // parameter (x, y, z first). Values used once are inlined. A body also ends when its nesting
 // depth or size passes the limits; the chain's length is the call depth POV-Ray sees.
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -32,14 +35,47 @@ std::string sdl_number(double v) {
   return v < 0 ? "(" + s + ")" : s;
 }
 
+std::string sdl_rename_params(const std::string& P, const std::string& params, const std::string& body,
+                              std::string* renamed_params) {
+  // Parameter names must be undeclared identifiers in the user's scene too: prefix them.
+  std::vector<std::string> names;
+  for (size_t i = 0; i <= params.size();) {
+    size_t c = params.find(',', i);
+    names.push_back(params.substr(i, c == std::string::npos ? std::string::npos : c - i));
+    if (c == std::string::npos) break;
+    i = c + 1;
+  }
+  auto rename = [&](const std::string& text) {
+    std::string out;
+    for (size_t i = 0; i < text.size();) {
+      if (std::isalpha(static_cast<unsigned char>(text[i])) || text[i] == '_') {
+        size_t j = i;
+        while (j < text.size() && (std::isalnum(static_cast<unsigned char>(text[j])) || text[j] == '_')) ++j;
+        std::string id = text.substr(i, j - i);
+        bool is_param = std::find(names.begin(), names.end(), id) != names.end();
+        out += is_param ? P + "_" + id : id;
+        i = j;
+      } else {
+        out += text[i++];
+      }
+    }
+    return out;
+  };
+  *renamed_params = rename(params);
+  return rename(body);
+}
+
 std::string sdl_helpers(const std::string& P) {
   // Each helper takes its operands as parameters, so none is evaluated twice. Values where
   // hfx reports an error follow kernels.h (the include masks such points with the error flag).
   const std::string e = "1e-06";
   std::string s;
   auto def = [&](const std::string& name, const std::string& params, const std::string& body) {
-    s += "#declare " + P + "__" + name + " = function(" + params + ") { " + body + " }\n";
+    std::string ps;
+    std::string b = sdl_rename_params(P, params, body, &ps);
+    s += "#declare " + P + "__" + name + " = function(" + ps + ") { " + b + " }\n";
   };
+  def("sq", "a", "a*a");
   def("union", "a,b", "a+b+sqrt(a*a+b*b)");
   def("inter", "a,b", "a+b-sqrt(a*a+b*b)");
   def("diff", "a,b", "a-b-sqrt(a*a+b*b)");

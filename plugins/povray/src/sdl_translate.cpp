@@ -129,7 +129,7 @@ class Translator {
       case Op::Floor: out = expr("floor($0)", {a}); break;
       case Op::Int: out = expr("int($0)", {a}); break;
       case Op::Frac: out = expr("@__frac($0)", {a}); break;
-      case Op::Square: out = expr("sqr($0)", {a}, true); break;
+      case Op::Square: out = expr("@__sq($0)", {a}, true); break;
       case Op::Truth: out = expr(std::string("(abs($0)>=") + kEpsText + ")", {a}, true); break;
       case Op::Not: out = expr(std::string("(abs($0)<") + kEpsText + ")", {a}, true); break;
       case Op::Add: out = expr("($0+$1)", {a, b}, nonneg(a) && nonneg(b)); break;
@@ -165,7 +165,10 @@ class Translator {
       case Op::Diff: out = expr("@__diff($0,$1)", {a, b}); break;
       case Op::Lt: out = expr("($0<$1)", {a, b}, true); break;
       case Op::Gt: out = expr("($0>$1)", {a, b}, true); break;
-      case Op::Le: out = expr("($0<=$1)", {a, b}, true); break;
+      case Op::Le:
+        // x <= +inf is hfx's NaN test; POV-Ray never sees a NaN here (every op is guarded).
+        out = is_const(b) && node(b).value == INFINITY ? constant(1) : expr("($0<=$1)", {a, b}, true);
+        break;
       case Op::Ge: out = expr("($0>=$1)", {a, b}, true); break;
       case Op::Eq: out = expr(std::string("(abs($0-$1)<") + kEpsText + ")", {a, b}, true); break;
       case Op::Ne: out = expr(std::string("(abs($0-$1)>=") + kEpsText + ")", {a, b}, true); break;
@@ -178,7 +181,10 @@ class Translator {
       case Op::Select:
         out = expr("select(-abs($0),$1,$2)", {a, b, c}, nonneg(b) && nonneg(c));
         break;
-      case Op::Assert: error_term(in, expr("(abs($0)<=0)", {a})); return;
+      case Op::Assert:
+        if (is_const(a) && node(a).value != 0) return;
+        error_term(in, expr("(abs($0)<=0)", {a}));
+        return;
       case Op::Load: out = load(in, a); break;
       case Op::Call: out = call(in); return;
       default:
@@ -231,14 +237,15 @@ class Translator {
     // Operand layout (call_args.h): 'r' one register; 'a' count + elements; 'w' count +
     // elements + output registers.
     struct Param {
-      char kind;
+      char kind = 0;
       int reg = -1;
       std::vector<int> in, out;
     };
     std::vector<Param> ps;
     int p = in.b;
     for (const char* k = fn.params; *k; ++k) {
-      Param q{*k};
+      Param q;
+      q.kind = *k;
       if (*k == 'r' || *k == 's') {
         q.reg = t_.extra[p++];
       } else {

@@ -91,6 +91,12 @@ struct SdlCode {
 SdlCode emit_functions(const SdlGraph& graph, int root, const std::string& name, const std::string& prefix,
                        const std::vector<std::string>& params, const std::string& wrap, const SdlLimits& limits);
 
+// `body` with each of the comma-separated `params` renamed PREFIX_name (parameter names
+// must be undeclared identifiers in the scene that includes the file); the renamed list goes
+// to *renamed_params.
+std::string sdl_rename_params(const std::string& prefix, const std::string& params, const std::string& body,
+                              std::string* renamed_params);
+
 // The helper functions the templates call (PREFIX__union, PREFIX__div ...).
 std::string sdl_helpers(const std::string& prefix);
 

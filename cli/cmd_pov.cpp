@@ -1,0 +1,249 @@
+// `hfx pov MODEL -o model.inc`: a POV-Ray 3.7 include with the model's functions (SDL or
+// df3 bakes) and macros for an isosurface, a pigment and the animated spreadsheet.
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <iostream>
+#include <optional>
+
+#include "args.h"
+#include "common.h"
+#include "hfx/bounds.h"
+#include "hfx/color.h"
+#include "hfx/povray.h"
+
+namespace hfx::cli {
+
+namespace {
+
+int parse_whole(const std::string& flag, const std::string& text, int lo, int hi) {
+  double v;
+  if (!parse_number(text, v) || v != std::floor(v) || v < lo || v > hi)
+    throw usage_error(flag + ": '" + text + "' must be a whole number in " + std::to_string(lo) + ".." + std::to_string(hi));
+  return static_cast<int>(v);
+}
+
+// "s1,s2,s3=color,s4=opacity" -> 0-based indices.
+void parse_map(const std::string& text, int s_dim, int color[3], int& opacity) {
+  std::vector<std::string> names;
+  size_t start = 0;
+  bool any = false;
+  while (start <= text.size()) {
+    size_t comma = text.find(',', start);
+    std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    size_t eq = item.find('=');
+    names.push_back(item.substr(0, eq));
+    if (eq != std::string::npos) {
+      std::string role = item.substr(eq + 1);
+      std::vector<int> idx;
+      for (const std::string& n : names) {
+        double k;
+        if (n.size() < 2 || (n[0] != 's' && n[0] != 'S') || !parse_number(n.substr(1), k) || k != std::floor(k) || k < 1 ||
+            k > s_dim)
+          throw usage_error("--map: '" + n + "' is not an attribute of this object; give s1..s" + std::to_string(s_dim) +
+                            " (e.g. --map s1,s2,s3=color,s4=opacity)");
+        idx.push_back(static_cast<int>(k) - 1);
+      }
+      if (role == "color" || role == "colour") {
+        if (idx.size() != 3) throw usage_error("--map: color takes three attributes (e.g. s1,s2,s3=color)");
+        std::copy(idx.begin(), idx.end(), color);
+      } else if (role == "opacity") {
+        if (idx.size() != 1) throw usage_error("--map: opacity takes one attribute (e.g. s4=opacity)");
+        opacity = idx[0];
+      } else {
+        throw usage_error("--map: unknown role '" + role + "'; use color or opacity (e.g. s1,s2,s3=color,s4=opacity)");
+      }
+      names.clear();
+      any = true;
+    }
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (!names.empty() || !any)
+    throw usage_error("--map: '" + text + "' must be groups like s1,s2,s3=color and s4=opacity");
+}
+
+std::string default_prefix(const std::string& path) {
+  size_t slash = path.find_last_of('/');
+  std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
+  size_t dot = base.find('.');
+  if (dot != std::string::npos) base = base.substr(0, dot);
+  std::string s;
+  for (char c : base) s += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  if (s.empty() || !std::isalpha(static_cast<unsigned char>(s[0]))) s = "HF" + s;
+  // POV-Ray keywords are lower case: a capital first letter never collides with one.
+  s[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(s[0])));
+  return s;
+}
+
+int run_pov(const std::vector<std::string>& words) {
+  Args args("pov", words,
+            {{"-o", true, "--output"}, {"--object"}, {"--a"}, {"--name"}, {"--mode"}, {"--bbox"}, {"--res"},
+             {"--gradient-res"}, {"--map"}, {"--colorspace"}, {"--ocio-config"}, {"--at"}, {"--threads"}});
+  if (args.positionals().size() != 1) throw usage_error("pov: give exactly one model; usage: hfx pov MODEL -o model.inc");
+  auto out_path = args.get("-o");
+  if (!out_path || out_path->empty()) throw usage_error("pov: no output file; add -o model.inc");
+
+  std::string mode = args.get("--mode").value_or("auto");
+  if (mode != "sdl" && mode != "df3" && mode != "auto")
+    throw usage_error("--mode: '" + mode + "' is not one of sdl, df3, auto");
+  pov::IncludeOptions opt;
+  opt.path = *out_path;
+  opt.prefix = args.get("--name").value_or(default_prefix(*out_path));
+  {
+    const std::string& p = opt.prefix;
+    bool ok = !p.empty() && std::isalpha(static_cast<unsigned char>(p[0])) && p.size() <= 32;
+    for (char c : p) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+    if (!ok) throw usage_error("--name: '" + p + "' must be a POV-Ray identifier: a letter, then letters, digits or _ (at most 32)");
+  }
+  if (auto r = args.get("--res")) opt.df3_res = parse_whole("--res", *r, 8, 1024);
+  if (auto r = args.get("--gradient-res")) opt.gradient_res = parse_whole("--gradient-res", *r, 8, 512);
+  if (auto t = args.get("--threads")) opt.threads = parse_whole("--threads", *t, 1, 1024);
+
+  Model model = load_model(args.positionals()[0]);
+  int object = select_object(model, args.get("--object"));
+  const ObjectInfo& info = model.program->objects()[object];
+  auto tape = compile_object(model, object, args.get("--a"));
+  opt.model_name = model.path;
+  if (tape->x_dim < 1) throw model_error("pov: object '" + info.name + "' has no coordinates");
+
+  // --at k=v,... for x[4..] (df3 bakes and the default frame).
+  opt.at.assign(tape->x_dim, 0.0);
+  for (const std::string& list : args.all("--at")) {
+    size_t start = 0;
+    while (true) {
+      size_t comma = list.find(',', start);
+      std::string item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      size_t eq = item.find('=');
+      double k, v;
+      if (eq == std::string::npos || !parse_number(item.substr(0, eq), k) || k != std::floor(k) ||
+          !parse_number(item.substr(eq + 1), v))
+        throw usage_error("--at: '" + list + "' is not a list of k=value (e.g. 4=0.5)");
+      if (k < 4 || k > tape->x_dim)
+        throw usage_error("--at: coordinate " + std::to_string(static_cast<long>(k)) + " cannot be fixed; object '" +
+                          info.name + "' has x[" + std::to_string(tape->x_dim) +
+                          "] and x[1..3] are POV-Ray's x, y, z (fix 4.." + std::to_string(tape->x_dim) + ")");
+      opt.at[static_cast<size_t>(k) - 1] = v;
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+  }
+
+  // The contained_by box: --bbox, else found by interval culling.
+  if (auto b = args.get("--bbox")) {
+    std::vector<double> v = parse_number_list("--bbox", *b);
+    if (v.size() != 6) throw usage_error("--bbox: give six numbers x0,x1,y0,y1,z0,z1 (got " + std::to_string(v.size()) + ")");
+    for (int a = 0; a < 3; ++a) {
+      opt.lo[a] = v[2 * a], opt.hi[a] = v[2 * a + 1];
+      if (!(opt.hi[a] > opt.lo[a])) throw usage_error("--bbox: need x0 < x1, y0 < y1 and z0 < z1 (got '" + *b + "')");
+    }
+  } else {
+    if (tape->x_dim < 3)
+      throw usage_error("pov: object '" + info.name + "' has fewer than three coordinates; give the box with --bbox");
+    BoundsRequest br;
+    br.at = opt.at;
+    br.threads = opt.threads;
+    Bounds found = find_bounds(tape, br);
+    if (found.status == Bounds::Empty) throw model_error("pov: object '" + info.name + "' is empty (F < 0 everywhere in [-1000, 1000]^3)");
+    if (found.status == Bounds::Unbounded)
+      throw usage_error("pov: cannot find a box around object '" + info.name +
+                        "' (it may be unbounded, or intervals cannot bound it); give one with --bbox x0,x1,y0,y1,z0,z1");
+    // A margin of 2% (at least a little) so that the surface never touches the box.
+    for (int a = 0; a < 3; ++a) {
+      double m = std::max(0.02 * (found.hi[a] - found.lo[a]), 1e-3);
+      opt.lo[a] = found.lo[a] - m, opt.hi[a] = found.hi[a] + m;
+    }
+    std::cerr << "hfx pov: " << found.describe() << "\n";
+  }
+
+  // Colour: --map, else s1..s3 as colour when there are three attributes or more.
+  if (auto m = args.get("--map")) {
+    if (tape->s_dim == 0) throw usage_error("--map: object '" + info.name + "' declares no s[] attributes");
+    parse_map(*m, tape->s_dim, opt.color, opt.opacity);
+  } else if (tape->s_dim >= 3) {
+    opt.color[0] = 0, opt.color[1] = 1, opt.color[2] = 2;
+  }
+  std::optional<hfx::color::Converter> to_linear;
+  if (opt.color[0] >= 0) {
+    std::string space = args.get("--colorspace").value_or(model.program->declared_colorspace());
+    if (space.empty()) space = hfx::color::kModelSpace;
+    try {
+      hfx::color::Config config = hfx::color::Config::load(args.get("--ocio-config").value_or(""));
+      to_linear = config.converter(space, "scene_linear");
+    } catch (const hfx::color::ColorError& e) {
+      throw usage_error(e.what());
+    }
+    opt.to_linear = &*to_linear;
+    opt.color_space = space;
+  }
+
+  // The mode: auto takes SDL when the model and the colour conversion have an SDL form.
+  std::string why_df3;
+  if (mode == "auto") {
+    why_df3 = pov::sdl_obstacle(*tape);
+    if (why_df3.empty() && to_linear && !pov::fit_color(*to_linear))
+      why_df3 = "the colour conversion from '" + to_linear->from() + "' is not a matrix (nor sRGB decoding and a matrix)";
+  }
+  opt.mode = mode == "df3" || (mode == "auto" && !why_df3.empty()) ? pov::Mode::Df3 : pov::Mode::Sdl;
+  pov::IncludeReport rep;
+  try {
+    rep = pov::write_include(tape, opt);
+  } catch (const pov::PovError& e) {
+    if (mode != "auto" || opt.mode != pov::Mode::Sdl) throw model_error(e.what());
+    why_df3 = e.what();
+    opt.mode = pov::Mode::Df3;
+    rep = pov::write_include(tape, opt);
+  }
+  if (mode == "auto" && opt.mode == pov::Mode::Df3) {
+    std::string w = why_df3;
+    const std::string cut = "--mode sdl: ";
+    if (w.rfind(cut, 0) == 0) w = w.substr(cut.size());
+    size_t use = w.find("; use --mode df3");
+    if (use != std::string::npos) w = w.substr(0, use);
+    std::cerr << "hfx pov: auto chose df3: " << w << "\n";
+  }
+  if (rep.errors > 0)
+    std::cerr << "hfx: warning: " << rep.errors << " grid points had runtime errors (baked as outside); the first: "
+              << rep.first_error << "\n";
+  std::cerr << "hfx pov: wrote " << rep.files.size() << " file" << (rep.files.size() == 1 ? "" : "s") << " ("
+            << (opt.mode == pov::Mode::Sdl ? "sdl" : "df3");
+  if (opt.mode == pov::Mode::Sdl) std::cerr << ", " << rep.functions << " functions, call chain " << rep.chain;
+  std::cerr << ", max_gradient " << rep.max_gradient << ")";
+  if (!rep.color_note.empty()) std::cerr << "; colour: " << rep.color_note;
+  std::cerr << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+const Command kPovCommand = {
+    "pov", "write a POV-Ray 3.7 include (isosurface and pigment) for an object",
+    "usage: hfx pov MODEL -o model.inc [--object NAME] [--a LIST] [--name PREFIX]\n"
+    "               [--mode sdl|df3|auto] [--bbox x0,x1,y0,y1,z0,z1] [--res N]\n"
+    "               [--map s1,s2,s3=color,s4=opacity] [--colorspace NAME] [--at k=v,...]\n\n"
+    "Writes an include that declares PREFIX_F(x,y,z) (POV-Ray's sign: < 0 inside; with t\n"
+    "and further coordinates for models of more than three), PREFIX_s1.. for the attributes,\n"
+    "PREFIX_R/G/B (colour in POV-Ray's linear space) and PREFIX_T (transmit), and the macros\n"
+    "PREFIX_Isosurface(), PREFIX_Pigment(), PREFIX_Texture() (t bound to clock),\n"
+    "PREFIX_IsosurfaceAt(T) and, for 6-D models, PREFIX_Spreadsheet(Rows, Cols, X5a, X5b,\n"
+    "X6a, X6b, Spacing). Scenes use global_settings { assumed_gamma 1 }. See docs/povray.md.\n\n"
+    "  -o, --output FILE  the include to write (atomically); df3 files go beside it\n"
+    "  --object NAME      the object (default: my_model, else the first)\n"
+    "  --a LIST           the object's a[] values (default: zeros)\n"
+    "  --name PREFIX      the names' prefix (default: from the output file name)\n"
+    "  --mode MODE        sdl: POV-Ray functions (POV-Ray evaluates the model itself);\n"
+    "                     df3: F and attributes baked to 16-bit density files; auto (default):\n"
+    "                     sdl when the model has an SDL form, else df3 (the reason on stderr)\n"
+    "  --bbox LIST        the isosurface's contained_by box (default: found by interval culling)\n"
+    "  --res N            df3 points along the box's longest side (default 128)\n"
+    "  --gradient-res N   grid for measuring max_gradient (default 64)\n"
+    "  --map GROUPS       attributes as colour and opacity (default: s1,s2,s3=color when the\n"
+    "                     object has three or more attributes)\n"
+    "  --colorspace NAME  the colour space of the model's colours (default: the model's\n"
+    "                     '-- colorspace:' line, else sRGB); converted to scene-linear by OCIO\n"
+    "  --ocio-config FILE an OCIO config instead of $OCIO or the bundled hfx.ocio\n"
+    "  --at k=v,...       fix x[4..] for df3 bakes and the macros' default (k >= 4)\n"
+    "  --threads N        threads for sampling (default: all cores)\n",
+    run_pov};
+
+}  // namespace hfx::cli
