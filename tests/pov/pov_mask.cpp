@@ -35,14 +35,17 @@ int main(int argc, char** argv) {
   opt.a.resize(prog->objects()[obj].a_dim, 0.0);
   auto tape = hfx::compile(*prog, obj, opt, diags);
   if (!tape) return 1;
+  // The grid is kSub times finer than the pixels (thin slivers along z are not missed);
+  // columns at pixel centres are those with i % kSub == kSub / 2.
+  constexpr int kSub = 5;
   hfx::BoxRequest req;
   const double px = (b[1] - b[0]) / w;  // square pixels: the image spans x0..x1
-  req.h = px;
-  req.nx = w, req.ny = h;
-  req.x0 = b[0] + px / 2;
-  req.y0 = (b[2] + b[3]) / 2 - px * h / 2 + px / 2;
+  req.h = px / kSub;
+  req.nx = w * kSub, req.ny = h * kSub;
+  req.x0 = b[0] + req.h / 2;
+  req.y0 = (b[2] + b[3]) / 2 - px * h / 2 + req.h / 2;
   req.z0 = b[4];
-  req.nz = static_cast<int>(std::ceil((b[5] - b[4]) / px)) + 1;
+  req.nz = static_cast<int>(std::ceil((b[5] - b[4]) / req.h)) + 1;
   req.at.assign(tape->x_dim, 0.0);
   if (argc > 6 && tape->x_dim > 3) req.at[3] = std::atof(argv[6]);
   std::vector<unsigned char> mask(static_cast<size_t>(w) * h, 0);
@@ -54,8 +57,10 @@ int main(int argc, char** argv) {
                     (blk.kind == hfx::BoxBlockKind::Evaluated && blk.f[(k * blk.nj + j) * blk.ni + i] > 0 &&
                      !(blk.error && blk.error[(k * blk.nj + j) * blk.ni + i]));
           if (!in) continue;
+          const int gi = blk.i0 + i, gj = blk.j0 + j;
+          if (gi % kSub != kSub / 2 || gj % kSub != kSub / 2) continue;
           // Row 0 is the top of the image (largest y).
-          size_t p = static_cast<size_t>(h - 1 - (blk.j0 + j)) * w + (blk.i0 + i);
+          size_t p = static_cast<size_t>(h - 1 - gj / kSub) * w + gi / kSub;
           mask[p] = 255;  // racing writes all store the same value
         }
   });

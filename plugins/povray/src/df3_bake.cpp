@@ -159,7 +159,8 @@ Df3Bake bake_df3(const std::shared_ptr<const Tape>& tape, const Df3Request& req)
         double dz = std::max({std::abs(v[4] - v[0]), std::abs(v[5] - v[1]), std::abs(v[6] - v[2]), std::abs(v[7] - v[3])});
         gq = std::max(gq, std::sqrt(dx * dx + dy * dy + dz * dz) * unit / h);
       }
-  out.max_gradient = gq > 0 ? 1.1 * gq + 0.05 : 1;
+  // An exact bound for the stored field: POV-Ray's slopes never exceed it (no holes).
+  out.max_gradient = gq > 0 ? gq * 1.001 : 1;
 
   const std::string base = req.stem;
   auto file_of = [&](const std::string& ch) { return base + "_" + ch + ".df3"; };

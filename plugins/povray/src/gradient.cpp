@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <cstdlib>
 
 #include "hfx/povray.h"
 #include "hfx/sampler.h"
@@ -18,22 +19,36 @@ struct ShellMax {
   long cells = 0;
 };
 
+// Secant slopes |F(q) - F(p)| / |q - p| between neighbouring points along 13 directions (the
+// axes, face and body diagonals), as POV-Ray measures slopes along its rays, for pairs near
+// the surface (an end within two secants' rise of zero). Secants never exceed a Lipschitz
+// constant, so kinks (min, max, abs) are not overestimated as a gradient-norm estimate
+// from forward differences would; the directions leave at most ~10% of a smooth gradient
+// unseen, which the margin covers.
 ShellMax block_shell_gradient(const BoxBlock& b, double h) {
   ShellMax out;
   if (b.kind != BoxBlockKind::Evaluated || !b.f) return out;
+  static const int dirs[13][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1},  {1, 1, 0},  {1, -1, 0}, {1, 0, 1},  {1, 0, -1},
+                                  {0, 1, 1}, {0, 1, -1}, {1, 1, 1}, {1, 1, -1}, {1, -1, 1}, {1, -1, -1}};
   auto at = [&](int a, int c, int d) { return static_cast<size_t>((d * b.nj + c) * b.ni + a); };
-  for (int k = 0; k + 1 < b.nk; ++k)
-    for (int j = 0; j + 1 < b.nj; ++j)
-      for (int i = 0; i + 1 < b.ni; ++i) {
-        const size_t p = at(i, j, k), px = at(i + 1, j, k), py = at(i, j + 1, k), pz = at(i, j, k + 1);
-        if (b.error && (b.error[p] || b.error[px] || b.error[py] || b.error[pz])) continue;
+  for (int k = 0; k < b.nk; ++k)
+    for (int j = 0; j < b.nj; ++j)
+      for (int i = 0; i < b.ni; ++i) {
+        const size_t p = at(i, j, k);
+        if (b.error && b.error[p]) continue;
         const double f = b.f[p];
-        const double gx = (b.f[px] - f) / h, gy = (b.f[py] - f) / h, gz = (b.f[pz] - f) / h;
-        const double g = std::sqrt(gx * gx + gy * gy + gz * gz);
-        const double near = std::min({std::fabs(f), std::fabs(double(b.f[px])), std::fabs(double(b.f[py])), std::fabs(double(b.f[pz]))});
-        if (!(near <= 2 * h * g)) continue;
-        ++out.cells;
-        out.g = std::max(out.g, g);
+        for (const auto& d : dirs) {
+          const int a = i + d[0], c = j + d[1], e = k + d[2];
+          if (a < 0 || c < 0 || e < 0 || a >= b.ni || c >= b.nj || e >= b.nk) continue;
+          const size_t q = at(a, c, e);
+          if (b.error && b.error[q]) continue;
+          const double len = h * std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
+          const double rise = std::fabs(b.f[q] - f);
+          const double near = std::min(std::fabs(f), std::fabs(double(b.f[q])));
+          if (!(near <= 2 * rise)) continue;
+          ++out.cells;
+          out.g = std::max(out.g, rise / len);
+        }
       }
   return out;
 }
@@ -69,7 +84,7 @@ GradientResult measure_max_gradient(const std::shared_ptr<const Tape>& tape, con
   // POV-Ray's own estimate runs a little above a grid's finite differences (it samples
   // closer to the steepest spots); the margin stays inside the band where it warns neither
   // "may contain holes" nor "faster rendering" (docs/povray.md).
-  out.max_gradient = out.surface_gradient > 0 ? 1.1 * out.surface_gradient + 0.05 : 1;
+  out.max_gradient = out.surface_gradient > 0 ? 1.1 * out.surface_gradient : 1;
   return out;
 }
 

@@ -123,19 +123,19 @@ std::string sdl_color_helpers(const std::string& prefix, const ColorFit& fit);
 // ---- max_gradient ------------------------------------------------------------------------
 struct GradientRequest {
   double lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};
-  int res = 64;                          // points along the longest side
+  int res = 128;                         // points along the longest side
   std::vector<std::vector<double>> at;   // frames: every coordinate's value (x, y, z ignored);
                                          // empty: one frame at zeros
   int threads = 0;
 };
 struct GradientResult {
-  double surface_gradient = 0;  // max |grad F| over grid cells within two cells of the surface
+  double surface_gradient = 0;  // max secant slope of F between neighbouring grid points near the surface
   double max_gradient = 0;      // what the isosurface gets: surface_gradient with the margin
   long cells = 0;               // cells that took part
 };
 // Sampled finite differences of F on a grid through the box (the box sampler: intervals
 // skip the empty and full parts, so only the shell around the surface is measured, which is
-// where POV-Ray's root finder looks). max_gradient = 1.1 * g + 0.05 (see docs/povray.md).
+// where POV-Ray's root finder looks). max_gradient = 1.1 * g (see docs/povray.md).
 GradientResult measure_max_gradient(const std::shared_ptr<const Tape>& tape, const GradientRequest& request);
 
 // ---- df3 bakes ---------------------------------------------------------------------------
@@ -188,7 +188,7 @@ struct IncludeOptions {
   const color::Converter* to_linear = nullptr;
   std::string color_space = "sRGB";  // for the header comment
   // max_gradient measurement (SDL) and df3 resolution.
-  int gradient_res = 64;
+  int gradient_res = 128;
   int df3_res = 128;
   std::vector<double> at;      // values of x[4..] for df3 bakes and as the default frame
   // Ranges of x[4..] over which max_gradient is measured (SDL; default 0..1 each: clock).
