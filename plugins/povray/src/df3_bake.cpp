@@ -87,6 +87,7 @@ Df3Bake bake_df3(const std::shared_ptr<const Tape>& tape, const Df3Request& req)
 
   std::vector<float> f(total, 0.0f), s(total * sd, 0.0f);
   std::vector<uint8_t> error(total, 0), filled(total, 0);
+  std::vector<uint8_t> culled(total, 0);  // 1: in a block intervals proved empty, 2: full
   BoxRequest br;
   br.nx = n[0], br.ny = n[1], br.nz = n[2];
   br.x0 = out.origin[0], br.y0 = out.origin[1], br.z0 = out.origin[2];
@@ -101,6 +102,7 @@ Df3Bake bake_df3(const std::shared_ptr<const Tape>& tape, const Df3Request& req)
           const size_t p = (static_cast<size_t>(b.k0 + c) * n[1] + (b.j0 + bb)) * n[0] + (b.i0 + a);
           if (b.kind != BoxBlockKind::Evaluated) {
             f[p] = b.value;
+            culled[p] = b.kind == BoxBlockKind::Empty ? 1 : 2;
             continue;
           }
           const size_t q = (static_cast<size_t>(c) * b.nj + bb) * b.ni + a;
@@ -134,33 +136,98 @@ Df3Bake bake_df3(const std::shared_ptr<const Tape>& tape, const Df3Request& req)
   double band = g > 0 ? 6 * h * g : std::max(fmax, 1.0);
   if (fmax > 0) band = std::min(band, fmax);
   if (!(band > 0)) band = 1;
+  // Culled blocks carry only the interval bound nearest zero; stored as is it would make
+  // steps (steep for POV-Ray's max_gradient). Their points get values continued from the
+  // evaluated neighbours at the surface's slope, keeping the proven sign, band/slope deep.
+  if (g > 0) {
+    std::vector<uint8_t> known(total);
+    for (size_t p = 0; p < total; ++p) known[p] = culled[p] == 0 && !error[p];
+    const int passes = 2 * static_cast<int>(std::ceil(band / (g * h))) + 4;
+    const long sx = 1, sy = n[0], sz = static_cast<long>(n[0]) * n[1];
+    // 26 neighbours, each step as long as it is (a chamfer distance within ~8% of the
+    // Euclidean one), so the continued field is about as steep as the surface in every direction.
+    struct Nb {
+      long off;
+      int d[3];
+      double len;
+    };
+    std::vector<Nb> nbs;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx)
+          if (dx || dy || dz)
+            nbs.push_back({dx * sx + dy * sy + dz * sz, {dx, dy, dz}, std::sqrt(double(dx * dx + dy * dy + dz * dz))});
+    for (int pass = 0; pass < passes; ++pass) {
+      std::vector<float> next = f;
+      std::vector<uint8_t> kn = known;
+      bool changed = false;
+      for (int k = 0; k < n[2]; ++k)
+        for (int j = 0; j < n[1]; ++j)
+          for (int i = 0; i < n[0]; ++i) {
+            const size_t p = (static_cast<size_t>(k) * n[1] + j) * n[0] + i;
+            if (!culled[p]) continue;  // evaluated points keep their values
+            const bool empty = culled[p] == 1;
+            double best = empty ? -1e300 : 1e300;
+            bool any = false;
+            const int c[3] = {i, j, k};
+            for (const Nb& nb : nbs) {
+              bool inside = true;
+              for (int ax = 0; ax < 3; ++ax) inside = inside && c[ax] + nb.d[ax] >= 0 && c[ax] + nb.d[ax] < n[ax];
+              if (!inside) continue;
+              const size_t q = static_cast<size_t>(static_cast<long>(p) + nb.off);
+              if (!known[q]) continue;
+              any = true;
+              const double step = g * h * nb.len;
+              best = empty ? std::max(best, f[q] - step) : std::min(best, f[q] + step);
+            }
+            if (!any) continue;
+            // Only the sign is proven there: the interval bound itself would leave steps.
+            const double tiny = 1e-4 * band;
+            const double v = empty ? std::clamp(best, -band, -tiny) : std::clamp(best, tiny, band);
+            // Shortest chamfer paths win: a value only moves towards the surface's side.
+            if (known[p] && (empty ? v <= f[p] : v >= f[p])) continue;
+            next[p] = static_cast<float>(v);
+            kn[p] = 1;
+            changed = true;
+          }
+      f.swap(next);
+      known.swap(kn);
+      if (!changed) break;
+    }
+    // Beyond that depth the continued values have reached the clamp: the rest is flat.
+    for (size_t p = 0; p < total; ++p)
+      if (culled[p] && !known[p]) f[p] = static_cast<float>(culled[p] == 1 ? -band : band);
+  }
   std::vector<float> fs(total);
   for (size_t p = 0; p < total; ++p) {
     double v = error[p] ? -band : std::clamp(static_cast<double>(f[p]), -band, band);
     fs[p] = static_cast<float>(0.5 + 0.5 * v / band);
   }
-  // The stored field's gradient near the surface (POV-Ray's sign and units), per cell the
-  // largest change along each axis, for cells not wholly clamped.
+  // max_gradient as for SDL functions (gradient.cpp): secant slopes of the stored field along
+  // 13 directions between neighbouring points near the surface, with the same 1.1 margin.
   double gq = 0;
-  const double unit = 2 * band / 65535.0;
-  auto q16 = [&](size_t p) { return std::lround(std::clamp(static_cast<double>(fs[p]), 0.0, 1.0) * 65535.0); };
-  for (int k = 0; k + 1 < n[2]; ++k)
-    for (int j = 0; j + 1 < n[1]; ++j)
-      for (int i = 0; i + 1 < n[0]; ++i) {
-        size_t p = (static_cast<size_t>(k) * n[1] + j) * n[0] + i;
-        const size_t sx = 1, sy = n[0], sz = static_cast<size_t>(n[0]) * n[1];
-        size_t c[8] = {p, p + sx, p + sy, p + sx + sy, p + sz, p + sz + sx, p + sz + sy, p + sz + sx + sy};
-        long lo = 65535, hi = 0;
-        long v[8];
-        for (int t = 0; t < 8; ++t) v[t] = q16(c[t]), lo = std::min(lo, v[t]), hi = std::max(hi, v[t]);
-        if (lo > 32767 || hi < 32767) continue;  // no surface in this cell
-        double dx = std::max({std::abs(v[1] - v[0]), std::abs(v[3] - v[2]), std::abs(v[5] - v[4]), std::abs(v[7] - v[6])});
-        double dy = std::max({std::abs(v[2] - v[0]), std::abs(v[3] - v[1]), std::abs(v[6] - v[4]), std::abs(v[7] - v[5])});
-        double dz = std::max({std::abs(v[4] - v[0]), std::abs(v[5] - v[1]), std::abs(v[6] - v[2]), std::abs(v[7] - v[3])});
-        gq = std::max(gq, std::sqrt(dx * dx + dy * dy + dz * dz) * unit / h);
-      }
-  // An exact bound for the stored field: POV-Ray's slopes never exceed it (no holes).
-  out.max_gradient = gq > 0 ? gq * 1.001 : 1;
+  {
+    const double unit = 2 * band / 65535.0;
+    auto q16 = [&](size_t p) { return static_cast<double>(std::lround(std::clamp(double(fs[p]), 0.0, 1.0) * 65535.0)); };
+    static const int dirs[13][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1},  {1, 1, 0},  {1, -1, 0}, {1, 0, 1},  {1, 0, -1},
+                                    {0, 1, 1}, {0, 1, -1}, {1, 1, 1}, {1, 1, -1}, {1, -1, 1}, {1, -1, -1}};
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i) {
+          const size_t p = (static_cast<size_t>(k) * n[1] + j) * n[0] + i;
+          const double fp = (q16(p) - 32767.5) * unit;
+          for (const auto& d : dirs) {
+            const int a = i + d[0], c = j + d[1], e = k + d[2];
+            if (a < 0 || c < 0 || e < 0 || a >= n[0] || c >= n[1] || e >= n[2]) continue;
+            const size_t q = (static_cast<size_t>(e) * n[1] + c) * n[0] + a;
+            const double fq = (q16(q) - 32767.5) * unit;
+            const double rise = std::fabs(fq - fp);
+            if (!(std::min(std::fabs(fp), std::fabs(fq)) <= 2 * rise)) continue;
+            gq = std::max(gq, rise / (h * std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]))));
+          }
+        }
+  }
+  out.max_gradient = gq > 0 ? 1.1 * gq : 1;
 
   const std::string base = req.stem;
   auto file_of = [&](const std::string& ch) { return base + "_" + ch + ".df3"; };
