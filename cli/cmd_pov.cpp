@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <optional>
 
@@ -61,6 +62,21 @@ void parse_map(const std::string& text, int s_dim, int color[3], int& opacity) {
   }
   if (!names.empty() || !any)
     throw usage_error("--map: '" + text + "' must be groups like s1,s2,s3=color and s4=opacity");
+}
+
+// A model's own "-- bounds: x0 x1 y0 y1 z0 z1" comment (the examples carry one), if any.
+bool declared_bounds(const std::string& text, double lo[3], double hi[3]) {
+  size_t p = text.find("-- bounds:");
+  if (p == std::string::npos) return false;
+  size_t end = text.find('\n', p);
+  std::string line = text.substr(p + 10, end == std::string::npos ? std::string::npos : end - p - 10);
+  double v[6];
+  if (std::sscanf(line.c_str(), "%lf %lf %lf %lf %lf %lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5]) != 6) return false;
+  for (int a = 0; a < 3; ++a) {
+    if (!(v[2 * a + 1] > v[2 * a])) return false;
+    lo[a] = v[2 * a], hi[a] = v[2 * a + 1];
+  }
+  return true;
 }
 
 std::string default_prefix(const std::string& path) {
@@ -124,6 +140,8 @@ int run_pov(const std::vector<std::string>& words) {
                           info.name + "' has x[" + std::to_string(tape->x_dim) +
                           "] and x[1..3] are POV-Ray's x, y, z (fix 4.." + std::to_string(tape->x_dim) + ")");
       opt.at[static_cast<size_t>(k) - 1] = v;
+      opt.fixed.resize(tape->x_dim, 0);
+      opt.fixed[static_cast<size_t>(k) - 1] = 1;
       if (comma == std::string::npos) break;
       start = comma + 1;
     }
@@ -145,15 +163,19 @@ int run_pov(const std::vector<std::string>& words) {
     br.threads = opt.threads;
     Bounds found = find_bounds(tape, br);
     if (found.status == Bounds::Empty) throw model_error("pov: object '" + info.name + "' is empty (F < 0 everywhere in [-1000, 1000]^3)");
-    if (found.status == Bounds::Unbounded)
+    if (found.status == Bounds::Unbounded && declared_bounds(model.program->source().text(), opt.lo, opt.hi)) {
+      std::cerr << "hfx pov: intervals cannot bound the object; using the model's '-- bounds:' comment\n";
+    } else if (found.status == Bounds::Unbounded) {
       throw usage_error("pov: cannot find a box around object '" + info.name +
                         "' (it may be unbounded, or intervals cannot bound it); give one with --bbox x0,x1,y0,y1,z0,z1");
+    } else {
     // A margin of 2% (at least a little) so that the surface never touches the box.
     for (int a = 0; a < 3; ++a) {
       double m = std::max(0.02 * (found.hi[a] - found.lo[a]), 1e-3);
       opt.lo[a] = found.lo[a] - m, opt.hi[a] = found.hi[a] + m;
     }
     std::cerr << "hfx pov: " << found.describe() << "\n";
+    }
   }
 
   // Colour: --map, else s1..s3 as colour when there are three attributes or more.
@@ -242,7 +264,8 @@ const Command kPovCommand = {
     "  --colorspace NAME  the colour space of the model's colours (default: the model's\n"
     "                     '-- colorspace:' line, else sRGB); converted to scene-linear by OCIO\n"
     "  --ocio-config FILE an OCIO config instead of $OCIO or the bundled hfx.ocio\n"
-    "  --at k=v,...       fix x[4..] for df3 bakes and the macros' default (k >= 4)\n"
+    "  --at k=v,...       fix x[4..] (k >= 4) for df3 bakes, the macros' default x[5..] and\n"
+    "                     the max_gradient measurement (else over 0..1 for each, clock's range)\n"
     "  --threads N        threads for sampling (default: all cores)\n",
     run_pov};
 

@@ -204,7 +204,7 @@ Df3Bake bake_df3(const std::shared_ptr<const Tape>& tape, const Df3Request& req)
     fs[p] = static_cast<float>(0.5 + 0.5 * v / band);
   }
   // max_gradient as for SDL functions (gradient.cpp): secant slopes of the stored field along
-  // 13 directions between neighbouring points near the surface, with the same 1.1 margin.
+  // 13 directions between neighbouring points near the surface, with the same 9% margin.
   double gq = 0;
   {
     const double unit = 2 * band / 65535.0;
@@ -227,7 +227,7 @@ Df3Bake bake_df3(const std::shared_ptr<const Tape>& tape, const Df3Request& req)
           }
         }
   }
-  out.max_gradient = gq > 0 ? 1.1 * gq : 1;
+  out.max_gradient = gq > 0 ? 1.09 * gq : 1;
 
   const std::string base = req.stem;
   auto file_of = [&](const std::string& ch) { return base + "_" + ch + ".df3"; };

@@ -84,7 +84,7 @@ GradientResult measure_max_gradient(const std::shared_ptr<const Tape>& tape, con
   // POV-Ray's own estimate runs a little above a grid's finite differences (it samples
   // closer to the steepest spots); the margin stays inside the band where it warns neither
   // "may contain holes" nor "faster rendering" (docs/povray.md).
-  out.max_gradient = out.surface_gradient > 0 ? 1.1 * out.surface_gradient : 1;
+  out.max_gradient = out.surface_gradient > 0 ? 1.09 * out.surface_gradient : 1;
   return out;
 }
 

@@ -176,6 +176,7 @@ IncludeReport write_include(const std::shared_ptr<const Tape>& tape, const Inclu
     gr.threads = o.threads;
     std::vector<std::vector<double>> frames = {at};
     for (int i = 3; i < t.x_dim; ++i) {
+      if (i < static_cast<int>(o.fixed.size()) && o.fixed[i]) continue;  // the user's --at value
       std::pair<double, double> range = {0.0, 1.0};
       if (i - 3 < static_cast<int>(o.extra_range.size())) range = o.extra_range[i - 3];
       std::vector<std::vector<double>> next;

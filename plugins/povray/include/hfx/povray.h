@@ -135,7 +135,7 @@ struct GradientResult {
 };
 // Sampled finite differences of F on a grid through the box (the box sampler: intervals
 // skip the empty and full parts, so only the shell around the surface is measured, which is
-// where POV-Ray's root finder looks). max_gradient = 1.1 * g (see docs/povray.md).
+// where POV-Ray's root finder looks). max_gradient = 1.09 * g (see docs/povray.md).
 GradientResult measure_max_gradient(const std::shared_ptr<const Tape>& tape, const GradientRequest& request);
 
 // ---- df3 bakes ---------------------------------------------------------------------------
@@ -191,6 +191,8 @@ struct IncludeOptions {
   int gradient_res = 128;
   int df3_res = 128;
   std::vector<double> at;      // values of x[4..] for df3 bakes and as the default frame
+  std::vector<char> fixed;     // per coordinate: given by the user (max_gradient is measured
+                               // at that value only, not over extra_range)
   // Ranges of x[4..] over which max_gradient is measured (SDL; default 0..1 each: clock).
   std::vector<std::pair<double, double>> extra_range;
   SdlLimits limits;
