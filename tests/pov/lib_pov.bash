@@ -40,10 +40,11 @@ pov_parse() {
 #version 3.7;
 global_settings { assumed_gamma 1 }
 #include "$(basename "$inc")"
-camera { location <0,0,-20> look_at 0 }
+// Looking away: the objects are parsed and built but never traced (only parsing is checked).
+camera { location <0,0,-2000> look_at <0,0,-4000> }
 light_source { <5,5,-20> rgb 1 }
-object { ${p}_Isosurface() texture { ${p}_Texture() } }
-sphere { 0, 0.1 texture { ${p}_Texture() } }
+object { ${p}_Isosurface() ${p}_Texture() }
+sphere { 0, 0.1 ${p}_Texture() }
 POV
   (cd "$dir" && povray +W16 +H16 -D -F -V parse.pov) >"$dir/parse.log" 2>&1
   local rc=$?

@@ -20,7 +20,9 @@ double decode(double v) {
 }
 
 constexpr double kProbes[][3] = {{0.5, 0.25, 0.75}, {0.1, 0.9, 0.3},  {0.02, 0.01, 0.03}, {1, 1, 1},
-                                 {0.8, 0.05, 0.4},  {0.33, 0.66, 0.99}, {0.0, 0.5, 1.0},   {0.7, 0.7, 0.2}};
+                                 {0.8, 0.05, 0.4},  {0.33, 0.66, 0.99}, {0.0, 0.5, 1.0},   {0.7, 0.7, 0.2},
+                                 // Wide values too: a space like CIELab is affine near 0 only.
+                                 {50, 20, -30},     {90, -40, 60},     {5, 5, 5},         {2, 0.5, 1.5}};
 
 double fit_error(const color::Converter& conv, const ColorFit& fit) {
   double worst = 0;

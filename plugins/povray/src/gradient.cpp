@@ -44,6 +44,7 @@ ShellMax block_shell_gradient(const BoxBlock& b, double h) {
           if (b.error && b.error[q]) continue;
           const double len = h * std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
           const double rise = std::fabs(b.f[q] - f);
+          if (!std::isfinite(rise)) continue;  // F overflowed (e.g. long chains of R-unions)
           const double near = std::min(std::fabs(f), std::fabs(double(b.f[q])));
           if (!(near <= 2 * rise)) continue;
           ++out.cells;

@@ -243,6 +243,7 @@ IncludeReport write_include(const std::shared_ptr<const Tape>& tape, const Inclu
   }
 
   // ---- macros ----
+  if (!std::isfinite(rep.max_gradient) || rep.max_gradient <= 0) rep.max_gradient = 1;
   char mg[64];
   std::snprintf(mg, sizeof mg, "%.4g", rep.max_gradient);
   text += "\n#declare " + P + "_MaxGradient = " + std::string(mg) + ";\n";

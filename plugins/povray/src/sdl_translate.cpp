@@ -330,10 +330,16 @@ bool has_sdl_form(const std::string& name) {
 }  // namespace
 
 std::string sdl_obstacle(const Tape& t) {
-  for (const Instr& in : t.code) {
-    if (in.op == Op::JumpIfNot || in.op == Op::Jump || in.op == Op::LoopCheck)
-      return "--mode sdl: a while loop whose trip count depends on the point" + where(t, in) +
+  for (size_t pc = 0; pc < t.code.size(); ++pc) {
+    const Instr& in = t.code[pc];
+    if (in.op == Op::JumpIfNot || in.op == Op::Jump || in.op == Op::LoopCheck) {
+      // Control ops may carry no place: name the first op around them that does.
+      std::string at = where(t, in);
+      for (size_t q = pc; at.empty() && q < t.code.size(); ++q) at = where(t, t.code[q]);
+      for (size_t q = pc; at.empty() && q-- > 0;) at = where(t, t.code[q]);
+      return "--mode sdl: a while loop whose trip count depends on the point" + at +
              " cannot be written as a POV-Ray function (POV-Ray functions have no loops); use --mode df3 (or auto)";
+    }
     if (in.op == Op::Call) {
       std::string name = lib::functions()[in.a].name;
       if (!has_sdl_form(name))
