@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <iostream>
 #include <optional>
+#include <sstream>
 
 #include "args.h"
 #include "common.h"
@@ -65,7 +66,9 @@ void parse_map(const std::string& text, int s_dim, int color[3], int& opacity) {
 }
 
 // A model's own "-- bounds: x0 x1 y0 y1 z0 z1" comment (the examples carry one), if any.
-bool declared_bounds(const std::string& text, double lo[3], double hi[3]) {
+// Extra pairs after the first three are the ranges of x[4..] (e.g. "0 2" for time).
+bool declared_bounds(const std::string& text, double lo[3], double hi[3],
+                     std::vector<std::pair<double, double>>* extra = nullptr) {
   size_t p = text.find("-- bounds:");
   if (p == std::string::npos) return false;
   size_t end = text.find('\n', p);
@@ -75,6 +78,14 @@ bool declared_bounds(const std::string& text, double lo[3], double hi[3]) {
   for (int a = 0; a < 3; ++a) {
     if (!(v[2 * a + 1] > v[2 * a])) return false;
     lo[a] = v[2 * a], hi[a] = v[2 * a + 1];
+  }
+  if (extra) {
+    std::istringstream rest(line);
+    std::vector<double> all;
+    double x;
+    while (rest >> x) all.push_back(x);
+    extra->clear();
+    for (size_t i = 6; i + 1 < all.size(); i += 2) extra->push_back({all[i], all[i + 1]});
   }
   return true;
 }
@@ -176,6 +187,12 @@ int run_pov(const std::vector<std::string>& words) {
     }
     std::cerr << "hfx pov: " << found.describe() << "\n";
     }
+  }
+
+  // The model's comment may give the ranges of x[4..] for the max_gradient measurement.
+  {
+    double l[3], h[3];
+    declared_bounds(model.program->source().text(), l, h, &opt.extra_range);
   }
 
   // Colour: --map, else s1..s3 as colour when there are three attributes or more.
