@@ -12,7 +12,7 @@ packages=(
   # core and cli (PNG slices)
   libpng-dev python3 python3-numpy
   # hosts (later issues): OpenVDB bakes, colour management, threads, POV-Ray, Blender
-  libopenvdb-dev python3-openvdb libtbb-dev libopencolorio-dev opencolorio-tools povray blender
+  libopenvdb-dev python3-openvdb libtbb-dev libopencolorio-dev opencolorio-tools povray povray-includes blender
 )
 
 missing=()
