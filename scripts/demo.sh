@@ -29,8 +29,14 @@ echo "== hfx slice $model, front view at y = 0 -> out/drilled_block_front.png"
 # -- Coming with the host issues (not built yet):
 # echo "== hfx vdb $model -> out/drilled_block.vdb"            # OpenVDB bake (level set + fog)
 # "$hfx" vdb "$model" -o out/drilled_block.vdb ...
-# echo "== hfx pov $model -> out/drilled_block.png (POV-Ray)"  # POV-Ray include + render
-# "$hfx" pov "$model" -o out/drilled_block.inc ... && povray ...
+
+echo "== hfx pov $model -> out/drilled_block.inc (POV-Ray SDL functions and macros)"
+"$hfx" pov "$model" -o out/drilled_block.inc --name Block
+echo "== povray examples/povray/drilled_block.pov -> out/drilled_block.png (160 x 120)"
+# POV-Ray reads only the scene's folder, /tmp and $HOME: render beside the include.
+cp examples/povray/drilled_block.pov out/
+(cd out && povray +W160 +H120 -D +A0.3 +Odrilled_block.png drilled_block.pov 2>drilled_block.povray.log) ||
+  { tail -5 out/drilled_block.povray.log; exit 1; }
 
 echo "== done: see out/"
 ls -l out/
