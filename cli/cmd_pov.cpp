@@ -21,7 +21,8 @@ namespace {
 int parse_whole(const std::string& flag, const std::string& text, int lo, int hi) {
   double v;
   if (!parse_number(text, v) || v != std::floor(v) || v < lo || v > hi)
-    throw usage_error(flag + ": '" + text + "' must be a whole number in " + std::to_string(lo) + ".." + std::to_string(hi));
+    throw usage_error(flag + ": '" + text + "' must be a whole number in " + std::to_string(lo) + ".." +
+                      std::to_string(hi));
   return static_cast<int>(v);
 }
 
@@ -40,10 +41,10 @@ void parse_map(const std::string& text, int s_dim, int color[3], int& opacity) {
       std::vector<int> idx;
       for (const std::string& n : names) {
         double k;
-        if (n.size() < 2 || (n[0] != 's' && n[0] != 'S') || !parse_number(n.substr(1), k) || k != std::floor(k) || k < 1 ||
-            k > s_dim)
-          throw usage_error("--map: '" + n + "' is not an attribute of this object; give s1..s" + std::to_string(s_dim) +
-                            " (e.g. --map s1,s2,s3=color,s4=opacity)");
+        if (n.size() < 2 || (n[0] != 's' && n[0] != 'S') || !parse_number(n.substr(1), k) || k != std::floor(k) ||
+            k < 1 || k > s_dim)
+          throw usage_error("--map: '" + n + "' is not an attribute of this object; give s1..s" +
+                            std::to_string(s_dim) + " (e.g. --map s1,s2,s3=color,s4=opacity)");
         idx.push_back(static_cast<int>(k) - 1);
       }
       if (role == "color" || role == "colour") {
@@ -105,9 +106,21 @@ std::string default_prefix(const std::string& path) {
 
 int run_pov(const std::vector<std::string>& words) {
   Args args("pov", words,
-            {{"-o", true, "--output"}, {"--object"}, {"--a"}, {"--name"}, {"--mode"}, {"--bbox"}, {"--res"},
-             {"--gradient-res"}, {"--map"}, {"--colorspace"}, {"--ocio-config"}, {"--at"}, {"--threads"}});
-  if (args.positionals().size() != 1) throw usage_error("pov: give exactly one model; usage: hfx pov MODEL -o model.inc");
+            {{"-o", true, "--output"},
+             {"--object"},
+             {"--a"},
+             {"--name"},
+             {"--mode"},
+             {"--bbox"},
+             {"--res"},
+             {"--gradient-res"},
+             {"--map"},
+             {"--colorspace"},
+             {"--ocio-config"},
+             {"--at"},
+             {"--threads"}});
+  if (args.positionals().size() != 1)
+    throw usage_error("pov: give exactly one model; usage: hfx pov MODEL -o model.inc");
   auto out_path = args.get("-o");
   if (!out_path || out_path->empty()) throw usage_error("pov: no output file; add -o model.inc");
 
@@ -121,7 +134,9 @@ int run_pov(const std::vector<std::string>& words) {
     const std::string& p = opt.prefix;
     bool ok = !p.empty() && std::isalpha(static_cast<unsigned char>(p[0])) && p.size() <= 32;
     for (char c : p) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
-    if (!ok) throw usage_error("--name: '" + p + "' must be a POV-Ray identifier: a letter, then letters, digits or _ (at most 32)");
+    if (!ok)
+      throw usage_error("--name: '" + p +
+                        "' must be a POV-Ray identifier: a letter, then letters, digits or _ (at most 32)");
   }
   if (auto r = args.get("--res")) opt.df3_res = parse_whole("--res", *r, 8, 1024);
   if (auto r = args.get("--gradient-res")) opt.gradient_res = parse_whole("--gradient-res", *r, 8, 512);
@@ -161,7 +176,8 @@ int run_pov(const std::vector<std::string>& words) {
   // The contained_by box: --bbox, else found by interval culling.
   if (auto b = args.get("--bbox")) {
     std::vector<double> v = parse_number_list("--bbox", *b);
-    if (v.size() != 6) throw usage_error("--bbox: give six numbers x0,x1,y0,y1,z0,z1 (got " + std::to_string(v.size()) + ")");
+    if (v.size() != 6)
+      throw usage_error("--bbox: give six numbers x0,x1,y0,y1,z0,z1 (got " + std::to_string(v.size()) + ")");
     for (int a = 0; a < 3; ++a) {
       opt.lo[a] = v[2 * a], opt.hi[a] = v[2 * a + 1];
       if (!(opt.hi[a] > opt.lo[a])) throw usage_error("--bbox: need x0 < x1, y0 < y1 and z0 < z1 (got '" + *b + "')");
@@ -173,19 +189,21 @@ int run_pov(const std::vector<std::string>& words) {
     br.at = opt.at;
     br.threads = opt.threads;
     Bounds found = find_bounds(tape, br);
-    if (found.status == Bounds::Empty) throw model_error("pov: object '" + info.name + "' is empty (F < 0 everywhere in [-1000, 1000]^3)");
+    if (found.status == Bounds::Empty)
+      throw model_error("pov: object '" + info.name + "' is empty (F < 0 everywhere in [-1000, 1000]^3)");
     if (found.status == Bounds::Unbounded && declared_bounds(model.program->source().text(), opt.lo, opt.hi)) {
       std::cerr << "hfx pov: intervals cannot bound the object; using the model's '-- bounds:' comment\n";
     } else if (found.status == Bounds::Unbounded) {
-      throw usage_error("pov: cannot find a box around object '" + info.name +
-                        "' (it may be unbounded, or intervals cannot bound it); give one with --bbox x0,x1,y0,y1,z0,z1");
+      throw usage_error(
+          "pov: cannot find a box around object '" + info.name +
+          "' (it may be unbounded, or intervals cannot bound it); give one with --bbox x0,x1,y0,y1,z0,z1");
     } else {
-    // A margin of 2% (at least a little) so that the surface never touches the box.
-    for (int a = 0; a < 3; ++a) {
-      double m = std::max(0.02 * (found.hi[a] - found.lo[a]), 1e-3);
-      opt.lo[a] = found.lo[a] - m, opt.hi[a] = found.hi[a] + m;
-    }
-    std::cerr << "hfx pov: " << found.describe() << "\n";
+      // A margin of 2% (at least a little) so that the surface never touches the box.
+      for (int a = 0; a < 3; ++a) {
+        double m = std::max(0.02 * (found.hi[a] - found.lo[a]), 1e-3);
+        opt.lo[a] = found.lo[a] - m, opt.hi[a] = found.hi[a] + m;
+      }
+      std::cerr << "hfx pov: " << found.describe() << "\n";
     }
   }
 
@@ -221,7 +239,8 @@ int run_pov(const std::vector<std::string>& words) {
   if (mode == "auto") {
     why_df3 = pov::sdl_obstacle(*tape);
     if (why_df3.empty() && to_linear && !pov::fit_color(*to_linear))
-      why_df3 = "the colour conversion from '" + to_linear->from() + "' is not a matrix (nor sRGB decoding and a matrix)";
+      why_df3 =
+          "the colour conversion from '" + to_linear->from() + "' is not a matrix (nor sRGB decoding and a matrix)";
   }
   opt.mode = mode == "df3" || (mode == "auto" && !why_df3.empty()) ? pov::Mode::Df3 : pov::Mode::Sdl;
   pov::IncludeReport rep;
@@ -242,8 +261,8 @@ int run_pov(const std::vector<std::string>& words) {
     std::cerr << "hfx pov: auto chose df3: " << w << "\n";
   }
   if (rep.errors > 0)
-    std::cerr << "hfx: warning: " << rep.errors << " grid points had runtime errors (baked as outside); the first: "
-              << rep.first_error << "\n";
+    std::cerr << "hfx: warning: " << rep.errors
+              << " grid points had runtime errors (baked as outside); the first: " << rep.first_error << "\n";
   std::cerr << "hfx pov: wrote " << rep.files.size() << " file" << (rep.files.size() == 1 ? "" : "s") << " ("
             << (opt.mode == pov::Mode::Sdl ? "sdl" : "df3");
   if (opt.mode == pov::Mode::Sdl) std::cerr << ", " << rep.functions << " functions, call chain " << rep.chain;

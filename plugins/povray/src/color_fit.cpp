@@ -19,10 +19,19 @@ double decode(double v) {
   return v > brk ? std::pow((v + kOffset) / (1 + kOffset), kGamma) : v * slope;
 }
 
-constexpr double kProbes[][3] = {{0.5, 0.25, 0.75}, {0.1, 0.9, 0.3},  {0.02, 0.01, 0.03}, {1, 1, 1},
-                                 {0.8, 0.05, 0.4},  {0.33, 0.66, 0.99}, {0.0, 0.5, 1.0},   {0.7, 0.7, 0.2},
+constexpr double kProbes[][3] = {{0.5, 0.25, 0.75},
+                                 {0.1, 0.9, 0.3},
+                                 {0.02, 0.01, 0.03},
+                                 {1, 1, 1},
+                                 {0.8, 0.05, 0.4},
+                                 {0.33, 0.66, 0.99},
+                                 {0.0, 0.5, 1.0},
+                                 {0.7, 0.7, 0.2},
                                  // Wide values too: a space like CIELab is affine near 0 only.
-                                 {50, 20, -30},     {90, -40, 60},     {5, 5, 5},         {2, 0.5, 1.5}};
+                                 {50, 20, -30},
+                                 {90, -40, 60},
+                                 {5, 5, 5},
+                                 {2, 0.5, 1.5}};
 
 double fit_error(const color::Converter& conv, const ColorFit& fit) {
   double worst = 0;
@@ -83,9 +92,11 @@ std::string sdl_color_helpers(const std::string& P, const ColorFit& fit) {
   const double brk = kOffset / (kGamma - 1);
   const double slope = std::pow((brk + kOffset) / (1 + kOffset), kGamma) / brk;
   std::string ps;
-  std::string body = sdl_rename_params(P, "v", "select(v-" + sdl_number(brk) + ",v*" + sdl_number(slope) + ",pow((v+" +
-                                                   sdl_number(kOffset) + ")/" + sdl_number(1 + kOffset) + "," +
-                                                   sdl_number(kGamma) + "))", &ps);
+  std::string body =
+      sdl_rename_params(P, "v",
+                        "select(v-" + sdl_number(brk) + ",v*" + sdl_number(slope) + ",pow((v+" + sdl_number(kOffset) +
+                            ")/" + sdl_number(1 + kOffset) + "," + sdl_number(kGamma) + "))",
+                        &ps);
   s += "#declare " + P + "__decode = function(" + ps + ") { " + body + " }\n";
   for (int r = 0; r < 3; ++r) {
     std::string body = sdl_number(fit.b[r]);

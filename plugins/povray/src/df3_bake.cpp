@@ -208,8 +208,10 @@ Df3Bake bake_df3(const std::shared_ptr<const Tape>& tape, const Df3Request& req)
   double gq = 0;
   {
     const double unit = 2 * band / 65535.0;
-    auto q16 = [&](size_t p) { return static_cast<double>(std::lround(std::clamp(double(fs[p]), 0.0, 1.0) * 65535.0)); };
-    static const int dirs[13][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1},  {1, 1, 0},  {1, -1, 0}, {1, 0, 1},  {1, 0, -1},
+    auto q16 = [&](size_t p) {
+      return static_cast<double>(std::lround(std::clamp(double(fs[p]), 0.0, 1.0) * 65535.0));
+    };
+    static const int dirs[13][3] = {{1, 0, 0}, {0, 1, 0},  {0, 0, 1}, {1, 1, 0},  {1, -1, 0}, {1, 0, 1},  {1, 0, -1},
                                     {0, 1, 1}, {0, 1, -1}, {1, 1, 1}, {1, 1, -1}, {1, -1, 1}, {1, -1, -1}};
     for (int k = 0; k < n[2]; ++k)
       for (int j = 0; j < n[1]; ++j)

@@ -4,8 +4,8 @@
 // the box sampler culls the empty and full parts by intervals and hands over the rest.
 #include <algorithm>
 #include <cmath>
-#include <mutex>
 #include <cstdlib>
+#include <mutex>
 
 #include "hfx/povray.h"
 #include "hfx/sampler.h"
@@ -28,7 +28,7 @@ struct ShellMax {
 ShellMax block_shell_gradient(const BoxBlock& b, double h) {
   ShellMax out;
   if (b.kind != BoxBlockKind::Evaluated || !b.f) return out;
-  static const int dirs[13][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1},  {1, 1, 0},  {1, -1, 0}, {1, 0, 1},  {1, 0, -1},
+  static const int dirs[13][3] = {{1, 0, 0}, {0, 1, 0},  {0, 0, 1}, {1, 1, 0},  {1, -1, 0}, {1, 0, 1},  {1, 0, -1},
                                   {0, 1, 1}, {0, 1, -1}, {1, 1, 1}, {1, 1, -1}, {1, -1, 1}, {1, -1, -1}};
   auto at = [&](int a, int c, int d) { return static_cast<size_t>((d * b.nj + c) * b.ni + a); };
   for (int k = 0; k < b.nk; ++k)

@@ -25,7 +25,8 @@ void write_file_atomic(const std::string& path, const std::string& text) {
     throw PovError("cannot write '" + path + "': it exists and is not a regular file");
   std::string tmp = path + ".tmp.XXXXXX";
   int fd = mkstemp(tmp.data());
-  if (fd < 0) throw PovError("cannot write '" + path + "': " + std::strerror(errno) + " (is the folder '" + dir + "' writable?)");
+  if (fd < 0)
+    throw PovError("cannot write '" + path + "': " + std::strerror(errno) + " (is the folder '" + dir + "' writable?)");
   fchmod(fd, 0644);
   size_t off = 0;
   while (off < text.size()) {
@@ -144,14 +145,17 @@ IncludeReport write_include(const std::shared_ptr<const Tape>& tape, const Inclu
             std::string(g.err >= 0 ? " Points where hfx reports a runtime error are outside (1)." : "") + "\n";
     emit(g.f, P + "_F", fwrap);
     for (size_t i = 0; i < g.s.size(); ++i) {
-      text += "\n// s[" + std::to_string(i + 1) + "]" + (g.err >= 0 ? " (0 where hfx reports a runtime error)" : "") + "\n";
+      text +=
+          "\n// s[" + std::to_string(i + 1) + "]" + (g.err >= 0 ? " (0 where hfx reports a runtime error)" : "") + "\n";
       emit(g.s[i], P + "_s" + std::to_string(i + 1), swrap);
     }
     if (color || transmit) {
       text += "\n// Colour";
       if (color) {
         const ColorFit f = fit.value_or(ColorFit{});
-        rep.color_note = (o.to_linear ? o.color_space + " -> POV-Ray linear (" + o.to_linear->to() + "): " : "no conversion: ") + f.describe();
+        rep.color_note =
+            (o.to_linear ? o.color_space + " -> POV-Ray linear (" + o.to_linear->to() + "): " : "no conversion: ") +
+            f.describe();
         text += " (" + rep.color_note + ")";
         text += "\n" + sdl_color_helpers(P, f);
         const char* ch[3] = {"R", "G", "B"};
@@ -207,8 +211,9 @@ IncludeReport write_include(const std::shared_ptr<const Tape>& tape, const Inclu
     rep.errors = b.errors;
     rep.first_error = b.first_error;
     if (color)
-      rep.color_note = o.to_linear ? o.color_space + " -> POV-Ray linear (" + o.to_linear->to() + "), converted by OCIO while baking"
-                                   : "no conversion";
+      rep.color_note =
+          o.to_linear ? o.color_space + " -> POV-Ray linear (" + o.to_linear->to() + "), converted by OCIO while baking"
+                      : "no conversion";
     // World -> the df3's unit cube: sample i at i/N.
     std::string map;
     for (int a = 0; a < 3; ++a) {
@@ -216,8 +221,8 @@ IncludeReport write_include(const std::shared_ptr<const Tape>& tape, const Inclu
       map += std::string(a ? "," : "") + "(" + c + "-" + sdl_number(b.origin[a]) + ")/" + sdl_number(b.n[a] * b.h);
     }
     char buf[160];
-    std::snprintf(buf, sizeof buf, "// Baked at %dx%dx%d points, spacing %.6g (two border samples beyond the box)", b.n[0],
-                  b.n[1], b.n[2], b.h);
+    std::snprintf(buf, sizeof buf, "// Baked at %dx%dx%d points, spacing %.6g (two border samples beyond the box)",
+                  b.n[0], b.n[1], b.n[2], b.h);
     text += std::string("\n") + buf + (t.x_dim > 3 ? "; x[4..] fixed at the --at values" : "") + ".\n";
     for (const Df3Channel& c : b.channels) {
       rep.files.push_back(dr.dir.empty() ? c.file : dr.dir + "/" + c.file);
@@ -264,16 +269,19 @@ IncludeReport write_include(const std::shared_ptr<const Tape>& tape, const Inclu
   text += "#macro " + P + "_Isosurface()\n  " + iso("clock", extra_default) + "\n#end\n";
   text += "// The attributes as a pigment (colour, opacity as transmit) for any object in model space.\n";
   text += "#macro " + P + "_Pigment()\n  " + pig("clock", extra_default) + "\n#end\n";
-  text += "#macro " + P + "_Texture()\n  texture { " + P + "_Pigment() finish { ambient 0.1 diffuse 0.8 specular 0.2 } }\n#end\n";
+  text += "#macro " + P + "_Texture()\n  texture { " + P +
+          "_Pigment() finish { ambient 0.1 diffuse 0.8 specular 0.2 } }\n#end\n";
   if (sdl && t.x_dim > 3) {
     text += "#macro " + P + "_IsosurfaceAt(T)\n  " + iso("T", extra_default) + "\n#end\n";
     text += "#macro " + P + "_PigmentAt(T)\n  " + pig("T", extra_default) + "\n#end\n";
   }
   if (sdl && t.x_dim >= 6) {
     // The paper's animated spreadsheet (Figs. 6/7): cell (r, c) fixes x5 and x6, x4 runs with clock.
-    text += "// A Rows x Cols grid of instances: x5 from X5a (first column) to X5b, x6 from X6a (top row) to\n"
-            "// X6b, x4 = clock; cells Spacing apart (a vector), centred on the origin in the xy plane.\n";
-    text += "#macro " + P + "_Spreadsheet(Rows, Cols, X5a, X5b, X6a, X6b, Spacing)\n  union {\n"
+    text +=
+        "// A Rows x Cols grid of instances: x5 from X5a (first column) to X5b, x6 from X6a (top row) to\n"
+        "// X6b, x4 = clock; cells Spacing apart (a vector), centred on the origin in the xy plane.\n";
+    text += "#macro " + P +
+            "_Spreadsheet(Rows, Cols, X5a, X5b, X6a, X6b, Spacing)\n  union {\n"
             "  #local _R = 0;\n  #while (_R < Rows)\n    #local _C = 0;\n    #while (_C < Cols)\n"
             "      #local _A = X5a + (X5b - X5a) * _C / max(Cols - 1, 1);\n"
             "      #local _B = X6a + (X6b - X6a) * _R / max(Rows - 1, 1);\n";

@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <string>
 #include <vector>
@@ -121,8 +121,8 @@ struct Stage {
 
 class Splitter {
  public:
-  Splitter(const SdlGraph& g, const std::string& name, const std::string& prefix, const std::vector<std::string>& params,
-           const SdlLimits& lim)
+  Splitter(const SdlGraph& g, const std::string& name, const std::string& prefix,
+           const std::vector<std::string>& params, const SdlLimits& lim)
       : g_(g), name_(name), prefix_(prefix), params_(params), lim_(lim) {}
 
   SdlCode run(int root, const std::string& wrap) {
@@ -274,8 +274,7 @@ class Splitter {
       size_t p = s.find(key);
       if (p != std::string::npos) s.replace(p, key.size(), t.s);
     }
-    for (size_t p = s.find('@'); p != std::string::npos; p = s.find('@', p + prefix_.size()))
-      s.replace(p, 1, prefix_);
+    for (size_t p = s.find('@'); p != std::string::npos; p = s.find('@', p + prefix_.size())) s.replace(p, 1, prefix_);
     operations_ += 1;
     pending_[i] = {std::move(s), depth + 1, cost};
     if (depth + 1 >= lim_.max_depth || cost >= lim_.max_cost) cut();

@@ -91,9 +91,15 @@ class Translator {
     const int c = in.c >= 0 && op_info(in.op).arity >= 3 ? value(in.c) : -1;
     int out = -1;
     switch (in.op) {
-      case Op::Mov: out = a; break;
-      case Op::Neg: out = expr("(-$0)", {a}); break;
-      case Op::Abs: out = expr("abs($0)", {a}, true); break;
+      case Op::Mov:
+        out = a;
+        break;
+      case Op::Neg:
+        out = expr("(-$0)", {a});
+        break;
+      case Op::Abs:
+        out = expr("abs($0)", {a}, true);
+        break;
       case Op::Sqrt:
         if (nonneg(a)) {
           out = expr("sqrt($0)", {a}, true);
@@ -102,15 +108,23 @@ class Translator {
           error_term(in, expr("($0<0)", {a}));
         }
         break;
-      case Op::SqrtRaw: out = expr(nonneg(a) ? "sqrt($0)" : "sqrt(max($0,0))", {a}, true); break;
-      case Op::Exp: out = expr("exp($0)", {a}, true); break;
+      case Op::SqrtRaw:
+        out = expr(nonneg(a) ? "sqrt($0)" : "sqrt(max($0,0))", {a}, true);
+        break;
+      case Op::Exp:
+        out = expr("exp($0)", {a}, true);
+        break;
       case Op::Log:
       case Op::Logd:
         out = expr(in.op == Op::Log ? "@__log($0)" : "@__logd($0)", {a});
         error_term(in, expr("($0<=0)", {a}));
         break;
-      case Op::Sin: out = expr("sin($0)", {a}); break;
-      case Op::Cos: out = expr("cos($0)", {a}); break;
+      case Op::Sin:
+        out = expr("sin($0)", {a});
+        break;
+      case Op::Cos:
+        out = expr("cos($0)", {a});
+        break;
       case Op::Tan:
         out = expr("@__tan($0)", {a});
         error_term(in, expr(std::string("(abs(cos($0))<") + kEpsText + ")", {a}));
@@ -120,21 +134,51 @@ class Translator {
         out = expr(in.op == Op::Asin ? "@__asin($0)" : "@__acos($0)", {a});
         error_term(in, expr("(abs($0)>1)", {a}));
         break;
-      case Op::Atan: out = expr("atan($0)", {a}); break;
-      case Op::Sinh: out = expr("sinh($0)", {a}); break;
-      case Op::Cosh: out = expr("cosh($0)", {a}, true); break;
-      case Op::Tanh: out = expr("tanh($0)", {a}); break;
-      case Op::Sign: out = expr("select($0,-1,0,1)", {a}); break;
-      case Op::Ceil: out = expr("ceil($0)", {a}); break;
-      case Op::Floor: out = expr("floor($0)", {a}); break;
-      case Op::Int: out = expr("int($0)", {a}); break;
-      case Op::Frac: out = expr("@__frac($0)", {a}); break;
-      case Op::Square: out = expr("@__sq($0)", {a}, true); break;
-      case Op::Truth: out = expr(std::string("(abs($0)>=") + kEpsText + ")", {a}, true); break;
-      case Op::Not: out = expr(std::string("(abs($0)<") + kEpsText + ")", {a}, true); break;
-      case Op::Add: out = expr("($0+$1)", {a, b}, nonneg(a) && nonneg(b)); break;
-      case Op::Sub: out = expr("($0-$1)", {a, b}); break;
-      case Op::Mul: out = expr("($0*$1)", {a, b}, (nonneg(a) && nonneg(b)) || a == b); break;
+      case Op::Atan:
+        out = expr("atan($0)", {a});
+        break;
+      case Op::Sinh:
+        out = expr("sinh($0)", {a});
+        break;
+      case Op::Cosh:
+        out = expr("cosh($0)", {a}, true);
+        break;
+      case Op::Tanh:
+        out = expr("tanh($0)", {a});
+        break;
+      case Op::Sign:
+        out = expr("select($0,-1,0,1)", {a});
+        break;
+      case Op::Ceil:
+        out = expr("ceil($0)", {a});
+        break;
+      case Op::Floor:
+        out = expr("floor($0)", {a});
+        break;
+      case Op::Int:
+        out = expr("int($0)", {a});
+        break;
+      case Op::Frac:
+        out = expr("@__frac($0)", {a});
+        break;
+      case Op::Square:
+        out = expr("@__sq($0)", {a}, true);
+        break;
+      case Op::Truth:
+        out = expr(std::string("(abs($0)>=") + kEpsText + ")", {a}, true);
+        break;
+      case Op::Not:
+        out = expr(std::string("(abs($0)<") + kEpsText + ")", {a}, true);
+        break;
+      case Op::Add:
+        out = expr("($0+$1)", {a, b}, nonneg(a) && nonneg(b));
+        break;
+      case Op::Sub:
+        out = expr("($0-$1)", {a, b});
+        break;
+      case Op::Mul:
+        out = expr("($0*$1)", {a, b}, (nonneg(a) && nonneg(b)) || a == b);
+        break;
       case Op::Div:
         if (is_const(b) && std::fabs(node(b).value) >= kEps) {
           out = expr("($0/$1)", {a, b});
@@ -146,32 +190,56 @@ class Translator {
       case Op::DivRaw:
         out = is_const(b) && node(b).value != 0 ? expr("($0/$1)", {a, b}) : expr("@__divraw($0,$1)", {a, b});
         break;
-      case Op::Pow: out = power(in, a, b); break;
+      case Op::Pow:
+        out = power(in, a, b);
+        break;
       case Op::PowRaw:
         if (is_const(b) && node(b).value == std::floor(node(b).value) && node(b).value >= 0)
           out = expr("pow($0,$1)", {a, b});
         else
           out = expr("@__powraw($0,$1)", {a, b});
         break;
-      case Op::Max: out = expr("max($0,$1)", {a, b}, nonneg(a) || nonneg(b)); break;
-      case Op::Min: out = expr("min($0,$1)", {a, b}, nonneg(a) && nonneg(b)); break;
-      case Op::Atan2: out = expr("atan2($0,$1)", {a, b}); break;
+      case Op::Max:
+        out = expr("max($0,$1)", {a, b}, nonneg(a) || nonneg(b));
+        break;
+      case Op::Min:
+        out = expr("min($0,$1)", {a, b}, nonneg(a) && nonneg(b));
+        break;
+      case Op::Atan2:
+        out = expr("atan2($0,$1)", {a, b});
+        break;
       case Op::Mod:
         out = expr("@__mod($0,$1)", {a, b});
         error_term(in, expr("(abs(floor($0+0.5))<0.5)", {b}));
         break;
-      case Op::Union: out = expr("@__union($0,$1)", {a, b}); break;
-      case Op::Inter: out = expr("@__inter($0,$1)", {a, b}); break;
-      case Op::Diff: out = expr("@__diff($0,$1)", {a, b}); break;
-      case Op::Lt: out = expr("($0<$1)", {a, b}, true); break;
-      case Op::Gt: out = expr("($0>$1)", {a, b}, true); break;
+      case Op::Union:
+        out = expr("@__union($0,$1)", {a, b});
+        break;
+      case Op::Inter:
+        out = expr("@__inter($0,$1)", {a, b});
+        break;
+      case Op::Diff:
+        out = expr("@__diff($0,$1)", {a, b});
+        break;
+      case Op::Lt:
+        out = expr("($0<$1)", {a, b}, true);
+        break;
+      case Op::Gt:
+        out = expr("($0>$1)", {a, b}, true);
+        break;
       case Op::Le:
         // x <= +inf is hfx's NaN test; POV-Ray never sees a NaN here (every op is guarded).
         out = is_const(b) && node(b).value == INFINITY ? constant(1) : expr("($0<=$1)", {a, b}, true);
         break;
-      case Op::Ge: out = expr("($0>=$1)", {a, b}, true); break;
-      case Op::Eq: out = expr(std::string("(abs($0-$1)<") + kEpsText + ")", {a, b}, true); break;
-      case Op::Ne: out = expr(std::string("(abs($0-$1)>=") + kEpsText + ")", {a, b}, true); break;
+      case Op::Ge:
+        out = expr("($0>=$1)", {a, b}, true);
+        break;
+      case Op::Eq:
+        out = expr(std::string("(abs($0-$1)<") + kEpsText + ")", {a, b}, true);
+        break;
+      case Op::Ne:
+        out = expr(std::string("(abs($0-$1)>=") + kEpsText + ")", {a, b}, true);
+        break;
       case Op::And:
         out = expr(std::string("((abs($0)>=") + kEpsText + ")*(abs($1)>=" + kEpsText + "))", {a, b}, true);
         break;
@@ -185,8 +253,12 @@ class Translator {
         if (is_const(a) && node(a).value != 0) return;
         error_term(in, expr("(abs($0)<=0)", {a}));
         return;
-      case Op::Load: out = load(in, a); break;
-      case Op::Call: out = call(in); return;
+      case Op::Load:
+        out = load(in, a);
+        break;
+      case Op::Call:
+        out = call(in);
+        return;
       default:
         throw PovError(std::string("internal: op '") + op_info(in.op).name + "' reached the SDL translator");
     }
@@ -274,8 +346,8 @@ class Translator {
       int ok = expr("($0>=0)", {r(0)}, true);
       const Param &s = ps[1], &s1 = ps[2];
       for (size_t i = 0; i < s.out.size(); ++i)
-        reg_[s.out[i]] = i < s1.in.size() ? expr("select(-$0,$1,$2)", {ok, value(s1.in[i]), value(s.in[i])})
-                                          : value(s.in[i]);
+        reg_[s.out[i]] =
+            i < s1.in.size() ? expr("select(-$0,$1,$2)", {ok, value(s1.in[i]), value(s.in[i])}) : value(s.in[i]);
       result = constant(1);
     } else if (name == "hfA_Union") {
       // texture_blend.cpp union_attr; the mode must be a constant.
@@ -294,8 +366,10 @@ class Translator {
         int v1 = i < c1.in.size() ? value(c1.in[i]) : old;
         int v2 = i < c2.in.size() ? value(c2.in[i]) : old;
         int both = old;
-        if (md == 0) both = v1;
-        else if (md == 1) both = v2;
+        if (md == 0)
+          both = v1;
+        else if (md == 1)
+          both = v2;
         else if (md >= 2 && md <= 5 && i < c1.in.size() && i < c2.in.size()) {
           const char* tm = md == 2 ? "($0+$1)" : md == 3 ? "min($0,$1)" : md == 4 ? "max($0,$1)" : "($0-$1)";
           both = expr(tm, {v1, v2});

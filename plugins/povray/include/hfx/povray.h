@@ -48,20 +48,20 @@ struct PovError : std::runtime_error {
 // call a helper function (PREFIX__union(a, b) ...) that takes it as a parameter.
 struct SdlNode {
   enum Kind { Const, Input, Expr } kind = Const;
-  double value = 0;      // Const
-  int input = 0;         // Input: 0-based coordinate
-  std::string tmpl;      // Expr; "@" stands for the helpers' prefix
-  std::vector<int> args; // Expr: node indices (always smaller than this node's)
-  bool nonneg = false;   // known >= 0 (lets sqrt skip its guard)
+  double value = 0;       // Const
+  int input = 0;          // Input: 0-based coordinate
+  std::string tmpl;       // Expr; "@" stands for the helpers' prefix
+  std::vector<int> args;  // Expr: node indices (always smaller than this node's)
+  bool nonneg = false;    // known >= 0 (lets sqrt skip its guard)
 };
 
 struct SdlGraph {
   int x_dim = 0;
   std::vector<SdlNode> nodes;
-  int f = -1;              // F (hfx's sign: positive inside)
-  std::vector<int> s;      // s[1..k] after the run
-  int err = -1;            // > 0 where a runtime error of hfx's evaluators would stop the
-                           // point (-1: the model has no armed error checks)
+  int f = -1;          // F (hfx's sign: positive inside)
+  std::vector<int> s;  // s[1..k] after the run
+  int err = -1;        // > 0 where a runtime error of hfx's evaluators would stop the
+                       // point (-1: the model has no armed error checks)
 };
 
 // Why `tape` has no SDL form, naming the construct and where it is ("" when it has one).
@@ -71,17 +71,17 @@ SdlGraph translate_tape(const Tape& tape);
 
 // ---- splitting under POV-Ray's limits ----------------------------------------------------
 struct SdlLimits {
-  int max_params = 56;        // parameters per function (POV-Ray's limit)
-  int max_depth = 48;         // nesting depth of one function body (the parser recurses)
-  int max_cost = 4000;        // operations inlined into one function body
-  int max_chain = 900;        // functions chained by calls (POV-Ray aborts beyond 1,024)
+  int max_params = 56;  // parameters per function (POV-Ray's limit)
+  int max_depth = 48;   // nesting depth of one function body (the parser recurses)
+  int max_cost = 4000;  // operations inlined into one function body
+  int max_chain = 900;  // functions chained by calls (POV-Ray aborts beyond 1,024)
 };
 
 struct SdlCode {
-  std::string text;       // #declare lines, callees first; the last declares `name`
-  int functions = 0;      // #declare'd functions
-  int chain = 0;          // longest chain of nested calls
-  long operations = 0;    // inlined operations in all bodies
+  std::string text;     // #declare lines, callees first; the last declares `name`
+  int functions = 0;    // #declare'd functions
+  int chain = 0;        // longest chain of nested calls
+  long operations = 0;  // inlined operations in all bodies
 };
 
 // Declares `name`(params...) computing node `root` of the graph. `params` are the names of
@@ -123,9 +123,9 @@ std::string sdl_color_helpers(const std::string& prefix, const ColorFit& fit);
 // ---- max_gradient ------------------------------------------------------------------------
 struct GradientRequest {
   double lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};
-  int res = 128;                         // points along the longest side
-  std::vector<std::vector<double>> at;   // frames: every coordinate's value (x, y, z ignored);
-                                         // empty: one frame at zeros
+  int res = 128;                        // points along the longest side
+  std::vector<std::vector<double>> at;  // frames: every coordinate's value (x, y, z ignored);
+                                        // empty: one frame at zeros
   int threads = 0;
 };
 struct GradientResult {
@@ -141,24 +141,24 @@ GradientResult measure_max_gradient(const std::shared_ptr<const Tape>& tape, con
 // ---- df3 bakes ---------------------------------------------------------------------------
 struct Df3Request {
   double lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};  // the box the include's isosurface uses
-  int res = 128;                        // points along the longest side of the box
-  std::vector<double> at;               // every coordinate's value (x, y, z ignored)
-  const color::Converter* to_linear = nullptr;  // model colours -> POV-Ray's linear space
-  int color[3] = {-1, -1, -1};          // 0-based s[] of r, g, b (-1: none)
-  int opacity = -1;                     // 0-based s[] of the opacity (-1: none)
-  std::string dir;                      // where the files go
-  std::string stem;                     // file names: stem_f.df3, stem_s1.df3, ...
+  int res = 128;                                   // points along the longest side of the box
+  std::vector<double> at;                          // every coordinate's value (x, y, z ignored)
+  const color::Converter* to_linear = nullptr;     // model colours -> POV-Ray's linear space
+  int color[3] = {-1, -1, -1};                     // 0-based s[] of r, g, b (-1: none)
+  int opacity = -1;                                // 0-based s[] of the opacity (-1: none)
+  std::string dir;                                 // where the files go
+  std::string stem;                                // file names: stem_f.df3, stem_s1.df3, ...
   int threads = 0;
 };
 struct Df3Channel {
-  std::string name;       // "f", "s1", "r", "g", "b", "t"
-  std::string file;       // base name, beside the include
+  std::string name;            // "f", "s1", "r", "g", "b", "t"
+  std::string file;            // base name, beside the include
   double scale = 1, bias = 0;  // value = (sample - bias) * scale, sample in [0, 1]
 };
 struct Df3Bake {
-  int n[3] = {0, 0, 0};   // points per axis (padding included)
+  int n[3] = {0, 0, 0};          // points per axis (padding included)
   double origin[3] = {0, 0, 0};  // position of point (0, 0, 0)
-  double h = 0;           // spacing
+  double h = 0;                  // spacing
   std::vector<Df3Channel> channels;
   double max_gradient = 0;  // exact bound of the trilinear interpolant's gradient
   long errors = 0;          // grid points where hfx's evaluators raised a runtime error
@@ -176,11 +176,11 @@ void write_df3(const std::string& path, int nx, int ny, int nz, const std::vecto
 enum class Mode { Sdl, Df3 };
 
 struct IncludeOptions {
-  std::string path;            // the .inc to write (atomically)
-  std::string prefix = "HF";   // names: PREFIX_F, PREFIX_s1, PREFIX_Isosurface ...
+  std::string path;           // the .inc to write (atomically)
+  std::string prefix = "HF";  // names: PREFIX_F, PREFIX_s1, PREFIX_Isosurface ...
   Mode mode = Mode::Sdl;
   double lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};  // contained_by box
-  std::string model_name;      // for the header comment
+  std::string model_name;                          // for the header comment
   // Colour: 0-based s[] of r, g, b and opacity (-1: none), converted with `to_linear`
   // (model space -> POV-Ray's linear working space) when given.
   int color[3] = {-1, -1, -1};
@@ -190,9 +190,9 @@ struct IncludeOptions {
   // max_gradient measurement (SDL) and df3 resolution.
   int gradient_res = 128;
   int df3_res = 128;
-  std::vector<double> at;      // values of x[4..] for df3 bakes and as the default frame
-  std::vector<char> fixed;     // per coordinate: given by the user (max_gradient is measured
-                               // at that value only, not over extra_range)
+  std::vector<double> at;   // values of x[4..] for df3 bakes and as the default frame
+  std::vector<char> fixed;  // per coordinate: given by the user (max_gradient is measured
+                            // at that value only, not over extra_range)
   // Ranges of x[4..] over which max_gradient is measured (SDL; default 0..1 each: clock).
   std::vector<std::pair<double, double>> extra_range;
   SdlLimits limits;
@@ -202,12 +202,12 @@ struct IncludeOptions {
 struct IncludeReport {
   Mode mode = Mode::Sdl;
   double max_gradient = 0;
-  int functions = 0;          // SDL functions declared
-  int chain = 0;              // longest call chain
+  int functions = 0;  // SDL functions declared
+  int chain = 0;      // longest call chain
   long operations = 0;
   std::vector<std::string> files;  // everything written (the include first)
-  std::string color_note;     // how colours are converted
-  long errors = 0;            // df3: grid points with runtime errors
+  std::string color_note;          // how colours are converted
+  long errors = 0;                 // df3: grid points with runtime errors
   std::string first_error;
 };
 
