@@ -3,7 +3,7 @@ include(GoogleTest)
 file(GLOB HFX_TEST_SOURCES CONFIGURE_DEPENDS *_test.cpp)
 add_executable(hfx_tests ${HFX_TEST_SOURCES})
 target_link_libraries(hfx_tests PRIVATE hfx_core GTest::gtest GTest::gtest_main)
-target_link_libraries(hfx_tests PRIVATE hfx_color)
+target_link_libraries(hfx_tests PRIVATE hfx_color hfx_povray)
 target_include_directories(hfx_tests PRIVATE ${CMAKE_SOURCE_DIR}/core/src)
 target_compile_options(hfx_tests PRIVATE ${HFX_WARNINGS})
 target_compile_definitions(hfx_tests PRIVATE
