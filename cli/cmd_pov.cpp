@@ -147,7 +147,9 @@ int run_pov(const std::vector<std::string>& words) {
   const ObjectInfo& info = model.program->objects()[object];
   auto tape = compile_object(model, object, args.get("--a"));
   opt.model_name = model.path;
-  if (tape->x_dim < 1) throw model_error("pov: object '" + info.name + "' has no coordinates");
+  if (tape->x_dim < 3)
+    throw model_error("pov: object '" + info.name + "' has x[" + std::to_string(tape->x_dim) +
+                      "]; POV-Ray's isosurfaces need three coordinates (x, y, z): declare the object with x[3]");
 
   // --at k=v,... for x[4..] (df3 bakes and the default frame).
   opt.at.assign(tape->x_dim, 0.0);
@@ -183,8 +185,6 @@ int run_pov(const std::vector<std::string>& words) {
       if (!(opt.hi[a] > opt.lo[a])) throw usage_error("--bbox: need x0 < x1, y0 < y1 and z0 < z1 (got '" + *b + "')");
     }
   } else {
-    if (tape->x_dim < 3)
-      throw usage_error("pov: object '" + info.name + "' has fewer than three coordinates; give the box with --bbox");
     BoundsRequest br;
     br.at = opt.at;
     br.threads = opt.threads;

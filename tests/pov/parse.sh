@@ -53,6 +53,9 @@ err 2 "--at of x, y or z" "$EX/sphere_to_torus.hf" -o "$T/bad.inc" --at 2=1
 err 1 "sdl with a native call" "$EX/paper_fig8_textured_union.hf" -o "$T/bad.inc" --mode sdl
 grep -q 'hfA_NoiseP at .*paper_fig8_textured_union.hf:[0-9]*:[0-9]*.*use --mode df3' "$T/e" ||
   fail "sdl with a native call: the message should name hfA_NoiseP, its place and df3: $(cat "$T/e")"
+echo 'my_model(x[2], a[1]) { my_model = 1 - x[1]*x[1] - x[2]*x[2]; }' >"$T/disc.hf"
+err 1 "a 2-D model" "$T/disc.hf" -o "$T/bad.inc" --bbox -1,1,-1,1,-1,1
+grep -q 'three coordinates' "$T/e" || fail "a 2-D model: the message should ask for x[3]: $(cat "$T/e")"
 echo 'my_model(x[3], a[1]) { my_model = 1 - ; }' >"$T/broken.hf"
 err 1 "broken model" "$T/broken.hf" -o "$T/bad.inc"
 grep -q 'broken.hf:1:' "$T/e" || fail "broken model: no file:line: $(cat "$T/e")"

@@ -103,6 +103,9 @@ IncludeReport write_include(const std::shared_ptr<const Tape>& tape, const Inclu
   rep.mode = o.mode;
   const std::string& P = o.prefix;
   const Tape& t = *tape;
+  if (t.x_dim < 3)
+    throw PovError("object '" + t.object_name + "' has x[" + std::to_string(t.x_dim) +
+                   "]; POV-Ray's isosurfaces need three coordinates (x, y, z)");
   const int xd = std::max(3, t.x_dim);
   const std::vector<std::string> params = coordinate_params(P, t.x_dim);
   const bool color = o.color[0] >= 0;
