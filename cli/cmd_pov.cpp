@@ -175,6 +175,13 @@ int run_pov(const std::vector<std::string>& words) {
     }
   }
 
+  // The model's comment may give the ranges of x[4..] for the max_gradient
+  // measurement and the box search (animations must stay inside the box at every frame).
+  {
+    double l[3], h[3];
+    declared_bounds(model.program->source().text(), l, h, &opt.extra_range);
+  }
+
   // The contained_by box: --bbox, else found by interval culling.
   if (auto b = args.get("--bbox")) {
     std::vector<double> v = parse_number_list("--bbox", *b);
@@ -185,10 +192,37 @@ int run_pov(const std::vector<std::string>& words) {
       if (!(opt.hi[a] > opt.lo[a])) throw usage_error("--bbox: need x0 < x1, y0 < y1 and z0 < z1 (got '" + *b + "')");
     }
   } else {
-    BoundsRequest br;
-    br.at = opt.at;
-    br.threads = opt.threads;
-    Bounds found = find_bounds(tape, br);
+    // Frames: each x[4..] not fixed by --at at the ends and the middle of its range.
+    std::vector<std::vector<double>> frames = {opt.at};
+    for (int i = 3; i < tape->x_dim; ++i) {
+      if (i < static_cast<int>(opt.fixed.size()) && opt.fixed[i]) continue;
+      std::pair<double, double> r =
+          i - 3 < static_cast<int>(opt.extra_range.size()) ? opt.extra_range[i - 3] : std::pair<double, double>{0, 1};
+      std::vector<std::vector<double>> next;
+      for (const auto& f : frames)
+        for (int k = 0; k < 3; ++k) {
+          next.push_back(f);
+          next.back()[i] = r.first + (r.second - r.first) * k / 2.0;
+        }
+      frames = next;
+    }
+    Bounds found;
+    found.status = Bounds::Empty;
+    for (const auto& frame : frames) {
+      BoundsRequest br;
+      br.at = frame;
+      br.threads = opt.threads;
+      Bounds b = find_bounds(tape, br);
+      if (b.status == Bounds::Unbounded || (b.status == Bounds::Found && found.status == Bounds::Empty)) {
+        found = b;
+      } else if (b.status == Bounds::Found && found.status == Bounds::Found) {
+        for (int a = 0; a < 3; ++a)
+          found.lo[a] = std::min(found.lo[a], b.lo[a]), found.hi[a] = std::max(found.hi[a], b.hi[a]);
+      }
+      if (found.status == Bounds::Unbounded) break;
+    }
+    if (frames.size() > 1 && found.status == Bounds::Found)
+      std::cerr << "hfx pov: the box covers " << frames.size() << " frames of x[4.." << tape->x_dim << "]\n";
     if (found.status == Bounds::Empty)
       throw model_error("pov: object '" + info.name + "' is empty (F < 0 everywhere in [-1000, 1000]^3)");
     if (found.status == Bounds::Unbounded && declared_bounds(model.program->source().text(), opt.lo, opt.hi)) {
@@ -205,12 +239,6 @@ int run_pov(const std::vector<std::string>& words) {
       }
       std::cerr << "hfx pov: " << found.describe() << "\n";
     }
-  }
-
-  // The model's comment may give the ranges of x[4..] for the max_gradient measurement.
-  {
-    double l[3], h[3];
-    declared_bounds(model.program->source().text(), l, h, &opt.extra_range);
   }
 
   // Colour: --map, else s1..s3 as colour when there are three attributes or more.
