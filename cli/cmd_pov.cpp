@@ -273,12 +273,19 @@ int run_pov(const std::vector<std::string>& words) {
   opt.mode = mode == "df3" || (mode == "auto" && !why_df3.empty()) ? pov::Mode::Df3 : pov::Mode::Sdl;
   pov::IncludeReport rep;
   try {
-    rep = pov::write_include(tape, opt);
+    try {
+      rep = pov::write_include(tape, opt);
+    } catch (const pov::PovWriteError&) {
+      throw;
+    } catch (const pov::PovError& e) {
+      // A model beyond POV-Ray's limits: auto falls back to df3.
+      if (mode != "auto" || opt.mode != pov::Mode::Sdl) throw;
+      why_df3 = e.what();
+      opt.mode = pov::Mode::Df3;
+      rep = pov::write_include(tape, opt);
+    }
   } catch (const pov::PovError& e) {
-    if (mode != "auto" || opt.mode != pov::Mode::Sdl) throw model_error(e.what());
-    why_df3 = e.what();
-    opt.mode = pov::Mode::Df3;
-    rep = pov::write_include(tape, opt);
+    throw model_error(e.what());
   }
   if (mode == "auto" && opt.mode == pov::Mode::Df3) {
     std::string w = why_df3;

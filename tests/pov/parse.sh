@@ -59,6 +59,9 @@ grep -q 'three coordinates' "$T/e" || fail "a 2-D model: the message should ask 
 echo 'my_model(x[3], a[1]) { my_model = 1 - ; }' >"$T/broken.hf"
 err 1 "broken model" "$T/broken.hf" -o "$T/bad.inc"
 grep -q 'broken.hf:1:' "$T/e" || fail "broken model: no file:line: $(cat "$T/e")"
+err 1 "a folder that does not exist" "$EX/drilled_block.hf" -o "$T/no/such/dir.inc"
+grep -q "cannot write '$T/no/such/dir.inc'" "$T/e" || fail "no folder: the message should name the file: $(cat "$T/e")"
+err 1 "a folder as the output" "$EX/drilled_block.hf" -o "$T"
 # An existing include survives a failed run untouched.
 echo "// old" >"$T/bad.inc"
 "$HFX" pov "$EX/paper_fig8_textured_union.hf" -o "$T/bad.inc" --mode sdl 2>/dev/null && fail "sdl with a native call succeeded"

@@ -22,11 +22,12 @@ void write_file_atomic(const std::string& path, const std::string& text) {
   if (slash != std::string::npos) dir = slash == 0 ? "/" : path.substr(0, slash);
   struct stat st;
   if (stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
-    throw PovError("cannot write '" + path + "': it exists and is not a regular file");
+    throw PovWriteError("cannot write '" + path + "': it exists and is not a regular file");
   std::string tmp = path + ".tmp.XXXXXX";
   int fd = mkstemp(tmp.data());
   if (fd < 0)
-    throw PovError("cannot write '" + path + "': " + std::strerror(errno) + " (is the folder '" + dir + "' writable?)");
+    throw PovWriteError("cannot write '" + path + "': " + std::strerror(errno) + " (is the folder '" + dir +
+                        "' writable?)");
   fchmod(fd, 0644);
   size_t off = 0;
   while (off < text.size()) {
@@ -36,14 +37,14 @@ void write_file_atomic(const std::string& path, const std::string& text) {
       int e = errno;
       close(fd);
       unlink(tmp.c_str());
-      throw PovError("cannot write '" + path + "': " + std::strerror(e));
+      throw PovWriteError("cannot write '" + path + "': " + std::strerror(e));
     }
     off += static_cast<size_t>(w);
   }
   if (close(fd) != 0 || rename(tmp.c_str(), path.c_str()) != 0) {
     int e = errno;
     unlink(tmp.c_str());
-    throw PovError("cannot write '" + path + "': " + std::strerror(e));
+    throw PovWriteError("cannot write '" + path + "': " + std::strerror(e));
   }
 }
 

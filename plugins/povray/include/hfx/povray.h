@@ -41,6 +41,10 @@ namespace hfx::pov {
 struct PovError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+// A file that cannot be written (no other mode would help).
+struct PovWriteError : PovError {
+  using PovError::PovError;
+};
 
 // ---- translation ------------------------------------------------------------------------
 // One value of the translated program. Expr templates hold $0 $1 $2 for the arguments, each
