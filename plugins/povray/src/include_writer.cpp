@@ -69,7 +69,7 @@ std::string join(const std::vector<std::string>& v) {
 
 std::string dir_of(const std::string& path) {
   size_t slash = path.find_last_of('/');
-  return slash == std::string::npos ? "" : path.substr(0, slash);
+  return slash == std::string::npos ? "" : slash == 0 ? "/" : path.substr(0, slash);
 }
 std::string stem_of(const std::string& path) {
   size_t slash = path.find_last_of('/');
@@ -101,6 +101,12 @@ std::string pigment_block(bool color, bool transmit, const std::function<std::st
 
 IncludeReport write_include(const std::shared_ptr<const Tape>& tape, const IncludeOptions& o) {
   IncludeReport rep;
+  {
+    struct stat st;
+    if (stat(o.path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+      throw PovWriteError("cannot write '" + o.path + "': it exists and is not a regular file (give a file name, e.g. " +
+                          (o.path.empty() || o.path.back() == '/' ? o.path : o.path + "/") + "model.inc)");
+  }
   rep.mode = o.mode;
   const std::string& P = o.prefix;
   const Tape& t = *tape;
