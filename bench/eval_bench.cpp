@@ -3,6 +3,9 @@
 // 4096 random points per call inside the box of the case's expected points).
 // Run: build/bench/hfx_bench --benchmark_filter='Scalar|Batch' --benchmark_min_time=0.2
 // Counters: tape = ops on the tape, calls = native library Calls among them.
+// SimdFloat/LEVEL/CASE and SimdDouble/LEVEL/CASE: the batch evaluator with the lane loops
+// of each instruction-set level this CPU supports, one after the other per case, e.g.
+// build/bench/hfx_bench --benchmark_filter='Simd' --benchmark_min_time=0.1 --benchmark_repetitions=3
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -120,8 +123,11 @@ void ScalarPoints(benchmark::State& state, const CorpusCase& c) {
 
 // F and s[] for 4096 points per call.
 template <class T>
-void BatchPoints(benchmark::State& state, const CorpusCase& c) {
+void BatchPoints(benchmark::State& state, const CorpusCase& c, hfx::SimdLevel level) {
+  const hfx::SimdLevel saved = hfx::batch_simd_level();
+  hfx::set_batch_simd_level(level);
   hfx::BatchEvaluator<T> ev(c.tape);
+  hfx::set_batch_simd_level(saved);
   const size_t n = 4096;
   auto xd = random_points(c, n);
   std::vector<std::vector<T>> xs(xd.size());
@@ -145,10 +151,22 @@ const bool kRegistered = [] {
   static const std::vector<CorpusCase> cases = load_corpus();
   for (const CorpusCase& c : cases) {
     benchmark::RegisterBenchmark(("ScalarPoints/" + c.name).c_str(), [&c](benchmark::State& st) { ScalarPoints(st, c); });
+    const hfx::SimdLevel best = hfx::batch_simd_level();
     benchmark::RegisterBenchmark(("BatchDouble/" + c.name).c_str(),
-                                 [&c](benchmark::State& st) { BatchPoints<double>(st, c); });
-    benchmark::RegisterBenchmark(("BatchFloat/" + c.name).c_str(), [&c](benchmark::State& st) { BatchPoints<float>(st, c); });
+                                 [&c, best](benchmark::State& st) { BatchPoints<double>(st, c, best); });
+    benchmark::RegisterBenchmark(("BatchFloat/" + c.name).c_str(),
+                                 [&c, best](benchmark::State& st) { BatchPoints<float>(st, c, best); });
   }
+  for (const char* type : {"Float", "Double"})
+    for (const CorpusCase& c : cases)
+      for (hfx::SimdLevel level : {hfx::SimdLevel::Portable, hfx::SimdLevel::Avx2, hfx::SimdLevel::Avx512}) {
+        if (!hfx::simd_level_supported(level)) continue;
+        const std::string name = std::string("Simd") + type + "/" + hfx::simd_level_name(level) + "/" + c.name;
+        if (type[0] == 'F')
+          benchmark::RegisterBenchmark(name.c_str(), [&c, level](benchmark::State& st) { BatchPoints<float>(st, c, level); });
+        else
+          benchmark::RegisterBenchmark(name.c_str(), [&c, level](benchmark::State& st) { BatchPoints<double>(st, c, level); });
+      }
   return true;
 }();
 

@@ -35,11 +35,18 @@ void ProsperoQuadtree(benchmark::State& state) {
 }
 BENCHMARK(ProsperoQuadtree)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Argument: the SimdLevel of the batch lane loops (0 sse2, 1 avx2, 2 avx512).
 template <class T>
 void ProsperoBatchBruteForce(benchmark::State& state) {
   auto tape = prospero();
   if (!tape) return state.SkipWithError("../shared/bench/prospero.vm not found");
+  const auto level = static_cast<hfx::SimdLevel>(state.range(0));
+  if (!hfx::simd_level_supported(level)) return state.SkipWithError("this CPU lacks the instruction set");
+  const hfx::SimdLevel saved = hfx::batch_simd_level();
+  hfx::set_batch_simd_level(level);
   hfx::BatchEvaluator<T> ev(tape);
+  hfx::set_batch_simd_level(saved);
+  state.SetLabel(hfx::simd_level_name(level));
   const int n = 1024;
   std::vector<T> xs(n), ys(n), f(n);
   for (auto _ : state) {
@@ -56,7 +63,7 @@ void ProsperoBatchBruteForce(benchmark::State& state) {
     state.counters["inside"] = static_cast<double>(inside);
   }
 }
-BENCHMARK(ProsperoBatchBruteForce<float>)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(ProsperoBatchBruteForce<double>)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(ProsperoBatchBruteForce<float>)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(ProsperoBatchBruteForce<double>)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace

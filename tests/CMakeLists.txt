@@ -20,3 +20,7 @@ foreach(script ${HFX_CLI_TESTS})
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:hfx_cli> ${CMAKE_SOURCE_DIR} ${HFX_SHARED_DIR})
 endforeach()
 target_sources(hfx_tests PRIVATE ${CMAKE_SOURCE_DIR}/core/src/capi/hfx_capi.cpp)
+
+# The per-level batch objects share no code with the rest of the program (see the script).
+add_test(NAME simd.level_objects_share_no_code
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simd_symbols.sh "$<TARGET_OBJECTS:hfx_core>")

@@ -94,6 +94,31 @@ TEST(Batch, CorpusModelsAgreeWithScalar) {
   EXPECT_GT(models, 10);
 }
 
+// Unlowered, every library function stays a native Call: the batch Call path (arguments
+// laid out once per batch, lane values copied in) against the scalar one.
+TEST(Batch, NativeCallsAgreeWithScalar) {
+  std::string dir = std::string(HFX_SHARED_DIR) + "/corpus/models";
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "../shared/corpus is absent";
+  int calls = 0;
+  for (auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    if (e.path().extension() != ".hf") continue;
+    std::vector<Diagnostic> diags;
+    auto program = Program::parse_file(e.path().string(), diags);
+    if (!program) continue;
+    for (double a1 = 0; a1 <= 17; ++a1) {
+      CompileOptions o;
+      o.lower = false;
+      if (program->objects()[program->default_object()].a_dim >= 1) o.a = {a1};
+      auto tape = compile(*program, program->default_object(), o, diags);
+      ASSERT_TRUE(tape) << e.path();
+      for (const Instr& in : tape->code) calls += in.op == Op::Call;
+      expect_agreement(tape, random_points(tape->x_dim, 300, -10, 10, 43), e.path().filename().string() + " unlowered");
+      if (o.a.empty()) break;
+    }
+  }
+  EXPECT_GT(calls, 50);
+}
+
 TEST(Batch, ErrorsAndLoopsAgreeWithScalar) {
   const char* models[] = {
       "my_model(x[3], a[1]) { if (x[1] > 0) then v = 1 / x[2]; else v = sqrt(x[3]); endif; my_model = v; }",

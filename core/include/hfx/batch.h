@@ -19,6 +19,27 @@ inline constexpr int32_t kBatchNaN = -2;
 // Where in the model the instruction of a batch error code is.
 SourceLoc batch_error_location(const Tape& tape, int32_t code);
 
+// The instruction sets the batch lane loops are compiled for (x86-64: baseline SSE2,
+// x86-64-v3 with AVX2, x86-64-v4 with AVX-512; elsewhere only the portable build). The
+// best one the CPU has is chosen at start-up; the environment variable
+// HFX_SIMD=sse2|avx2|avx512 asks for another (tests, benchmarks). Every level gives the
+// same results bit for bit.
+enum class SimdLevel { Portable, Avx2, Avx512 };
+
+// "sse2" (the portable level on x86-64; "portable" elsewhere), "avx2", "avx512".
+const char* simd_level_name(SimdLevel level);
+// Compiled in and available on this CPU.
+bool simd_level_supported(SimdLevel level);
+// The level BatchEvaluators constructed from now on use.
+SimdLevel batch_simd_level();
+// Sets it (for all threads); an unsupported level gives the best supported one below it.
+// Returns the level set.
+SimdLevel set_batch_simd_level(SimdLevel level);
+
+template <class T>
+struct BatchLanes;  // internal: the state of one batch run
+struct BatchCallPlan;  // internal: scratch of native library calls
+
 // Not thread-safe: one per thread (they may share the tape).
 template <class T>
 class BatchEvaluator {
@@ -42,14 +63,17 @@ class BatchEvaluator {
   const Tape& tape() const { return *tape_; }
 
  private:
-  void run(const Tape& t, int n);
+  void reserve_loops(const Tape& t);
 
   std::shared_ptr<const Tape> tape_;
+  void (*run_)(const Tape&, int, BatchLanes<T>&);  // the lane loops of the chosen level
   std::vector<T> regs_;       // num_regs * kLanes
   std::vector<int32_t> err_;  // kLanes
   std::vector<const char*> msg_;
   std::vector<uint8_t> mask_;
-  std::vector<double> scratch_;
+  std::vector<int> loop_pc_;        // the loops being executed (see batch_lanes.h)
+  std::vector<uint8_t> loop_saved_;  // kLanes per nesting level
+  std::shared_ptr<BatchCallPlan> call_;  // scratch of native library calls
 };
 
 extern template class BatchEvaluator<float>;

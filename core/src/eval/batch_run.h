@@ -1,0 +1,191 @@
+// The lane loops of the batch evaluator: each op runs over up to kLanes points in a tight
+// loop that the compiler vectorises. Loops that could not be straightened run under lane
+// masks. Included once per instruction-set level with HFX_BATCH_NS naming the namespace
+// (batch_sse2.cpp, batch_avx2.cpp, batch_avx512.cpp), each compiled with its -march.
+//
+// Everything here must stay inside HFX_BATCH_NS or be inlined: an out-of-line inline
+// function shared with other files (std::fill_n<double*...>, kernels::apply) would be one
+// weak symbol for the whole program, and the linker could keep the AVX-512 copy for the
+// baseline callers too (tests/simd_symbols.sh checks the objects define none). Hence plain
+// loops, no std::vector, and the lane-by-lane ops called out of line in batch.cpp.
+#pragma once
+#include <cmath>
+#include <type_traits>
+
+#include "batch_lanes.h"
+#include "kernels.h"
+
+#ifndef HFX_BATCH_NS
+#error "define HFX_BATCH_NS before including batch_run.h"
+#endif
+
+namespace hfx::HFX_BATCH_NS {
+
+// d[i] = EXPR(va, vb, vc). Constant operands are read as scalars: a large tape's
+// constants would otherwise fill the cache with broadcast copies.
+#define HFX_LANES(EXPR)                                                           \
+  {                                                                               \
+    const bool ka = in.a >= 0 && in.a < nconst, kb = in.b >= 0 && in.b < nconst; \
+    const T sa = ka ? a[0] : T(0), sb = kb ? b[0] : T(0);                        \
+    auto body = [&](auto A_const, auto B_const) {                                 \
+      constexpr bool KA = decltype(A_const)::value, KB = decltype(B_const)::value; \
+      for (int i = 0; i < n; ++i) {                                               \
+        const T va = KA ? sa : a[i];                                              \
+        const T vb = KB ? sb : b[i];                                              \
+        const T vc = c[i];                                                        \
+        (void)va;                                                                 \
+        (void)vb;                                                                 \
+        (void)vc;                                                                 \
+        d[i] = (EXPR);                                                            \
+      }                                                                           \
+    };                                                                            \
+    if (ka) {                                                                     \
+      if (kb) body(std::true_type{}, std::true_type{});                           \
+      else body(std::true_type{}, std::false_type{});                             \
+    } else {                                                                      \
+      if (kb) body(std::false_type{}, std::true_type{});                          \
+      else body(std::false_type{}, std::false_type{});                            \
+    }                                                                             \
+  }
+
+template <class T>
+void run(const Tape& t, int n, BatchLanes<T>& s) {
+  constexpr int kLanes = BatchLanes<T>::kLanes;
+  T* R = s.regs;
+  int32_t* err = s.err;
+  const char** msg = s.msg;
+  uint8_t* mask = s.mask;
+  for (int i = 0; i < n; ++i) err[i] = kBatchOk, mask[i] = 1;
+  const T eps = static_cast<T>(kEps);
+  const int nconst = static_cast<int>(t.constants().size());
+  int depth = 0;  // loops being executed: s.loop_pc[0..depth)
+
+  auto fail_where = [&](const Instr& in, int pc, const char* message, auto&& bad) {
+    const T* g = in.guard >= 0 ? R + in.guard * kLanes : nullptr;
+    for (int i = 0; i < n; ++i)
+      if (err[i] == kBatchOk && mask[i] && (!g || g[i] != 0) && in.guard != kGuardNever && bad(i))
+        err[i] = pc, msg[i] = message;
+  };
+
+  const int size = static_cast<int>(t.code.size());
+  for (int pc = 0; pc < size; ++pc) {
+    const Instr& in = t.code[pc];
+    T* d = in.dst >= 0 ? R + in.dst * kLanes : nullptr;
+    const T* a = in.a >= 0 ? R + in.a * kLanes : R;
+    const T* b = in.b >= 0 ? R + in.b * kLanes : R;
+    const T* c = in.c >= 0 ? R + in.c * kLanes : R;
+    switch (in.op) {
+      case Op::Mov:
+        if (depth > 0) {
+          for (int i = 0; i < n; ++i) d[i] = mask[i] ? a[i] : d[i];
+        } else {
+          HFX_LANES(va)
+        }
+        break;
+      case Op::Neg: HFX_LANES(-va) break;
+      case Op::Abs: HFX_LANES(std::fabs(va)) break;
+      case Op::Sqrt:
+        fail_where(in, pc, "square root of a negative value", [&](int i) { return a[i] < 0; });
+        HFX_LANES(std::sqrt(std::fabs(va)))
+        break;
+      case Op::SqrtRaw: HFX_LANES(std::sqrt(va)) break;
+      case Op::Square: HFX_LANES(va * va) break;
+      case Op::Exp: HFX_LANES(std::exp(va)) break;
+      case Op::Sin: HFX_LANES(std::sin(va)) break;
+      case Op::Cos: HFX_LANES(std::cos(va)) break;
+      case Op::Atan: HFX_LANES(std::atan(va)) break;
+      case Op::Sinh: HFX_LANES(std::sinh(va)) break;
+      case Op::Cosh: HFX_LANES(std::cosh(va)) break;
+      case Op::Tanh: HFX_LANES(std::tanh(va)) break;
+      case Op::Sign: HFX_LANES(va > 0 ? T(1) : (va < 0 ? T(-1) : T(0))) break;
+      case Op::Ceil: HFX_LANES(std::ceil(va)) break;
+      case Op::Floor: HFX_LANES(std::floor(va)) break;
+      case Op::Int: HFX_LANES(std::trunc(va)) break;
+      case Op::Frac: HFX_LANES(va - std::trunc(va)) break;
+      case Op::Truth: HFX_LANES(std::fabs(va) >= eps ? T(1) : T(0)) break;
+      case Op::Not: HFX_LANES(std::fabs(va) >= eps ? T(0) : T(1)) break;
+      case Op::Add: HFX_LANES(va + vb) break;
+      case Op::Sub: HFX_LANES(va - vb) break;
+      case Op::Mul: HFX_LANES(va * vb) break;
+      case Op::Div:
+        fail_where(in, pc, "division by zero (|divisor| < 1e-6)", [&](int i) { return std::fabs(b[i]) < eps; });
+        HFX_LANES(va / vb)
+        break;
+      case Op::DivRaw: HFX_LANES(va / vb) break;
+      case Op::PowRaw: HFX_LANES(std::pow(va, vb)) break;
+      case Op::Max: HFX_LANES(va > vb ? va : vb) break;
+      case Op::Min: HFX_LANES(va < vb ? va : vb) break;
+      case Op::Atan2: HFX_LANES(std::atan2(va, vb)) break;
+      case Op::Union: HFX_LANES(va + vb + std::sqrt(va * va + vb * vb)) break;
+      case Op::Inter: HFX_LANES(va + vb - std::sqrt(va * va + vb * vb)) break;
+      case Op::Diff: HFX_LANES(va - vb - std::sqrt(va * va + vb * vb)) break;
+      case Op::Lt: HFX_LANES(va < vb ? T(1) : T(0)) break;
+      case Op::Gt: HFX_LANES(va > vb ? T(1) : T(0)) break;
+      case Op::Le: HFX_LANES(va <= vb ? T(1) : T(0)) break;
+      case Op::Ge: HFX_LANES(va >= vb ? T(1) : T(0)) break;
+      case Op::Eq: HFX_LANES(std::fabs(va - vb) < eps ? T(1) : T(0)) break;
+      case Op::Ne: HFX_LANES(std::fabs(va - vb) < eps ? T(0) : T(1)) break;
+      case Op::And: HFX_LANES((std::fabs(va) >= eps && std::fabs(vb) >= eps) ? T(1) : T(0)) break;
+      case Op::Or: HFX_LANES((std::fabs(va) >= eps || std::fabs(vb) >= eps) ? T(1) : T(0)) break;
+      case Op::Select: HFX_LANES(va != 0 ? vb : vc) break;
+      case Op::Log: case Op::Logd: case Op::Tan: case Op::Asin: case Op::Acos: case Op::Pow: case Op::Mod:
+        run_scalar_op_lanes(t, in, pc, n, s);
+        break;
+      case Op::Assert:
+        fail_where(in, pc, t.strings[in.b].c_str(), [&](int i) { return a[i] == 0; });
+        break;
+      case Op::Load: {
+        const T* g = in.guard >= 0 ? R + in.guard * kLanes : nullptr;
+        for (int i = 0; i < n; ++i) {
+          double k = kernels::round_half_up(a[i]);
+          if (!(k >= 1 && k <= in.c)) {
+            if (err[i] == kBatchOk && mask[i] && (!g || g[i] != 0) && in.guard != kGuardNever)
+              err[i] = pc, msg[i] = "array index out of range";
+            k = 1;
+          }
+          d[i] = R[t.extra[in.b + static_cast<int>(k) - 1] * kLanes + i];
+        }
+        break;
+      }
+      case Op::Call: run_call_lanes(t, in, pc, n, s); break;
+      case Op::JumpIfNot: {
+        if (depth == 0 || s.loop_pc[depth - 1] != pc) {
+          s.loop_pc[depth] = pc;
+          uint8_t* saved = s.loop_saved + depth * kLanes;
+          for (int i = 0; i < n; ++i) saved[i] = mask[i];
+          ++depth;
+        }
+        bool any = false;
+        for (int i = 0; i < n; ++i) {
+          mask[i] = mask[i] && a[i] != 0 && err[i] == kBatchOk;
+          any |= mask[i];
+        }
+        if (!any) {
+          --depth;
+          const uint8_t* saved = s.loop_saved + depth * kLanes;
+          for (int i = 0; i < n; ++i) mask[i] = saved[i];
+          pc = in.b - 1;
+        }
+        break;
+      }
+      case Op::Jump: pc = in.b - 1; break;
+      case Op::LoopCheck: {
+        const double limit = static_cast<double>(t.loop_limit);
+        for (int i = 0; i < n; ++i) {
+          if (!mask[i]) continue;
+          d[i] += 1;
+          if (d[i] > limit && err[i] == kBatchOk)
+            err[i] = pc, msg[i] = "while loop stopped after the iteration limit (a runaway loop?)";
+        }
+        break;
+      }
+    }
+  }
+}
+
+#undef HFX_LANES
+
+template void run<float>(const Tape&, int, BatchLanes<float>&);
+template void run<double>(const Tape&, int, BatchLanes<double>&);
+
+}  // namespace hfx::HFX_BATCH_NS
