@@ -38,7 +38,11 @@ struct BatchCallPlan {
 template <class T>
 BatchEvaluator<T>::BatchEvaluator(std::shared_ptr<const Tape> tape)
     : tape_(std::move(tape)), run_(batch_run_for<T>(batch_simd_level())), call_(std::make_shared<BatchCallPlan>()) {
-  regs_.assign(static_cast<size_t>(tape_->num_regs) * kLanes, T(0));
+  // 64-byte aligned: each register then starts a cache line and an AVX-512 vector.
+  constexpr size_t kAlign = 64 / sizeof(T);
+  storage_.assign(static_cast<size_t>(tape_->num_regs) * kLanes + kAlign, T(0));
+  regs_ = storage_.data();
+  while (reinterpret_cast<uintptr_t>(regs_) % 64) ++regs_;
   for (size_t c = 0; c < tape_->constants().size(); ++c)
     std::fill_n(&regs_[c * kLanes], kLanes, static_cast<T>(tape_->constants()[c]));
   err_.resize(kLanes);
@@ -72,7 +76,7 @@ template <class T>
 void BatchEvaluator<T>::eval_pruned(const Tape& t, size_t n, const T* const* x, const T* const* s_in, T* f,
                                     T* const* s_out, int32_t* errors, const char** messages) {
   if (&t != tape_.get()) reserve_loops(t);
-  BatchLanes<T> lanes{regs_.data(), err_.data(), msg_.data(), mask_.data(), loop_pc_.data(), loop_saved_.data(),
+  BatchLanes<T> lanes{regs_, err_.data(), msg_.data(), mask_.data(), loop_pc_.data(), loop_saved_.data(),
                       call_.get()};
   for (size_t start = 0; start < n; start += kLanes) {
     int m = static_cast<int>(std::min<size_t>(kLanes, n - start));

@@ -21,15 +21,16 @@
 
 namespace hfx::HFX_BATCH_NS {
 
-// d[i] = EXPR(va, vb, vc). Constant operands are read as scalars: a large tape's
-// constants would otherwise fill the cache with broadcast copies.
+// d[i] = EXPR(va, vb, vc) for the nv lanes (n rounded up to kPad, see run()). Constant
+// operands are read as scalars: a large tape's constants would otherwise fill the cache
+// with broadcast copies.
 #define HFX_LANES(EXPR)                                                           \
   {                                                                               \
     const bool ka = in.a >= 0 && in.a < nconst, kb = in.b >= 0 && in.b < nconst; \
     const T sa = ka ? a[0] : T(0), sb = kb ? b[0] : T(0);                        \
     auto body = [&](auto A_const, auto B_const) {                                 \
       constexpr bool KA = decltype(A_const)::value, KB = decltype(B_const)::value; \
-      for (int i = 0; i < n; ++i) {                                               \
+      for (int i = 0; i < nv; ++i) {                                              \
         const T va = KA ? sa : a[i];                                              \
         const T vb = KB ? sb : b[i];                                              \
         const T vc = c[i];                                                        \
@@ -48,14 +49,21 @@ namespace hfx::HFX_BATCH_NS {
     }                                                                             \
   }
 
+// The elementwise loops run over nv = n rounded up to a multiple of kPad lanes, so that
+// they have no remainder loop at any vector width; the padding lanes compute on stale
+// values that no one reads (FP exceptions are masked) and stay out of masks and errors.
+constexpr int kPad = 16;
+
 template <class T>
 void run(const Tape& t, int n, BatchLanes<T>& s) {
   constexpr int kLanes = BatchLanes<T>::kLanes;
-  T* R = s.regs;
+  static_assert(kLanes % kPad == 0);
+  const int nv = (n + kPad - 1) & ~(kPad - 1);
+  T* R = static_cast<T*>(__builtin_assume_aligned(s.regs, 64));
   int32_t* err = s.err;
   const char** msg = s.msg;
   uint8_t* mask = s.mask;
-  for (int i = 0; i < n; ++i) err[i] = kBatchOk, mask[i] = 1;
+  for (int i = 0; i < nv; ++i) err[i] = kBatchOk, mask[i] = i < n;
   const T eps = static_cast<T>(kEps);
   const int nconst = static_cast<int>(t.constants().size());
   int depth = 0;  // loops being executed: s.loop_pc[0..depth)
