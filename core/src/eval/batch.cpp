@@ -15,6 +15,8 @@
 
 namespace hfx {
 
+const char* const kBatchNaNMessage = "the model's value is not a number (NaN) here";
+
 SourceLoc batch_error_location(const Tape& t, int32_t code) {
   if (code < 0 || code >= static_cast<int32_t>(t.code.size())) return {};
   const Instr& in = t.code[code];
@@ -77,7 +79,7 @@ void BatchEvaluator<T>::eval_pruned(const Tape& t, size_t n, const T* const* x, 
                                     T* const* s_out, int32_t* errors, const char** messages) {
   if (&t != tape_.get()) reserve_loops(t);
   BatchLanes<T> lanes{regs_, err_.data(), msg_.data(), mask_.data(), loop_pc_.data(), loop_saved_.data(),
-                      call_.get()};
+                      call_.get(), f, s_out, errors, messages, 0};
   for (size_t start = 0; start < n; start += kLanes) {
     int m = static_cast<int>(std::min<size_t>(kLanes, n - start));
     for (int i = 0; i < t.x_dim; ++i) std::copy_n(x[i] + start, m, &regs_[t.x_regs[i] * kLanes]);
@@ -86,20 +88,8 @@ void BatchEvaluator<T>::eval_pruned(const Tape& t, size_t n, const T* const* x, 
       if (s_in) std::copy_n(s_in[i] + start, m, r);
       else std::fill_n(r, m, T(0));
     }
+    lanes.start = start;
     run_(t, m, lanes);
-    const T* fr = &regs_[t.f_reg * kLanes];
-    for (int k = 0; k < m; ++k) {
-      int32_t e = err_[k];
-      if (e == kBatchOk && std::isnan(fr[k])) e = kBatchNaN;
-      for (int i = 0; i < t.s_dim && e == kBatchOk; ++i)
-        if (std::isnan(regs_[t.s_out_regs[i] * kLanes + k])) e = kBatchNaN;
-      f[start + k] = e == kBatchOk ? fr[k] : T(0);
-      if (s_out)
-        for (int i = 0; i < t.s_dim; ++i) s_out[i][start + k] = e == kBatchOk ? regs_[t.s_out_regs[i] * kLanes + k] : T(0);
-      if (errors) errors[start + k] = e;
-      if (messages)
-        messages[start + k] = e == kBatchOk ? nullptr : e == kBatchNaN ? "the model's value is not a number (NaN) here" : msg_[k];
-    }
   }
 }
 

@@ -21,9 +21,20 @@ struct BatchLanes {
   int* loop_pc;        // the JumpIfNot of each loop being executed, innermost last
   uint8_t* loop_saved;  // the mask on entry of each of them, kLanes each
   BatchCallPlan* call;  // scratch of the Call path
+  // Where the batch's results go (eval()'s arrays, offset by the batch's first point);
+  // s_out, errors and messages may be nullptr.
+  T* f;
+  T* const* s_out;
+  int32_t* errors;
+  const char** messages;
+  size_t start;
 };
 
-// One batch of n <= kLanes points over tape t; registers already hold x and s.
+// The message of kBatchNaN (one string for every level, so that pointers compare equal).
+extern const char* const kBatchNaNMessage;
+
+// One batch of n <= kLanes points over tape t (registers already hold x and s), results
+// written to s.f, s.s_out, s.errors and s.messages.
 template <class T>
 using BatchRunFn = void (*)(const Tape& t, int n, BatchLanes<T>& s);
 

@@ -49,6 +49,9 @@ namespace hfx::HFX_BATCH_NS {
     }                                                                             \
   }
 
+template <class T>
+void finish(const Tape& t, int n, BatchLanes<T>& s);
+
 // The elementwise loops run over nv = n rounded up to a multiple of kPad lanes, so that
 // they have no remainder loop at any vector width; the padding lanes compute on stale
 // values that no one reads (FP exceptions are masked) and stay out of masks and errors.
@@ -189,9 +192,38 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
       }
     }
   }
+  finish(t, n, s);
 }
 
 #undef HFX_LANES
+
+// The batch's results: a point whose F or s[] is NaN gets kBatchNaN, an error point F = 0
+// and s = 0. Whole-array passes with selects (no per-lane branches), so they vectorise.
+template <class T>
+void finish(const Tape& t, int n, BatchLanes<T>& s) {
+  constexpr int kLanes = BatchLanes<T>::kLanes;
+  const T* R = s.regs;
+  int32_t* e = s.err;
+  const T* fr = R + t.f_reg * kLanes;
+  for (int k = 0; k < n; ++k) e[k] = e[k] == kBatchOk && std::isnan(fr[k]) ? kBatchNaN : e[k];
+  for (int i = 0; i < t.s_dim; ++i) {
+    const T* sr = R + t.s_out_regs[i] * kLanes;
+    for (int k = 0; k < n; ++k) e[k] = e[k] == kBatchOk && std::isnan(sr[k]) ? kBatchNaN : e[k];
+  }
+  T* f = s.f + s.start;
+  for (int k = 0; k < n; ++k) f[k] = e[k] == kBatchOk ? fr[k] : T(0);
+  if (s.s_out)
+    for (int i = 0; i < t.s_dim; ++i) {
+      const T* sr = R + t.s_out_regs[i] * kLanes;
+      T* out = s.s_out[i] + s.start;
+      for (int k = 0; k < n; ++k) out[k] = e[k] == kBatchOk ? sr[k] : T(0);
+    }
+  if (s.errors)
+    for (int k = 0; k < n; ++k) s.errors[s.start + k] = e[k];
+  if (s.messages)
+    for (int k = 0; k < n; ++k)
+      s.messages[s.start + k] = e[k] == kBatchOk ? nullptr : e[k] == kBatchNaN ? kBatchNaNMessage : s.msg[k];
+}
 
 template void run<float>(const Tape&, int, BatchLanes<float>&);
 template void run<double>(const Tape&, int, BatchLanes<double>&);
