@@ -31,3 +31,7 @@ foreach(script ${HFX_POV_TESTS})
   add_test(NAME pov.${name} COMMAND bash ${script} $<TARGET_FILE:hfx_cli> ${CMAKE_SOURCE_DIR} ${HFX_SHARED_DIR}
            $<TARGET_FILE:hfx_pov_mask>)
 endforeach()
+
+# The per-level batch objects share no code with the rest of the program (see the script).
+add_test(NAME simd.level_objects_share_no_code
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simd_symbols.sh "$<TARGET_OBJECTS:hfx_core>")
