@@ -13,6 +13,8 @@ packages=(
   libpng-dev python3 python3-numpy
   # hosts (later issues): OpenVDB bakes, colour management, threads, POV-Ray, Blender
   libopenvdb-dev python3-openvdb libtbb-dev libopencolorio-dev opencolorio-tools povray blender
+  # mesh files (hfx mesh, hfx paint)
+  libopenmesh-dev
 )
 
 missing=()

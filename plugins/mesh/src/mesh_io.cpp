@@ -1,0 +1,268 @@
+// mesh_io.h over OpenMesh 9. OpenMesh's readers report problems on its global error stream
+// (omerr) and still return true; that stream is captured during a read so that a file with
+// bad faces becomes an error instead of a silently smaller mesh.
+#include "hfx/mesh/mesh_io.h"
+
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+
+#include "atomic_file.h"
+
+namespace hfx::mesh {
+
+namespace {
+
+struct Traits : OpenMesh::DefaultTraits {
+  typedef OpenMesh::Vec4f Color;  // float RGBA (OpenMesh's uchar/float PLY colours both map to it)
+};
+using OMesh = OpenMesh::PolyMesh_ArrayKernelT<Traits>;
+
+std::string lower_extension(const std::string& path) {
+  size_t slash = path.find_last_of('/');
+  size_t dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+  std::string ext = path.substr(dot);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+const char* extension_of(MeshFormat f) {
+  switch (f) {
+    case MeshFormat::Ply: return ".ply";
+    case MeshFormat::Obj: return ".obj";
+    case MeshFormat::Off: return ".off";
+    case MeshFormat::Stl: return ".stl";
+  }
+  return "";
+}
+
+// OpenMesh's omerr and omlog are process-wide: one read at a time redirects them.
+std::mutex g_stream_mutex;
+
+class CapturedErrors {
+ public:
+  CapturedErrors() : lock_(g_stream_mutex) {
+    ::omerr().disconnect(std::cerr);
+    ::omerr().connect(text_);
+    ::omlog().disable();
+  }
+  ~CapturedErrors() {
+    ::omerr().flush();
+    ::omerr().disconnect(text_);
+    ::omerr().connect(std::cerr);
+    ::omlog().enable();
+  }
+  // What OpenMesh complained about, one message per line, without the notes about faces
+  // its importer kept by copying vertices (counted in `recovered`).
+  std::string text(long* recovered) {
+    ::omerr().flush();
+    std::istringstream lines(text_.str());
+    std::string line, out;
+    long kept = 0;
+    while (std::getline(lines, line)) {
+      if (line.empty()) continue;
+      if (line.rfind("PolyMeshT::add_face:", 0) == 0) {  // complex edge/vertex: re-added with copies
+        ++kept;
+        continue;
+      }
+      out += (out.empty() ? "" : "; ") + line;
+    }
+    if (recovered) *recovered = kept;
+    return out;
+  }
+
+ private:
+  std::lock_guard<std::mutex> lock_;
+  std::ostringstream text_;
+};
+
+float finite_or_zero(float v) { return std::isfinite(v) ? v : 0.0f; }
+
+}  // namespace
+
+MeshFormat format_of(const std::string& path, bool for_writing) {
+  std::string ext = lower_extension(path);
+  if (ext == ".ply") return MeshFormat::Ply;
+  if (ext == ".obj") return MeshFormat::Obj;
+  if (!for_writing && ext == ".off") return MeshFormat::Off;
+  if (!for_writing && ext == ".stl") return MeshFormat::Stl;
+  std::string what = ext.empty() ? "has no extension" : "has the unknown extension '" + ext + "'";
+  if (for_writing)
+    throw MeshError("'" + path + "' " + what + "; write a mesh as .ply (binary, vertex colours) or .obj");
+  throw MeshError("'" + path + "' " + what + "; hfx reads meshes from .ply, .obj, .off and .stl files");
+}
+
+Mesh read_mesh(const std::string& path, ReadInfo* info) {
+  MeshFormat format = format_of(path, false);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw MeshError("cannot read '" + path + "': " + std::strerror(errno));
+  OMesh om;
+  om.request_vertex_colors();
+  OpenMesh::IO::Options options = OpenMesh::IO::Options::VertexColor;
+  bool ok;
+  std::string complaints;
+  long recovered = 0;
+  {
+    CapturedErrors errors;
+    try {
+      // STL by name: OpenMesh tells ASCII from binary STL by the file's size.
+      ok = format == MeshFormat::Stl ? OpenMesh::IO::read_mesh(om, path, options)
+                                     : OpenMesh::IO::read_mesh(om, in, extension_of(format), options);
+    } catch (const std::bad_alloc&) {
+      throw MeshError("cannot read '" + path + "': out of memory (does its header claim more elements than it holds?)");
+    }
+    complaints = errors.text(&recovered);
+  }
+  if (!ok) {
+    throw MeshError("cannot read '" + path + "' as a " + std::string(extension_of(format) + 1) + " mesh" +
+                    (complaints.empty() ? std::string(" (not a valid file of that format?)") : ": " + complaints));
+  }
+  if (!complaints.empty())
+    throw MeshError("'" + path + "' is malformed: " + complaints + "; repair or re-export the mesh");
+  if (om.n_vertices() == 0)
+    throw MeshError("'" + path + "' holds no vertices (an empty file, or not a mesh?)");
+
+  Mesh mesh;
+  mesh.points.reserve(om.n_vertices());
+  for (auto v : om.vertices()) {
+    const auto& p = om.point(v);
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+      throw MeshError("'" + path + "': vertex " + std::to_string(v.idx()) + " has a non-finite coordinate");
+    mesh.points.push_back({p[0], p[1], p[2]});
+  }
+  mesh.face_vertices.reserve(om.n_faces() * 4);
+  mesh.face_starts.reserve(om.n_faces() + 1);
+  for (auto f : om.faces()) {
+    for (auto v : om.fv_range(f)) mesh.face_vertices.push_back(static_cast<uint32_t>(v.idx()));
+    mesh.face_starts.push_back(static_cast<uint32_t>(mesh.face_vertices.size()));
+  }
+  // STL has no colours (OpenMesh leaves the option as it was asked for).
+  bool colors = format != MeshFormat::Stl && options.check(OpenMesh::IO::Options::VertexColor);
+  if (colors) {
+    mesh.set_color_channels(3);
+    for (auto v : om.vertices()) {
+      const auto& c = om.color(v);
+      for (int k = 0; k < 3; ++k) mesh.colors[static_cast<size_t>(v.idx()) * 3 + k] = finite_or_zero(c[k]);
+    }
+  }
+  if (info) {
+    info->had_colors = colors;
+    info->split_faces = recovered;
+  }
+  return mesh;
+}
+
+namespace {
+
+void check_mesh(const std::string& path, const Mesh& mesh) {
+  if (mesh.points.empty()) throw MeshError("nothing to write to '" + path + "': the mesh has no vertices");
+  if (mesh.color_channels != 0 && mesh.color_channels != 3 && mesh.color_channels != 4)
+    throw MeshError("internal: a mesh with " + std::to_string(mesh.color_channels) + " colour channels");
+  if (mesh.colors.size() != mesh.points.size() * static_cast<size_t>(mesh.color_channels))
+    throw MeshError("internal: the mesh's colour array does not match its vertex count");
+  for (uint32_t v : mesh.face_vertices)
+    if (v >= mesh.points.size()) throw MeshError("internal: a face refers to vertex " + std::to_string(v) + " of " +
+                                                 std::to_string(mesh.points.size()));
+}
+
+void write_ply(std::ostream& out, const Mesh& mesh, const WriteOptions& options) {
+  OMesh om;
+  const int channels = mesh.color_channels;
+  if (channels) om.request_vertex_colors();
+  om.reserve(mesh.points.size(), mesh.face_vertices.size(), mesh.face_count());
+  const bool uchar = options.color_type == ColorType::UChar;
+  auto color_of = [&](size_t v) {
+    OMesh::Color c(0, 0, 0, 1);
+    for (int k = 0; k < channels; ++k) {
+      float x = finite_or_zero(mesh.colors[v * channels + k]);
+      // OpenMesh rounds x*255 to a byte without clamping: clamp first.
+      c[k] = uchar ? std::clamp(x, 0.0f, 1.0f) : x;
+    }
+    return c;
+  };
+  for (size_t v = 0; v < mesh.points.size(); ++v) {
+    const auto& p = mesh.points[v];
+    auto h = om.add_vertex(OMesh::Point(p[0], p[1], p[2]));
+    if (channels) om.set_color(h, color_of(v));
+  }
+  std::vector<OMesh::VertexHandle> corners;
+  for (size_t f = 0; f < mesh.face_count(); ++f) {
+    corners.clear();
+    for (uint32_t v : mesh.face(f)) corners.push_back(OMesh::VertexHandle(static_cast<int>(v)));
+    if (om.add_face(corners).is_valid()) continue;
+    // A face the half-edge structure cannot hold (a non-manifold edge or vertex, a repeated
+    // corner) is kept with copies of its vertices, as OpenMesh's own readers do.
+    for (auto& c : corners) {
+      auto copy = om.add_vertex(om.point(c));
+      if (channels) om.set_color(copy, om.color(c));
+      c = copy;
+    }
+    om.add_face(corners);
+  }
+  OpenMesh::IO::Options opt = OpenMesh::IO::Options::Binary;
+  if (channels) opt += OpenMesh::IO::Options::VertexColor;
+  if (channels == 4) opt += OpenMesh::IO::Options::ColorAlpha;
+  if (channels && !uchar) opt += OpenMesh::IO::Options::ColorFloat;
+  bool ok;
+  std::string complaints;
+  {
+    CapturedErrors errors;
+    ok = OpenMesh::IO::write_mesh(om, out, ".ply", opt);
+    complaints = errors.text(nullptr);
+  }
+  if (!ok) throw MeshError("the PLY writer failed" + (complaints.empty() ? std::string() : ": " + complaints));
+}
+
+// OBJ by hand: OpenMesh's OBJ writer has no vertex colours, and the format is one line per
+// element. Colours use the `v x y z r g b` extension; OBJ has no alpha there.
+void write_obj(std::ostream& out, const Mesh& mesh) {
+  out << "# written by hfx: " << mesh.points.size() << " vertices, " << mesh.face_count() << " faces"
+      << (mesh.color_channels ? ", vertex colours as 'v x y z r g b'" : "") << "\n";
+  char line[160];
+  auto put = [&](char*& p, float x) {
+    *p++ = ' ';
+    p = std::to_chars(p, line + sizeof line, finite_or_zero(x)).ptr;  // shortest round-trip form
+  };
+  for (size_t v = 0; v < mesh.points.size(); ++v) {
+    char* p = line;
+    *p++ = 'v';
+    for (float x : mesh.points[v]) put(p, x);
+    for (int k = 0; k < std::min(mesh.color_channels, 3); ++k) put(p, mesh.colors[v * mesh.color_channels + k]);
+    *p++ = '\n';
+    out.write(line, p - line);
+  }
+  for (size_t f = 0; f < mesh.face_count(); ++f) {
+    out << 'f';
+    for (uint32_t v : mesh.face(f)) out << ' ' << (v + 1);
+    out << '\n';
+  }
+}
+
+}  // namespace
+
+void write_mesh(const std::string& path, const Mesh& mesh, const WriteOptions& options) {
+  MeshFormat format = format_of(path, true);
+  check_mesh(path, mesh);
+  AtomicFile file(path);
+  try {
+    if (format == MeshFormat::Ply)
+      write_ply(file.stream(), mesh, options);
+    else
+      write_obj(file.stream(), mesh);
+  } catch (const MeshError& e) {
+    throw MeshError("cannot write '" + path + "': " + e.what());
+  }
+  file.commit();
+}
+
+}  // namespace hfx::mesh

@@ -1,0 +1,215 @@
+// paint.h: attributes at mesh vertices -> RGB(A), in parallel blocks of one batch each.
+#include "hfx/mesh/paint.h"
+
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <climits>
+#include <cmath>
+#include <mutex>
+#include <stdexcept>
+
+#include "hfx/batch.h"
+
+namespace hfx::mesh {
+
+namespace {
+
+// "s3" -> 2 (0-based), checked against s_dim.
+int attribute_index(const std::string& word, const std::string& spec, int s_dim) {
+  std::string w = word;
+  if (w.size() < 2 || (w[0] != 's' && w[0] != 'S') ||
+      !std::all_of(w.begin() + 1, w.end(), [](unsigned char c) { return std::isdigit(c); }) || w.size() > 8)
+    throw std::invalid_argument("--map: '" + spec + "': '" + word +
+                                "' is not an attribute; write s1, s2, ... (e.g. --map s1,s2,s3=color)");
+  int i = std::stoi(w.substr(1));
+  if (i < 1 || i > s_dim)
+    throw std::invalid_argument("--map: '" + spec + "': " + word + " does not exist; the object has s[" +
+                                std::to_string(s_dim) + "] (s1..s" + std::to_string(s_dim) + ")");
+  return i - 1;
+}
+
+}  // namespace
+
+ColorMap parse_color_map(const std::vector<std::string>& maps, int s_dim, const std::string& object_name) {
+  ColorMap map;
+  if (maps.empty()) {
+    if (s_dim >= 3) map.color = {0, 1, 2};
+    return map;
+  }
+  if (s_dim == 0)
+    throw std::invalid_argument("--map: object '" + object_name +
+                                "' declares no s[] attributes to map; drop --map (the mesh gets no colours)");
+  for (const std::string& spec : maps) {
+    size_t eq = spec.find('=');
+    if (eq == std::string::npos)
+      throw std::invalid_argument("--map: '" + spec + "' needs a target: sI,sJ,sK=color or sI=opacity");
+    std::string target = spec.substr(eq + 1);
+    std::transform(target.begin(), target.end(), target.begin(), [](unsigned char c) { return std::tolower(c); });
+    std::vector<int> indices;
+    size_t start = 0;
+    const std::string list = spec.substr(0, eq);
+    while (true) {
+      size_t comma = list.find(',', start);
+      indices.push_back(attribute_index(list.substr(start, comma == std::string::npos ? comma : comma - start), spec, s_dim));
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+    if (target == "color" || target == "colour") {
+      if (indices.size() != 3 && indices.size() != 1)
+        throw std::invalid_argument("--map: '" + spec + "': a colour takes three attributes (RGB) or one (grey)");
+      if (!map.color.empty()) throw std::invalid_argument("--map: the colour is mapped twice ('" + spec + "')");
+      map.color = indices;
+    } else if (target == "opacity" || target == "alpha") {
+      if (indices.size() != 1) throw std::invalid_argument("--map: '" + spec + "': opacity takes one attribute");
+      if (map.opacity >= 0) throw std::invalid_argument("--map: the opacity is mapped twice ('" + spec + "')");
+      map.opacity = indices[0];
+    } else {
+      throw std::invalid_argument("--map: '" + spec + "': mesh files carry 'color' and 'opacity' only (got '" +
+                                  spec.substr(eq + 1) + "'); bake other attributes to grids with hfx vdb");
+    }
+  }
+  return map;
+}
+
+PaintResult paint_vertices(const std::shared_ptr<const Tape>& tape, Mesh& mesh, const PaintRequest& req) {
+  PaintResult result;
+  const int channels = req.map.channels();
+  if (channels == 0) {
+    mesh.set_color_channels(0);
+    return result;
+  }
+  if (tape->x_dim < 3)
+    throw std::invalid_argument("the object has x[" + std::to_string(tape->x_dim) +
+                                "]; painting a mesh needs at least three coordinates");
+  auto start = std::chrono::steady_clock::now();
+  const size_t n = mesh.points.size();
+  const int sd = tape->s_dim;
+  const int xd = tape->x_dim;
+  mesh.set_color_channels(channels, 0.0f);
+  std::vector<float> rgb(n * 3, 0.0f);    // the mapped colour, converted below
+  std::vector<uint8_t> failed(n, 0);
+  std::atomic<long> errors{0};
+  std::mutex first_mutex;
+  size_t first_index = SIZE_MAX;
+  const char* first_message = nullptr;
+  int32_t first_code = kBatchOk;
+
+  struct Worker {
+    BatchEvaluator<double> eval;
+    std::vector<double> x, s, s_in, f;
+    std::vector<int32_t> codes;
+    std::vector<const char*> messages;
+    explicit Worker(const std::shared_ptr<const Tape>& t) : eval(t) {}
+  };
+  tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(tape); });
+  constexpr size_t kBlock = BatchEvaluator<double>::kLanes;
+  const size_t blocks = (n + kBlock - 1) / kBlock;
+
+  auto run_block = [&](size_t b) {
+    Worker& w = workers.local();
+    const size_t lo = b * kBlock, m = std::min(kBlock, n - lo);
+    w.x.resize(size_t(xd) * kBlock);
+    w.s.resize(size_t(sd) * kBlock);
+    w.f.resize(kBlock);
+    w.codes.resize(kBlock);
+    w.messages.resize(kBlock);
+    std::vector<const double*> xs(xd);
+    std::vector<double*> ss(sd);
+    std::vector<const double*> sin(sd);
+    for (int k = 0; k < xd; ++k) xs[k] = w.x.data() + size_t(k) * kBlock;
+    for (int k = 0; k < sd; ++k) ss[k] = w.s.data() + size_t(k) * kBlock;
+    if (!req.s_in.empty()) {
+      w.s_in.resize(size_t(sd) * kBlock);
+      for (int k = 0; k < sd; ++k) {
+        std::fill_n(w.s_in.data() + size_t(k) * kBlock, m, k < int(req.s_in.size()) ? req.s_in[k] : 0.0);
+        sin[k] = w.s_in.data() + size_t(k) * kBlock;
+      }
+    }
+    for (size_t i = 0; i < m; ++i) {
+      const auto& p = mesh.points[lo + i];
+      double q[3] = {p[0], p[1], p[2]};
+      if (req.transform) {
+        const auto& t = *req.transform;
+        for (int r = 0; r < 3; ++r) q[r] = t[r * 4] * p[0] + t[r * 4 + 1] * p[1] + t[r * 4 + 2] * p[2] + t[r * 4 + 3];
+      }
+      for (int k = 0; k < xd; ++k) w.x[size_t(k) * kBlock + i] = k < 3 ? q[k] : (k < int(req.at.size()) ? req.at[k] : 0.0);
+    }
+    w.eval.eval(m, xs.data(), req.s_in.empty() ? nullptr : sin.data(), w.f.data(), ss.data(), w.codes.data(),
+                w.messages.data());
+    long block_errors = 0;
+    for (size_t i = 0; i < m; ++i) {
+      const size_t v = lo + i;
+      bool bad = w.codes[i] != kBatchOk;
+      float c[4] = {0, 0, 0, 1};
+      if (!bad) {
+        auto attr = [&](int a) { return w.s[size_t(a) * kBlock + i]; };
+        if (req.map.color.size() == 3)
+          for (int k = 0; k < 3; ++k) c[k] = static_cast<float>(attr(req.map.color[k]));
+        else if (req.map.color.size() == 1)
+          c[0] = c[1] = c[2] = static_cast<float>(attr(req.map.color[0]));
+        if (req.map.opacity >= 0) c[3] = static_cast<float>(attr(req.map.opacity));
+        for (float x : c) bad = bad || !std::isfinite(x);
+      }
+      if (bad) {
+        failed[v] = 1;
+        ++block_errors;
+        std::lock_guard<std::mutex> lock(first_mutex);
+        if (v < first_index) {
+          first_index = v;
+          first_message = w.codes[i] == kBatchOk ? nullptr : w.messages[i];
+          first_code = w.codes[i];
+        }
+        continue;
+      }
+      for (int k = 0; k < 3; ++k) rgb[v * 3 + k] = c[k];
+      if (channels == 4) mesh.colors[v * 4 + 3] = c[3];
+    }
+    errors += block_errors;
+  };
+  auto run_all = [&] { tbb::parallel_for(size_t(0), blocks, run_block); };
+  if (req.threads > 0)
+    tbb::task_arena(req.threads).execute(run_all);
+  else
+    run_all();
+
+  if (req.converter && !req.converter->is_noop()) req.converter->apply(rgb.data(), n);
+  long clamped = 0;
+  for (size_t v = 0; v < n; ++v) {
+    float* out = &mesh.colors[v * channels];
+    if (failed[v]) {
+      std::copy(kErrorColor, kErrorColor + 3, out);
+      if (channels == 4) out[3] = 1.0f;
+      continue;
+    }
+    bool outside = false;
+    for (int k = 0; k < 3; ++k) {
+      float x = rgb[v * 3 + k];
+      if (!std::isfinite(x)) x = 0.0f;  // OCIO of a finite colour is finite; kept as a guard
+      outside = outside || x < 0.0f || x > 1.0f;
+      out[k] = x;
+    }
+    if (channels == 4) outside = outside || out[3] < 0.0f || out[3] > 1.0f;
+    clamped += outside;
+  }
+  result.errors = errors.load();
+  result.clamped = clamped;
+  if (first_index != SIZE_MAX) {
+    if (first_code == kBatchOk)
+      result.first_error = "an attribute is not a finite number";
+    else if (first_code == kBatchNaN || !first_message)
+      result.first_error = "the value is not a number (NaN)";
+    else {
+      result.first_error = first_message;
+      result.first_error_loc = batch_error_location(*tape, first_code);
+    }
+  }
+  result.eval_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace hfx::mesh

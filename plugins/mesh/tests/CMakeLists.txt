@@ -1,0 +1,11 @@
+# hfx_mesh_tests: mesh files and painting (OpenMesh, no OpenVDB); the polygoniser's tests join
+# it when plugins/vdb_export provides hfx_vdb (they need OpenVDB).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(GLOB HFX_MESH_TEST_SOURCES CONFIGURE_DEPENDS *_test.cpp)
+add_executable(hfx_mesh_tests ${HFX_MESH_TEST_SOURCES})
+target_link_libraries(hfx_mesh_tests PRIVATE hfx_mesh hfx_color GTest::gtest GTest::gtest_main)
+target_include_directories(hfx_mesh_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+target_compile_options(hfx_mesh_tests PRIVATE ${HFX_WARNINGS})
+target_compile_definitions(hfx_mesh_tests PRIVATE HFX_SHARED_DIR="${HFX_SHARED_DIR}" HFX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(hfx_mesh_tests TEST_PREFIX mesh. DISCOVERY_TIMEOUT 60)
