@@ -30,6 +30,7 @@ struct Command {
   int (*run)(const std::vector<std::string>& words);
 };
 extern const Command kCheckCommand, kInfoCommand, kEvalCommand, kSliceCommand;
+extern const Command kMeshCommand, kPaintCommand;
 
 // Parses a whole string as one finite number.
 bool parse_number(std::string_view text, double& out);

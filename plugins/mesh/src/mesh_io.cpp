@@ -96,6 +96,8 @@ MeshFormat format_of(const std::string& path, bool for_writing) {
   if (ext == ".obj") return MeshFormat::Obj;
   if (!for_writing && ext == ".off") return MeshFormat::Off;
   if (!for_writing && ext == ".stl") return MeshFormat::Stl;
+  if (for_writing && (ext == ".off" || ext == ".stl"))
+    throw MeshError("'" + path + "': hfx writes meshes with vertex colours as .ply (binary) or .obj, not " + ext);
   std::string what = ext.empty() ? "has no extension" : "has the unknown extension '" + ext + "'";
   if (for_writing)
     throw MeshError("'" + path + "' " + what + "; write a mesh as .ply (binary, vertex colours) or .obj");
@@ -185,8 +187,9 @@ void write_ply(std::ostream& out, const Mesh& mesh, const WriteOptions& options)
     OMesh::Color c(0, 0, 0, 1);
     for (int k = 0; k < channels; ++k) {
       float x = finite_or_zero(mesh.colors[v * channels + k]);
-      // OpenMesh rounds x*255 to a byte without clamping: clamp first.
-      c[k] = uchar ? std::clamp(x, 0.0f, 1.0f) : x;
+      // Bytes are round(clamp(x) * 255), computed here (OpenMesh neither clamps nor rounds in
+      // double); k/255 then converts back to exactly k in OpenMesh's writer.
+      c[k] = uchar ? static_cast<float>(std::lround(std::clamp(double(x), 0.0, 1.0) * 255.0)) / 255.0f : x;
     }
     return c;
   };

@@ -111,7 +111,7 @@ TEST(MeshIo, BinaryPlyLayout) {
     for (int k = 0; k < 3; ++k) EXPECT_EQ(p[k], m.points[v][k]);
     const auto* c = reinterpret_cast<const unsigned char*>(body + v * 15 + 12);
     for (int k = 0; k < 3; ++k) {
-      float want = std::clamp(m.colors[v * 3 + k], 0.0f, 1.0f) * 255.0f;
+      double want = double(std::clamp(m.colors[v * 3 + k], 0.0f, 1.0f)) * 255.0;
       EXPECT_EQ(c[k], static_cast<unsigned char>(std::lround(want))) << "vertex " << v << " channel " << k;
     }
   }
@@ -207,7 +207,7 @@ TEST(MeshIo, Formats) {
   EXPECT_EQ(format_of("a/b.PLY", true), MeshFormat::Ply);
   EXPECT_EQ(format_of("b.obj", true), MeshFormat::Obj);
   EXPECT_EQ(format_of("b.stl", false), MeshFormat::Stl);
-  EXPECT_NE(error_of([] { format_of("b.stl", true); }).find("write a mesh as .ply"), std::string::npos);
+  EXPECT_NE(error_of([] { format_of("b.stl", true); }).find("not .stl"), std::string::npos);
   EXPECT_NE(error_of([] { format_of("b.fbx", false); }).find("unknown extension '.fbx'"), std::string::npos);
   EXPECT_NE(error_of([] { format_of("dir.x/mesh", false); }).find("has no extension"), std::string::npos);
 }

@@ -1,0 +1,88 @@
+#include "mesh_options.h"
+
+#include <cmath>
+#include <iostream>
+#include <stdexcept>
+
+namespace hfx::cli {
+
+std::vector<OptionSpec> mesh_colour_options() {
+  return {{"--map"}, {"--colorspace"}, {"--target-colorspace"}, {"--ocio-config"}, {"--float-colors", false}};
+}
+
+MeshColours mesh_colours(const Args& args, const Model& model, const ObjectInfo& info) {
+  MeshColours c;
+  try {
+    c.map = hfx::mesh::parse_color_map(args.all("--map"), info.s_dim, info.name);
+  } catch (const std::invalid_argument& e) {
+    throw usage_error(e.what());
+  }
+  if (args.has("--float-colors")) c.write.color_type = hfx::mesh::ColorType::Float;
+  if (c.map.empty()) {
+    if (args.get("--colorspace") || args.get("--target-colorspace") || args.has("--float-colors"))
+      throw usage_error("object '" + info.name + "' has no colour to write (" +
+                        (info.s_dim == 0 ? std::string("it declares no s[]")
+                                         : "s[" + std::to_string(info.s_dim) + "] has fewer than three attributes") +
+                        "); add --map sI=color, or drop the colour options");
+    return c;
+  }
+  // Colours are authored in --colorspace, else the model's `-- colorspace:` line, else sRGB.
+  std::string from = args.get("--colorspace").value_or(model.program->declared_colorspace());
+  if (from.empty()) from = hfx::color::kModelSpace;
+  std::string to = args.get("--target-colorspace").value_or(kMeshTargetSpace);
+  try {
+    hfx::color::Config config = hfx::color::Config::load(args.get("--ocio-config").value_or(""));
+    c.converter = config.converter(from, to);
+  } catch (const hfx::color::ColorError& e) {
+    throw usage_error(e.what());
+  }
+  return c;
+}
+
+std::vector<double> mesh_fixed_coordinates(const Args& args, const ObjectInfo& info, const char* command) {
+  std::vector<double> x(static_cast<size_t>(info.x_dim), 0.0);
+  if (info.x_dim < 3)
+    throw usage_error(std::string(command) + ": object '" + info.name + "' has x[" + std::to_string(info.x_dim) +
+                      "]; meshes live in three coordinates x[1..3]");
+  for (const std::string& list : args.all("--at")) {
+    size_t start = 0;
+    while (true) {
+      size_t comma = list.find(',', start);
+      std::string item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      size_t eq = item.find('=');
+      double k, v;
+      if (eq == std::string::npos || !parse_number(item.substr(0, eq), k) || k != std::floor(k) || std::fabs(k) > 1e6 ||
+          !parse_number(item.substr(eq + 1), v))
+        throw usage_error("--at: '" + list + "' is not a list of k=value (e.g. 4=0.5)");
+      int axis = static_cast<int>(k);
+      if (axis < 1 || axis > info.x_dim)
+        throw usage_error("--at: coordinate " + std::to_string(axis) + " does not exist; object '" + info.name +
+                          "' has x[" + std::to_string(info.x_dim) + "]");
+      if (axis <= 3)
+        throw usage_error("--at: coordinate " + std::to_string(axis) +
+                          " comes from the mesh's points; fix only x[4] and up");
+      x[axis - 1] = v;
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+  }
+  return x;
+}
+
+int mesh_threads(const Args& args) {
+  auto t = args.get("--threads");
+  if (!t) return 0;
+  double v;
+  if (!parse_number(*t, v) || v != std::floor(v) || v < 1 || v > 1024)
+    throw usage_error("--threads: '" + *t + "' must be a whole number 1..1024");
+  return static_cast<int>(v);
+}
+
+void warn_vertex_errors(const hfx::mesh::PaintResult& r, size_t vertices, const Tape& tape) {
+  if (r.errors == 0) return;
+  std::cerr << "hfx: warning: " << r.errors << " of " << vertices
+            << " vertices had runtime errors (painted magenta); the first: "
+            << runtime_error_text(tape, r.first_error, r.first_error_loc) << "\n";
+}
+
+}  // namespace hfx::cli
