@@ -28,6 +28,8 @@ if(HFX_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+# After enable_testing(): the plugins register their own test binaries.
+add_subdirectory(plugins/vdb_export)
 if(HFX_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -12,7 +12,8 @@ packages=(
   # core and cli (PNG slices)
   libpng-dev python3 python3-numpy
   # hosts (later issues): OpenVDB bakes, colour management, threads, POV-Ray, Blender
-  libopenvdb-dev python3-openvdb libtbb-dev libopencolorio-dev opencolorio-tools povray blender
+  # (OpenVDB's CMake Find module also wants Boost.Iostreams)
+  libopenvdb-dev libboost-iostreams-dev python3-openvdb libtbb-dev libopencolorio-dev opencolorio-tools povray blender
 )
 
 missing=()

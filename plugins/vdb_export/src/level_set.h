@@ -1,0 +1,45 @@
+// The geometry phase of a bake: the tape's surface F = 0 as an OpenVDB narrow-band level set.
+// Internal to plugins/vdb_export (includes OpenVDB); hosts use hfx/vdb/bake.h.
+//
+//   hfx::BoxRequest box = hfx::BoxRequest::cube(-1.2, 1.2, 257);   // voxel size 2.4/256
+//   openvdb::FloatGrid::Ptr surface = hfx::vdb::bake_level_set(tape, box);
+//   // surface->getGridClass() == GRID_LEVEL_SET, negative inside, background 3 voxels
+//
+// How: sample_box culls the octree by intervals and batch-evaluates the 8^3 blocks that may
+// hold the surface; each evaluated block becomes one OpenVDB leaf holding -F (per-thread
+// trees, merged at the end; a block's origin is a multiple of 8, so blocks are leaves).
+// culled full blocks become inside tiles, and levelSetRebuild turns -F (not a
+// distance) into a redistanced narrow band. Runtime-error points count as outside.
+#pragma once
+#include <openvdb/openvdb.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "hfx/sampler.h"
+#include "hfx/tape.h"
+
+namespace hfx::vdb {
+
+struct LevelSetStats {
+  BoxResult sample;             // the sampler's figures and first runtime error
+  long active_voxels = 0;       // of the finished level set
+  double fill_ms = 0;           // sampling and filling the leaves (sample.stats.eval_ms is inside)
+  double rebuild_ms = 0;        // flood fill and levelSetRebuild
+};
+
+// Progress in [0, 1]; called from any thread, often (the callee rate-limits its output).
+using ProgressFn = std::function<void(double)>;
+
+// The surface of the tape's F = 0 as a narrow-band level set (GRID_LEVEL_SET, negative inside,
+// redistanced), voxel size box.h, index (0,0,0) at (box.x0, box.y0, box.z0).
+openvdb::FloatGrid::Ptr bake_level_set(const std::shared_ptr<const hfx::Tape>& tape, const hfx::BoxRequest& box,
+                                       float half_width_voxels = 3.0f, LevelSetStats* stats = nullptr,
+                                       const ProgressFn& progress = {});
+
+// The transform every grid of a bake shares: voxel size h (a double, so that index i maps
+// to x0 + i*h exactly as the sampler places its points) and index (0,0,0) at (x0, y0, z0).
+openvdb::math::Transform::Ptr box_transform(const hfx::BoxRequest& box);
+
+}  // namespace hfx::vdb
