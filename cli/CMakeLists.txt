@@ -5,4 +5,4 @@ set_target_properties(hfx_cli PROPERTIES OUTPUT_NAME hfx RUNTIME_OUTPUT_DIRECTOR
 target_link_libraries(hfx_cli PRIVATE hfx_core hfx_color PNG::PNG)
 target_include_directories(hfx_cli PRIVATE ${CMAKE_SOURCE_DIR}/core/src)
 target_compile_options(hfx_cli PRIVATE ${HFX_WARNINGS})
-target_link_libraries(hfx_cli PRIVATE hfx_mesh)
+target_link_libraries(hfx_cli PRIVATE hfx_mesh hfx_vdb)

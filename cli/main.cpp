@@ -14,7 +14,7 @@
 
 using namespace hfx::cli;
 
-static const Command* const kCommands[] = {&kCheckCommand, &kInfoCommand, &kEvalCommand, &kSliceCommand, &kPaintCommand};
+static const Command* const kCommands[] = {&kCheckCommand, &kInfoCommand, &kEvalCommand, &kSliceCommand, &kMeshCommand, &kPaintCommand};
 
 static const Command* find_command(const std::string& name) {
   for (const Command* c : kCommands)

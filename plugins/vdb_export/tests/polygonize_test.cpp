@@ -1,0 +1,157 @@
+// hfx/vdb/mesh.h: closed, consistently oriented surfaces with the right Euler characteristic
+// (sphere 2, torus 0, a two-hole block -2), vertices near the surface, the enclosed volume.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "hfx/vdb/mesh.h"
+#include "test_util.h"
+
+using namespace hfx;
+
+namespace {
+
+struct Topology {
+  bool closed = true;  // every edge in exactly two faces, once in each direction
+  long euler = 0;      // V - E + F over the vertices that faces use
+  long bad_edges = 0;
+};
+
+template <class Face>
+void add_edges(const std::vector<Face>& faces, std::map<std::pair<uint32_t, uint32_t>, int>& directed,
+               std::set<uint32_t>& used, long& count) {
+  for (const Face& f : faces) {
+    ++count;
+    for (size_t i = 0; i < f.size(); ++i) {
+      uint32_t a = f[i], b = f[(i + 1) % f.size()];
+      ++directed[{a, b}];
+      used.insert(a);
+    }
+  }
+}
+
+Topology topology(const vdb::PolygonMesh& m) {
+  std::map<std::pair<uint32_t, uint32_t>, int> directed;
+  std::set<uint32_t> used;
+  long faces = 0;
+  add_edges(m.triangles, directed, used, faces);
+  add_edges(m.quads, directed, used, faces);
+  Topology t;
+  long edges = 0;
+  for (const auto& [e, n] : directed) {
+    auto back = directed.find({e.second, e.first});
+    int reverse = back == directed.end() ? 0 : back->second;
+    if (n != 1 || reverse != 1) {
+      t.closed = false;
+      ++t.bad_edges;
+    }
+    if (e.first < e.second || reverse == 0) ++edges;
+  }
+  t.euler = long(used.size()) - edges + faces;
+  return t;
+}
+
+double signed_volume(const vdb::PolygonMesh& m) {
+  auto tri = [&](uint32_t a, uint32_t b, uint32_t c) {
+    const auto &p = m.points[a], &q = m.points[b], &r = m.points[c];
+    return (double(p[0]) * (double(q[1]) * r[2] - double(q[2]) * r[1]) - double(p[1]) * (double(q[0]) * r[2] - double(q[2]) * r[0]) +
+            double(p[2]) * (double(q[0]) * r[1] - double(q[1]) * r[0])) /
+           6.0;
+  };
+  double v = 0;
+  for (const auto& t : m.triangles) v += tri(t[0], t[1], t[2]);
+  for (const auto& q : m.quads) v += tri(q[0], q[1], q[2]) + tri(q[0], q[2], q[3]);
+  return v;
+}
+
+std::shared_ptr<const Tape> tape_of(const std::string& text) {
+  auto c = test::compile_text(text);
+  EXPECT_TRUE(c.tape) << c.messages;
+  return c.tape;
+}
+
+}  // namespace
+
+TEST(Polygonize, SphereIsClosedWithEulerTwoAndVerticesOnTheSurface) {
+  auto tape = tape_of("my_model(x[3], a[1]) { my_model = 0.8^2 - x[1]^2 - x[2]^2 - x[3]^2; }");
+  ASSERT_TRUE(tape);
+  BoxRequest box = BoxRequest::cube(-1, 1, 65);  // h = 1/32
+  vdb::PolygonizeStats stats;
+  vdb::PolygonMesh m = vdb::polygonize(tape, box, {}, &stats);
+  ASSERT_GT(m.points.size(), 1000u);
+  Topology t = topology(m);
+  EXPECT_TRUE(t.closed) << t.bad_edges << " edges not shared by exactly two faces";
+  EXPECT_EQ(t.euler, 2);
+  // Counter-clockwise from outside: a positive enclosed volume, within 1 % of the ball's.
+  double ball = 4.0 / 3.0 * M_PI * 0.8 * 0.8 * 0.8;
+  EXPECT_NEAR(signed_volume(m), ball, 0.01 * ball);
+  // Near the surface: volumeToMesh puts a vertex in each voxel the surface crosses, within
+  // half a voxel of it (hfx mesh then projects them onto F = 0: tests/cli/cli_mesh.sh).
+  double worst = 0;
+  for (const auto& p : m.points) worst = std::max(worst, std::fabs(std::hypot(p[0], p[1], p[2]) - 0.8));
+  EXPECT_LT(worst, 0.5 * box.h);
+  EXPECT_GT(stats.active_voxels, 0);
+  EXPECT_GT(stats.sample.culled, 0);  // the sampler's interval culling was at work
+}
+
+TEST(Polygonize, TorusIsClosedWithEulerZero) {
+  auto tape = tape_of(R"(
+my_model(x[3], a[1]) {
+  r = sqrt(x[1]^2 + x[2]^2) - 0.6;
+  my_model = 0.25^2 - r^2 - x[3]^2;
+})");
+  ASSERT_TRUE(tape);
+  BoxRequest box = BoxRequest::cube(-1, 1, 81);
+  vdb::PolygonMesh m = vdb::polygonize(tape, box);
+  Topology t = topology(m);
+  EXPECT_TRUE(t.closed) << t.bad_edges << " bad edges";
+  EXPECT_EQ(t.euler, 0);
+  double torus = 2 * M_PI * M_PI * 0.6 * 0.25 * 0.25;
+  EXPECT_NEAR(signed_volume(m), torus, 0.02 * torus);
+  double worst = 0;
+  for (const auto& p : m.points)
+    worst = std::max(worst, std::fabs(std::hypot(std::hypot(p[0], p[1]) - 0.6, double(p[2])) - 0.25));
+  EXPECT_LT(worst, 0.5 * box.h);
+}
+
+// A block with two drill holes has genus 2: Euler characteristic -2; with adaptivity the mesh
+// has fewer polygons and is still closed.
+TEST(Polygonize, GenusTwoBlockAndAdaptivity) {
+  auto tape = tape_of(R"(
+my_model(x[3], a[1]) {
+  array corner[3];
+  corner = [-0.8, -0.5, -0.3];
+  block = hfBlock(x, corner, 1.6, 1.0, 0.6);
+  h1 = 0.2^2 - (x[1] + 0.4)^2 - x[2]^2;
+  h2 = 0.2^2 - (x[1] - 0.4)^2 - x[2]^2;
+  my_model = block \ (h1 | h2);
+})");
+  ASSERT_TRUE(tape);
+  BoxRequest box = BoxRequest::cube(-1, 1, 81);
+  vdb::PolygonMesh fine = vdb::polygonize(tape, box);
+  Topology t = topology(fine);
+  EXPECT_TRUE(t.closed) << t.bad_edges << " bad edges";
+  EXPECT_EQ(t.euler, -2);
+  vdb::PolygonizeOptions coarse;
+  coarse.adaptivity = 0.5;
+  vdb::PolygonMesh adaptive = vdb::polygonize(tape, box, coarse);
+  EXPECT_LT(adaptive.triangles.size() + adaptive.quads.size(), (fine.triangles.size() + fine.quads.size()) / 2);
+  EXPECT_GT(signed_volume(adaptive), 0);
+}
+
+TEST(Polygonize, EmptyBoxAndThreads) {
+  auto tape = tape_of("my_model(x[3], a[1]) { my_model = 0.3^2 - (x[1] - 5)^2 - x[2]^2 - x[3]^2; }");
+  ASSERT_TRUE(tape);
+  BoxRequest box = BoxRequest::cube(-1, 1, 33);
+  EXPECT_TRUE(vdb::polygonize(tape, box).points.empty());
+  box = BoxRequest::cube(4, 6, 33);
+  box.threads = 1;
+  vdb::PolygonMesh one = vdb::polygonize(tape, box);
+  box.threads = 2;
+  vdb::PolygonMesh two = vdb::polygonize(tape, box);
+  EXPECT_EQ(one.points.size(), two.points.size());
+  EXPECT_NEAR(signed_volume(one), signed_volume(two), 1e-9);
+  EXPECT_TRUE(topology(two).closed);
+}
