@@ -112,7 +112,7 @@ import sys
 import numpy as np
 v = np.array([[float(x) for x in l.split()[1:7]] for l in open(sys.argv[1]) if l.startswith('v ')])
 x = 2 * v[:, 0] + 0.1
-s1 = 0.5 + 0.5 * x
+s1 = np.clip(0.5 + 0.5 * x, 0, 1)  # OBJ colours are clamped
 sys.exit(0 if np.abs(v[:, 3] - s1).max() < 1e-6 else f'{v[:, 3]} vs {s1}')
 PY
 
@@ -129,7 +129,37 @@ if [ "$(sed -n 1p "$T/out")" != "1.0 0.0 1.0" ] || [ "$(sed -n 3p "$T/out")" != 
   show
 fi
 
-# 7. Errors: each a clean failure with a message; the old output stays intact.
+# 7. Blender (a real host) imports both files with the colours hfx wrote, decoding them as
+#    sRGB: what it shows is the sRGB EOTF of the file's values.
+if command -v blender >/dev/null 2>&1; then
+  for f in p.ply p.obj; do
+    if ! timeout 120 blender -b --factory-startup --python "$(dirname "$0")/blender_mesh_colours.py" -- \
+        "$T/$f" "$T/blender_$f.txt" >"$T/blender.log" 2>&1; then
+      fail "Blender could not import $f"
+      tail -5 "$T/blender.log"
+      continue
+    fi
+    /usr/bin/python3 - "$T/$f" "$T/blender_$f.txt" "$(dirname "$0")" <<'PY' || fail "Blender's colours of $f"
+import sys
+import numpy as np
+sys.path.insert(0, sys.argv[3])
+import mesh_lib
+p, c, f, kind = mesh_lib.load(sys.argv[1])
+b = np.loadtxt(sys.argv[2], ndmin=2)
+if len(b) < 4:
+    sys.exit(f'Blender has {len(b)} vertices')
+for row in b:
+    i = np.argmin(np.linalg.norm(p - row[:3], axis=1))
+    want = mesh_lib.srgb_to_linear(c[i, :3])
+    if np.linalg.norm(p[i] - row[:3]) > 1e-5 or np.abs(row[3:6] - want).max() > 2e-3:
+        sys.exit(f'vertex {row[:3]}: Blender {row[3:6]}, file {c[i, :3]} (linear {want})')
+PY
+  done
+else
+  echo "skipped: no blender"
+fi
+
+# 8. Errors: each a clean failure with a message; the old output stays intact.
 echo "old" >"$T/keep.ply"
 printf 'v 0 0 0\nv 1 0 0\nf 1 2 7\n' >"$T/badface.obj"
 : >"$T/empty.obj"

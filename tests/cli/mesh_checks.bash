@@ -26,6 +26,8 @@ if mesh.endswith('.ply') and open(mesh, 'rb').read(400).find(b'uchar red') >= 0:
     want = want.astype(np.float32).astype(np.float64)
     want, tol = np.floor(np.clip(want, 0, 1) * 255 + 0.5) / 255, 1e-9
 else:
+    if mesh.endswith('.obj'):  # OBJ colours are clamped to 0..1 (no --float-colors in these tests)
+        want = np.clip(want, 0, 1)
     tol = 2e-4 if conv == 'linear' else 1e-6
 if len(ev) != len(col):
     sys.exit(f'{len(ev)} evaluated points, {len(col)} colours')

@@ -227,8 +227,10 @@ void write_ply(std::ostream& out, const Mesh& mesh, const WriteOptions& options)
 }
 
 // OBJ by hand: OpenMesh's OBJ writer has no vertex colours, and the format is one line per
-// element. Colours use the `v x y z r g b` extension; OBJ has no alpha there.
-void write_obj(std::ostream& out, const Mesh& mesh) {
+// element. Colours use the `v x y z r g b` extension (no alpha there), clamped to 0..1
+// unless float colours were asked for, as in PLY.
+void write_obj(std::ostream& out, const Mesh& mesh, const WriteOptions& options) {
+  const bool clamp = options.color_type == ColorType::UChar;
   out << "# written by hfx: " << mesh.points.size() << " vertices, " << mesh.face_count() << " faces"
       << (mesh.color_channels ? ", vertex colours as 'v x y z r g b'" : "") << "\n";
   char line[160];
@@ -240,7 +242,10 @@ void write_obj(std::ostream& out, const Mesh& mesh) {
     char* p = line;
     *p++ = 'v';
     for (float x : mesh.points[v]) put(p, x);
-    for (int k = 0; k < std::min(mesh.color_channels, 3); ++k) put(p, mesh.colors[v * mesh.color_channels + k]);
+    for (int k = 0; k < std::min(mesh.color_channels, 3); ++k) {
+      float c = mesh.colors[v * mesh.color_channels + k];
+      put(p, clamp ? std::clamp(finite_or_zero(c), 0.0f, 1.0f) : c);
+    }
     *p++ = '\n';
     out.write(line, p - line);
   }
@@ -261,7 +266,7 @@ void write_mesh(const std::string& path, const Mesh& mesh, const WriteOptions& o
     if (format == MeshFormat::Ply)
       write_ply(file.stream(), mesh, options);
     else
-      write_obj(file.stream(), mesh);
+      write_obj(file.stream(), mesh, options);
   } catch (const MeshError& e) {
     throw MeshError("cannot write '" + path + "': " + e.what());
   }

@@ -167,6 +167,17 @@ TEST(MeshIo, ObjRoundTripWithVertexColours) {
   for (size_t i = 0; i < m.colors.size(); ++i) EXPECT_NEAR(r.colors[i], m.colors[i], 1e-6);
 }
 
+TEST(MeshIo, ObjColoursClampedUnlessFloat) {
+  TempDir dir;
+  Mesh m = cube();
+  m.colors[0] = 1.5f;
+  m.colors[1] = -0.25f;
+  write_mesh(dir / "c.obj", m);
+  EXPECT_NE(slurp(dir / "c.obj").find("\nv 0 0 0 1 0 0.2\n"), std::string::npos) << slurp(dir / "c.obj");
+  write_mesh(dir / "f.obj", m, {ColorType::Float});
+  EXPECT_NE(slurp(dir / "f.obj").find("\nv 0 0 0 1.5 -0.25 0.2\n"), std::string::npos) << slurp(dir / "f.obj");
+}
+
 TEST(MeshIo, ReadsAsciiPlyObjWithoutColoursOffAndStl) {
   TempDir dir;
   spit(dir / "t.ply",

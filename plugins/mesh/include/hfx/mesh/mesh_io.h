@@ -45,12 +45,13 @@ Mesh read_mesh(const std::string& path, ReadInfo* info = nullptr);
 
 enum class ColorType { UChar, Float };
 struct WriteOptions {
-  ColorType color_type = ColorType::UChar;  // PLY only; OBJ colours are decimal text
+  // PLY: bytes or floats. OBJ colours are decimal text either way, clamped to 0..1 for UChar.
+  ColorType color_type = ColorType::UChar;
 };
 
 // Writes `mesh` (its colours, when it has them) atomically. Colours are written as given,
-// except that uchar channels are clamped to 0..1 and rounded to 0..255, and non-finite
-// values (which the callers never pass) become 0. Throws MeshError.
+// except that with UChar they are clamped to 0..1 (and rounded to 0..255 in PLY), and
+// non-finite values (which the callers never pass) become 0. Throws MeshError.
 void write_mesh(const std::string& path, const Mesh& mesh, const WriteOptions& options = {});
 
 }  // namespace hfx::mesh
