@@ -121,7 +121,7 @@ int run_mesh(const std::vector<std::string>& words) {
   box.h = h;
   box.at = at;
   box.threads = threads;
-  double parse_ms = ms_since(t0);
+  double prepare_ms = ms_since(t0);  // reading, compiling, finding the bounds
 
   hfx::vdb::PolygonizeStats pstats;
   hfx::vdb::PolygonMesh polygons = hfx::vdb::polygonize(tape, box, options, &pstats);
@@ -169,10 +169,10 @@ int run_mesh(const std::vector<std::string>& words) {
   if (args.has("--stats")) {
     char line[400];
     std::snprintf(line, sizeof line,
-                  "grid=%dx%dx%d voxel=%.6g vertices=%zu faces=%zu active_voxels=%ld errors=%ld parse_ms=%.2f "
-                  "level_set_ms=%.2f mesh_ms=%.2f project_ms=%.2f paint_ms=%.2f write_ms=%.2f\n",
+                  "grid=%dx%dx%d voxel=%.6g vertices=%zu faces=%zu active_voxels=%ld errors=%ld prepare_ms=%.2f "
+                  "sample_ms=%.2f mesh_ms=%.2f project_ms=%.2f paint_ms=%.2f write_ms=%.2f\n",
                   box.nx, box.ny, box.nz, h, mesh.points.size(), mesh.face_count(), pstats.active_voxels,
-                  pstats.sample.errors + painted.errors, parse_ms, pstats.level_set_ms, pstats.mesh_ms, projected.ms, painted.eval_ms,
+                  pstats.sample.errors + painted.errors, prepare_ms, pstats.sample_ms, pstats.mesh_ms, projected.ms, painted.eval_ms,
                   ms_since(t1));
     std::cerr << line;
   }

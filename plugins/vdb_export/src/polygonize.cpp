@@ -1,8 +1,23 @@
-// hfx/vdb/mesh.h: bake_level_set, then openvdb::tools::volumeToMesh at isovalue 0.
+// hfx/vdb/mesh.h: the sampled -F as an OpenVDB grid, then openvdb::tools::volumeToMesh at
+// isovalue 0.
+//
+// Why not bake_level_set's redistanced level set: volumeToMesh needs only the sign change of
+// F across voxel edges, which the sampled -F already has, and levelSetRebuild costs 30-100x
+// the sampling (docs/PERFORMANCE.md). It also lost parts of doc_sample_superell_torus_soft
+// at some box origins (a rebuild from a mesh whose sign flood fails there), while the sampled
+// grid meshed them whole. So the fill below is bake_level_set's first phase (same leaves,
+// same tiles), without the rebuild.
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Morphology.h>
 #include <openvdb/tools/VolumeToMesh.h>
+#include <tbb/concurrent_vector.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <stdexcept>
 
 #include "hfx/vdb/mesh.h"
 #include "level_set.h"
@@ -15,19 +30,80 @@ double ms_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
 
+// -F on the evaluated blocks (one OpenVDB leaf each), inside tiles on the culled full blocks,
+// the outside background elsewhere (empty blocks and beyond the box). Runtime-error points
+// count as outside.
+openvdb::FloatGrid::Ptr sample_minus_f(const std::shared_ptr<const Tape>& tape, const BoxRequest& box_in,
+                                       float outside, BoxResult& sampled) {
+  BoxRequest box = box_in;
+  box.attributes = false;
+  static_assert(kBoxLeaf == openvdb::FloatTree::LeafNodeType::DIM, "sampler blocks must be OpenVDB leaves");
+  tbb::enumerable_thread_specific<std::unique_ptr<openvdb::FloatTree>> trees(
+      [&] { return std::make_unique<openvdb::FloatTree>(outside); });
+  tbb::concurrent_vector<openvdb::CoordBBox> full_blocks;
+  sampled = sample_box(tape, box, [&](const BoxBlock& b) {
+    if (b.kind == BoxBlockKind::Full) {
+      full_blocks.push_back(openvdb::CoordBBox(openvdb::Coord(b.i0, b.j0, b.k0),
+                                               openvdb::Coord(b.i0 + b.ni - 1, b.j0 + b.nj - 1, b.k0 + b.nk - 1)));
+      return;
+    }
+    if (b.kind == BoxBlockKind::Empty) return;
+    auto* leaf = trees.local()->touchLeaf(openvdb::Coord(b.i0, b.j0, b.k0));
+    size_t p = 0;
+    for (int c = 0; c < b.nk; ++c)
+      for (int q = 0; q < b.nj; ++q)
+        for (int a = 0; a < b.ni; ++a, ++p) {
+          float f = b.f[p];
+          float v = (b.error[p] || !std::isfinite(f)) ? outside : -std::clamp(f, -1e30f, 1e30f);
+          leaf->setValueOn(openvdb::FloatTree::LeafNodeType::coordToOffset(openvdb::Coord(a, q, c)), v);
+        }
+  });
+  auto grid = openvdb::FloatGrid::create(outside);
+  for (auto& t : trees) grid->tree().merge(*t);
+  // The surface can pass between the last point of one block and the first of the next,
+  // where neither block's interval sees it (a full block beside an empty one, or an evaluated
+  // one beside a culled one). volumeToMesh meshes only edges at active voxels: so the full
+  // blocks' outer layers become active voxels (their interiors stay inactive tiles), and one
+  // dilation adds the culled neighbours' first layer, with their values. Every sign change
+  // between grid points then has an active voxel on each side.
+  for (const openvdb::CoordBBox& bb : full_blocks) {
+    grid->tree().fill(bb, -outside, /*active=*/false);
+    const openvdb::Coord lo = bb.min(), hi = bb.max();
+    for (int axis = 0; axis < 3; ++axis) {
+      openvdb::Coord a = lo, b = hi;
+      b[axis] = lo[axis];
+      grid->tree().fill(openvdb::CoordBBox(a, b), -outside, /*active=*/true);
+      a = lo, b = hi;
+      a[axis] = hi[axis];
+      grid->tree().fill(openvdb::CoordBBox(a, b), -outside, /*active=*/true);
+    }
+  }
+  openvdb::tools::dilateActiveValues(grid->tree(), 1, openvdb::tools::NN_FACE_EDGE_VERTEX,
+                                     openvdb::tools::IGNORE_TILES);
+  grid->setTransform(box_transform(box));
+  // Negative inside: volumeToMesh classifies (and winds) a GRID_LEVEL_SET that way; it reads
+  // any other float grid as a fog volume, inside where values are above the isovalue.
+  grid->setGridClass(openvdb::GRID_LEVEL_SET);
+  return grid;
+}
+
 PolygonMesh polygonize_here(const std::shared_ptr<const Tape>& tape, const BoxRequest& box,
                             const PolygonizeOptions& options, PolygonizeStats* stats) {
   openvdb::initialize();
+  if (!(box.h > 0) || !std::isfinite(box.h) || box.nx < 1 || box.ny < 1 || box.nz < 1)
+    throw std::invalid_argument("polygonize: the box needs a positive voxel size and at least one point per axis");
   auto t0 = std::chrono::steady_clock::now();
-  LevelSetStats ls;
-  openvdb::FloatGrid::Ptr grid = bake_level_set(tape, box, options.half_width_voxels, &ls);
-  double level_set_ms = ms_since(t0);
+  BoxResult sampled;
+  const float outside = static_cast<float>(options.half_width_voxels * box.h);
+  openvdb::FloatGrid::Ptr grid = sample_minus_f(tape, box, outside, sampled);
+  double sample_ms = ms_since(t0);
 
   auto t1 = std::chrono::steady_clock::now();
   std::vector<openvdb::Vec3s> points;
   std::vector<openvdb::Vec3I> triangles;
   std::vector<openvdb::Vec4I> quads;
-  openvdb::tools::volumeToMesh(*grid, points, triangles, quads, 0.0, options.adaptivity);
+  if (grid->tree().activeVoxelCount() > 0)
+    openvdb::tools::volumeToMesh(*grid, points, triangles, quads, 0.0, options.adaptivity);
   PolygonMesh mesh;
   mesh.points.resize(points.size());
   for (size_t i = 0; i < points.size(); ++i) mesh.points[i] = {points[i].x(), points[i].y(), points[i].z()};
@@ -38,11 +114,11 @@ PolygonMesh polygonize_here(const std::shared_ptr<const Tape>& tape, const BoxRe
   mesh.quads.resize(quads.size());
   for (size_t i = 0; i < quads.size(); ++i) mesh.quads[i] = {quads[i][3], quads[i][2], quads[i][1], quads[i][0]};
   if (stats) {
-    stats->sample = ls.sample.stats;
-    stats->first_error = ls.sample.first_error;
-    stats->first_error_loc = ls.sample.first_error_loc;
-    stats->active_voxels = ls.active_voxels;
-    stats->level_set_ms = level_set_ms;
+    stats->sample = sampled.stats;
+    stats->first_error = sampled.first_error;
+    stats->first_error_loc = sampled.first_error_loc;
+    stats->active_voxels = static_cast<long>(grid->activeVoxelCount());
+    stats->sample_ms = sample_ms;
     stats->mesh_ms = ms_since(t1);
   }
   return mesh;

@@ -87,12 +87,14 @@ TEST(Polygonize, SphereIsClosedWithEulerTwoAndVerticesOnTheSurface) {
   // Counter-clockwise from outside: a positive enclosed volume, within 1 % of the ball's.
   double ball = 4.0 / 3.0 * M_PI * 0.8 * 0.8 * 0.8;
   EXPECT_NEAR(signed_volume(m), ball, 0.01 * ball);
-  // Near the surface: volumeToMesh puts a vertex in each voxel the surface crosses, within
-  // half a voxel of it (hfx mesh then projects them onto F = 0: tests/cli/cli_mesh.sh).
+  // Near the surface: volumeToMesh puts a vertex in each voxel the surface crosses, from the
+  // linear interpolation of F (not a distance) along its edges: within a voxel of it (hfx mesh
+  // then moves them onto F = 0: tests/cli/cli_mesh.sh).
   double worst = 0;
   for (const auto& p : m.points) worst = std::max(worst, std::fabs(std::hypot(p[0], p[1], p[2]) - 0.8));
-  EXPECT_LT(worst, 0.5 * box.h);
+  EXPECT_LT(worst, box.h);
   EXPECT_GT(stats.active_voxels, 0);
+  EXPECT_EQ(stats.sample.errors, 0);
   EXPECT_GT(stats.sample.culled, 0);  // the sampler's interval culling was at work
 }
 
@@ -113,7 +115,7 @@ my_model(x[3], a[1]) {
   double worst = 0;
   for (const auto& p : m.points)
     worst = std::max(worst, std::fabs(std::hypot(std::hypot(p[0], p[1]) - 0.6, double(p[2])) - 0.25));
-  EXPECT_LT(worst, 0.5 * box.h);
+  EXPECT_LT(worst, box.h);
 }
 
 // A block with two drill holes has genus 2: Euler characteristic -2; with adaptivity the mesh
@@ -154,4 +156,26 @@ TEST(Polygonize, EmptyBoxAndThreads) {
   EXPECT_EQ(one.points.size(), two.points.size());
   EXPECT_NEAR(signed_volume(one), signed_volume(two), 1e-9);
   EXPECT_TRUE(topology(two).closed);
+}
+
+// The HyperFun sample (superellipsoid, torus, soft object): at this resolution the surface
+// passes between a culled full block and a culled empty one along the superellipsoid's side;
+// the mesh must still be closed (it had 160 open edges there before the culled blocks'
+// boundary layers were made active).
+TEST(Polygonize, CorpusSampleIsClosedWhereCulledBlocksMeet) {
+  std::string path = std::string(HFX_SHARED_DIR) + "/corpus/models/doc_sample_superell_torus_soft.hf";
+  std::vector<Diagnostic> d;
+  auto program = Program::parse_file(path, d);
+  if (!program) GTEST_SKIP() << "no corpus at " << path;
+  auto tape = compile(*program, 0, {}, d);
+  ASSERT_TRUE(tape);
+  const double h = 20.9274 / 256;  // hfx mesh --res 256 on the found bounds
+  BoxRequest box;
+  box.h = h;
+  box.x0 = -5.34058 - 4 * h, box.y0 = -10.498 - 4 * h, box.z0 = -4.57764 - 4 * h;
+  box.nx = 188, box.ny = 265, box.nz = 142;
+  vdb::PolygonMesh m = vdb::polygonize(tape, box);
+  Topology t = topology(m);
+  EXPECT_TRUE(t.closed) << t.bad_edges << " bad edges";
+  EXPECT_GT(signed_volume(m), 300);  // all three parts (the torus alone is 69)
 }
