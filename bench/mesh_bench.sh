@@ -11,8 +11,8 @@ shift $(($# < 3 ? $# : 3))
 RES=${*:-64 128 256}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-printf '| model | --res | grid | vertices | faces | level set ms (fill, rebuild) | volumeToMesh ms | project ms | paint ms | write ms | total ms |\n'
-printf '|---|---|---|---|---|---|---|---|---|---|---|\n'
+printf '| model | --res | grid | vertices | faces | prepare ms | sample ms | volumeToMesh ms | project ms | paint ms | write ms | total ms |\n'
+printf '|---|---|---|---|---|---|---|---|---|---|---|---|\n'
 for model in "$SHARED/corpus/models/bench_s1_sphere.hf" "$SHARED/corpus/models/doc_sample_superell_torus_soft.hf" \
              "$(dirname "$0")/../examples/paper_fig8_textured_union.hf"; do
   for res in $RES; do
@@ -27,7 +27,7 @@ for line in sys.stdin:
         rows.setdefault(k, []).append(v)
 med = lambda k: statistics.median(float(v) for v in rows[k])
 print(f\"| $(basename "$model" .hf) | $res | {rows['grid'][0]} | {rows['vertices'][0]} | {rows['faces'][0]} | \"
-      f\"{med('level_set_ms'):.0f} ({med('fill_ms'):.0f}, {med('rebuild_ms'):.0f}) | {med('mesh_ms'):.0f} | \"
+      f\"{med('prepare_ms'):.0f} | {med('sample_ms'):.0f} | {med('mesh_ms'):.0f} | \"
       f\"{med('project_ms'):.0f} | {med('paint_ms'):.0f} | {med('write_ms'):.0f} | {med('total_ms') * 1000:.0f} |\")"
     rm -f "$out"/err.*
   done

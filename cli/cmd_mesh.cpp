@@ -1,5 +1,5 @@
 // `hfx mesh MODEL -o out.ply|out.obj`: the surface F = 0 as polygons (OpenVDB's volumeToMesh
-// on the level set of a bake) with vertex colours from the model's attributes.
+// on the sampled F, vertices then moved onto F = 0) with vertex colours from the attributes.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -140,8 +140,8 @@ int run_mesh(const std::vector<std::string>& words) {
   for (const auto& q : polygons.quads) mesh.add_face(q);
   for (const auto& t : polygons.triangles) mesh.add_face(t);
 
-  // volumeToMesh's vertices sit on the sampled level set, up to half a voxel off a curved
-  // surface: a few Newton steps put them on the model's own F = 0.
+  // volumeToMesh interpolates F linearly between grid points, so its vertices can be most of a
+  // voxel off a curved surface: a few Newton steps put them on the model's own F = 0.
   hfx::mesh::ProjectResult projected;
   if (!args.has("--no-project")) {
     hfx::mesh::ProjectRequest project;
@@ -187,8 +187,8 @@ const Command kMeshCommand = {
     "                (--voxel-size H | --res N) [--adaptivity A] [--map LIST=color] [--colorspace IN]\n"
     "                [--target-colorspace OUT] [--float-colors] [--at k=v,...] [--no-project]\n"
     "                [--threads N] [--stats]\n\n"
-    "Samples F on a grid (interval culling, pruned tapes, all cores), builds OpenVDB's level set\n"
-    "of it and polygonises F = 0 with volumeToMesh: quads and triangles, counter-clockwise seen\n"
+    "Samples F on a grid (interval culling, pruned tapes, all cores) into an OpenVDB grid and\n"
+    "polygonises F = 0 with volumeToMesh: quads and triangles, counter-clockwise seen\n"
     "from outside; a few Newton steps then move each vertex onto the model's F = 0 (at most\n"
     "one voxel). Each vertex gets a colour from the attributes there: a binary PLY (uchar\n"
     "colours, or float with --float-colors) or an OBJ with 'v x y z r g b' lines. Grid points\n"
@@ -210,7 +210,7 @@ const Command kMeshCommand = {
     "  --ocio-config FILE  the OCIO config (default: $OCIO, else the bundled hfx.ocio)\n"
     "  --float-colors      PLY colours as floats (unclamped) instead of bytes (clamped to 0..1)\n"
     "  --at k=v,...        values of coordinates x[4] and up (default 0), e.g. time: --at 4=0.5\n"
-    "  --no-project        keep volumeToMesh's vertices (on the sampled level set, up to half a\n"
+    "  --no-project        keep volumeToMesh's vertices (F interpolated linearly, up to a\n"
     "                      voxel off a curved surface) instead of moving them onto F = 0\n"
     "  --threads N         worker threads (default: all cores)\n"
     "  --stats             one line of key=value figures on stderr\n",

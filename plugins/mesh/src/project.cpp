@@ -44,7 +44,7 @@ ProjectResult project_to_surface(const std::shared_ptr<const Tape>& tape, std::v
   tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(tape); });
   auto run_block = [&](size_t b) {
     Worker& w = workers.local();
-    const size_t lo = b * kBlock, m = std::min(kBlock, n - lo), lanes = 4 * m;
+    const size_t lo = b * kBlock, m = std::min(kBlock, n - lo);
     const size_t stride = 4 * kBlock;
     w.x.assign(size_t(xd) * stride, 0.0);
     w.f.resize(stride);
@@ -56,54 +56,51 @@ ProjectResult project_to_surface(const std::shared_ptr<const Tape>& tape, std::v
     }
     std::vector<std::array<double, 3>> p(m), origin(m);
     std::vector<double> last_f(m, INFINITY);
-    std::vector<uint8_t> active(m, 1);
     std::vector<std::array<double, 3>> last_p(m);
     for (size_t i = 0; i < m; ++i)
       for (int k = 0; k < 3; ++k) p[i][k] = origin[i][k] = last_p[i][k] = points[lo + i][k];
     double block_before = 0, block_after = 0;
-    for (int it = 0; it <= req.iterations; ++it) {
-      // Lanes 4i..4i+3: p, p + delta e1, p + delta e2, p + delta e3.
-      for (size_t i = 0; i < m; ++i)
+    // Each pass evaluates only the vertices still moving (lanes 4j..4j+3 of the j-th of them:
+    // p, p + delta e1, p + delta e2, p + delta e3).
+    std::vector<size_t> live(m);
+    for (size_t i = 0; i < m; ++i) live[i] = i;
+    const double converged = req.max_step * 1e-6;
+    for (int it = 0; it <= req.iterations && !live.empty(); ++it) {
+      for (size_t j = 0; j < live.size(); ++j)
         for (int c = 0; c < 4; ++c)
-          for (int k = 0; k < 3; ++k) w.x[size_t(k) * stride + 4 * i + c] = p[i][k] + (c == k + 1 ? delta : 0.0);
-      w.eval.eval(lanes, xs.data(), nullptr, w.f.data(), nullptr, w.codes.data());
-      for (size_t i = 0; i < m; ++i) {
-        if (!active[i]) continue;
-        const double* f = &w.f[4 * i];
+          for (int k = 0; k < 3; ++k) w.x[size_t(k) * stride + 4 * j + c] = p[live[j]][k] + (c == k + 1 ? delta : 0.0);
+      w.eval.eval(4 * live.size(), xs.data(), nullptr, w.f.data(), nullptr, w.codes.data());
+      size_t kept = 0;
+      for (size_t j = 0; j < live.size(); ++j) {
+        const size_t i = live[j];
+        const double* f = &w.f[4 * j];
         bool ok = true;
-        for (int c = 0; c < 4; ++c) ok = ok && w.codes[4 * i + c] == kBatchOk && std::isfinite(f[c]);
+        for (int c = 0; c < 4; ++c) ok = ok && w.codes[4 * j + c] == kBatchOk && std::isfinite(f[c]);
         if (it == 0) block_before = std::max(block_before, ok ? std::fabs(f[0]) : 0.0);
         // Keep the step only if |F| went down; otherwise go back to the last point and stop.
         if (!ok || !(std::fabs(f[0]) < last_f[i])) {
           p[i] = last_p[i];
-          active[i] = 0;
           continue;
         }
         last_f[i] = std::fabs(f[0]);
         last_p[i] = p[i];
-        if (it == req.iterations || f[0] == 0) {
-          active[i] = 0;
-          continue;
-        }
+        if (it == req.iterations || f[0] == 0) continue;
         double g[3] = {(f[1] - f[0]) / delta, (f[2] - f[0]) / delta, (f[3] - f[0]) / delta};
         double g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-        if (!(g2 > 0) || !std::isfinite(g2)) {
-          active[i] = 0;
-          continue;
-        }
+        if (!(g2 > 0) || !std::isfinite(g2)) continue;
         double step[3], len = 0;
         for (int k = 0; k < 3; ++k) step[k] = -f[0] * g[k] / g2, len += step[k] * step[k];
         len = std::sqrt(len);
+        if (len < converged) continue;  // below float precision of the coordinates: done
         double scale = len > req.max_step ? req.max_step / len : 1.0;
         std::array<double, 3> q;
         double dist = 0;
         for (int k = 0; k < 3; ++k) q[k] = p[i][k] + scale * step[k], dist += (q[k] - origin[i][k]) * (q[k] - origin[i][k]);
-        if (std::sqrt(dist) > max_distance) {
-          active[i] = 0;
-          continue;
-        }
+        if (std::sqrt(dist) > max_distance) continue;
         p[i] = q;
+        live[kept++] = i;
       }
+      live.resize(kept);
     }
     long block_moved = 0;
     for (size_t i = 0; i < m; ++i) {
