@@ -31,9 +31,9 @@ double parse_positive(const std::string& flag, const std::string& text) {
 }
 
 int run_mesh(const std::vector<std::string>& words) {
-  std::vector<OptionSpec> specs = {{"-o", true, "--output"}, {"--object"},     {"--a"},       {"--bbox"},
-                                   {"--voxel-size"},          {"--res"},        {"--adaptivity"}, {"--at"},
-                                   {"--threads"},             {"--stats", false},  {"--no-project", false}};
+  std::vector<OptionSpec> specs = {
+      {"-o", true, "--output"}, {"--object"}, {"--a"},       {"--bbox"},         {"--voxel-size"},       {"--res"},
+      {"--adaptivity"},         {"--at"},     {"--threads"}, {"--stats", false}, {"--no-project", false}};
   for (auto& s : mesh_colour_options()) specs.push_back(s);
   Args args("mesh", words, specs);
   if (args.positionals().size() != 1)
@@ -48,13 +48,13 @@ int run_mesh(const std::vector<std::string>& words) {
   std::optional<std::array<double, 6>> bbox;
   if (auto b = args.get("--bbox")) {
     std::vector<double> v = parse_number_list("--bbox", *b);
-    if (v.size() != 6) throw usage_error("--bbox: give six numbers x0,y0,z0,x1,y1,z1 (got " + std::to_string(v.size()) + ")");
+    if (v.size() != 6)
+      throw usage_error("--bbox: give six numbers x0,y0,z0,x1,y1,z1 (got " + std::to_string(v.size()) + ")");
     if (!(v[3] > v[0] && v[4] > v[1] && v[5] > v[2]))
       throw usage_error("--bbox: need x0 < x1, y0 < y1 and z0 < z1 (got '" + *b + "')");
     bbox = std::array<double, 6>{v[0], v[1], v[2], v[3], v[4], v[5]};
   }
-  if (args.get("--voxel-size") && args.get("--res"))
-    throw usage_error("mesh: give --voxel-size or --res, not both");
+  if (args.get("--voxel-size") && args.get("--res")) throw usage_error("mesh: give --voxel-size or --res, not both");
   std::optional<double> voxel;
   if (auto h = args.get("--voxel-size")) voxel = parse_positive("--voxel-size", *h);
   int res = kDefaultRes;
@@ -112,8 +112,9 @@ int run_mesh(const std::vector<std::string>& words) {
   for (int k = 0; k < 3; ++k) {
     double points = std::ceil((hi[k] - lo[k]) / h - 1e-9) + 1;
     if (!(points <= kMaxPointsPerAxis))
-      throw usage_error("mesh: voxel size " + std::to_string(h) + " gives " + std::to_string(static_cast<long>(points)) +
-                        " points along axis " + std::to_string(k + 1) + " (at most " + std::to_string(kMaxPointsPerAxis) +
+      throw usage_error("mesh: voxel size " + std::to_string(h) + " gives " +
+                        std::to_string(static_cast<long>(points)) + " points along axis " + std::to_string(k + 1) +
+                        " (at most " + std::to_string(kMaxPointsPerAxis) +
                         "); choose a larger --voxel-size or a smaller --res");
     *n[k] = static_cast<int>(points);
   }
@@ -172,8 +173,8 @@ int run_mesh(const std::vector<std::string>& words) {
                   "grid=%dx%dx%d voxel=%.6g vertices=%zu faces=%zu active_voxels=%ld errors=%ld prepare_ms=%.2f "
                   "sample_ms=%.2f mesh_ms=%.2f project_ms=%.2f paint_ms=%.2f write_ms=%.2f\n",
                   box.nx, box.ny, box.nz, h, mesh.points.size(), mesh.face_count(), pstats.active_voxels,
-                  pstats.sample.errors + painted.errors, prepare_ms, pstats.sample_ms, pstats.mesh_ms, projected.ms, painted.eval_ms,
-                  ms_since(t1));
+                  pstats.sample.errors + painted.errors, prepare_ms, pstats.sample_ms, pstats.mesh_ms, projected.ms,
+                  painted.eval_ms, ms_since(t1));
     std::cerr << line;
   }
   return kExitOk;

@@ -17,7 +17,7 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 }
 
 int run_paint(const std::vector<std::string>& words) {
-  std::vector<OptionSpec> specs = {{"-o", true, "--output"}, {"--object"}, {"--a"},       {"--at"},
+  std::vector<OptionSpec> specs = {{"-o", true, "--output"}, {"--object"},  {"--a"},           {"--at"},
                                    {"--transform"},          {"--threads"}, {"--stats", false}};
   for (auto& s : mesh_colour_options()) specs.push_back(s);
   Args args("paint", words, specs);
@@ -36,8 +36,10 @@ int run_paint(const std::vector<std::string>& words) {
   if (auto t = args.get("--transform")) {
     std::vector<double> v = parse_number_list("--transform", *t);
     if (v.size() != 12)
-      throw usage_error("--transform: give 12 numbers, the rows of a 3x4 matrix [M | t] that maps mesh points to "
-                        "model points (got " + std::to_string(v.size()) + ")");
+      throw usage_error(
+          "--transform: give 12 numbers, the rows of a 3x4 matrix [M | t] that maps mesh points to "
+          "model points (got " +
+          std::to_string(v.size()) + ")");
     request.transform.emplace();
     std::copy(v.begin(), v.end(), request.transform->begin());
   }
@@ -87,7 +89,8 @@ int run_paint(const std::vector<std::string>& words) {
   }
   if (args.has("--stats")) {
     char line[256];
-    std::snprintf(line, sizeof line, "vertices=%zu faces=%zu errors=%ld out_of_range=%ld read_ms=%.2f eval_ms=%.2f write_ms=%.2f\n",
+    std::snprintf(line, sizeof line,
+                  "vertices=%zu faces=%zu errors=%ld out_of_range=%ld read_ms=%.2f eval_ms=%.2f write_ms=%.2f\n",
                   mesh.points.size(), mesh.face_count(), painted.errors, painted.clamped, read_ms, painted.eval_ms,
                   ms_since(t1));
     std::cerr << line;

@@ -5,7 +5,6 @@
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
-
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -38,10 +37,14 @@ std::string lower_extension(const std::string& path) {
 
 const char* extension_of(MeshFormat f) {
   switch (f) {
-    case MeshFormat::Ply: return ".ply";
-    case MeshFormat::Obj: return ".obj";
-    case MeshFormat::Off: return ".off";
-    case MeshFormat::Stl: return ".stl";
+    case MeshFormat::Ply:
+      return ".ply";
+    case MeshFormat::Obj:
+      return ".obj";
+    case MeshFormat::Off:
+      return ".off";
+    case MeshFormat::Stl:
+      return ".stl";
   }
   return "";
 }
@@ -131,8 +134,7 @@ Mesh read_mesh(const std::string& path, ReadInfo* info) {
   }
   if (!complaints.empty())
     throw MeshError("'" + path + "' is malformed: " + complaints + "; repair or re-export the mesh");
-  if (om.n_vertices() == 0)
-    throw MeshError("'" + path + "' holds no vertices (an empty file, or not a mesh?)");
+  if (om.n_vertices() == 0) throw MeshError("'" + path + "' holds no vertices (an empty file, or not a mesh?)");
 
   Mesh mesh;
   mesh.points.reserve(om.n_vertices());
@@ -173,8 +175,9 @@ void check_mesh(const std::string& path, const Mesh& mesh) {
   if (mesh.colors.size() != mesh.points.size() * static_cast<size_t>(mesh.color_channels))
     throw MeshError("internal: the mesh's colour array does not match its vertex count");
   for (uint32_t v : mesh.face_vertices)
-    if (v >= mesh.points.size()) throw MeshError("internal: a face refers to vertex " + std::to_string(v) + " of " +
-                                                 std::to_string(mesh.points.size()));
+    if (v >= mesh.points.size())
+      throw MeshError("internal: a face refers to vertex " + std::to_string(v) + " of " +
+                      std::to_string(mesh.points.size()));
 }
 
 void write_ply(std::ostream& out, const Mesh& mesh, const WriteOptions& options) {

@@ -55,7 +55,8 @@ ColorMap parse_color_map(const std::vector<std::string>& maps, int s_dim, const 
     const std::string list = spec.substr(0, eq);
     while (true) {
       size_t comma = list.find(',', start);
-      indices.push_back(attribute_index(list.substr(start, comma == std::string::npos ? comma : comma - start), spec, s_dim));
+      indices.push_back(
+          attribute_index(list.substr(start, comma == std::string::npos ? comma : comma - start), spec, s_dim));
       if (comma == std::string::npos) break;
       start = comma + 1;
     }
@@ -91,7 +92,7 @@ PaintResult paint_vertices(const std::shared_ptr<const Tape>& tape, Mesh& mesh, 
   const int sd = tape->s_dim;
   const int xd = tape->x_dim;
   mesh.set_color_channels(channels, 0.0f);
-  std::vector<float> rgb(n * 3, 0.0f);    // the mapped colour, converted below
+  std::vector<float> rgb(n * 3, 0.0f);  // the mapped colour, converted below
   std::vector<uint8_t> failed(n, 0);
   std::atomic<long> errors{0};
   std::mutex first_mutex;
@@ -137,7 +138,8 @@ PaintResult paint_vertices(const std::shared_ptr<const Tape>& tape, Mesh& mesh, 
         const auto& t = *req.transform;
         for (int r = 0; r < 3; ++r) q[r] = t[r * 4] * p[0] + t[r * 4 + 1] * p[1] + t[r * 4 + 2] * p[2] + t[r * 4 + 3];
       }
-      for (int k = 0; k < xd; ++k) w.x[size_t(k) * kBlock + i] = k < 3 ? q[k] : (k < int(req.at.size()) ? req.at[k] : 0.0);
+      for (int k = 0; k < xd; ++k)
+        w.x[size_t(k) * kBlock + i] = k < 3 ? q[k] : (k < int(req.at.size()) ? req.at[k] : 0.0);
     }
     w.eval.eval(m, xs.data(), req.s_in.empty() ? nullptr : sin.data(), w.f.data(), ss.data(), w.codes.data(),
                 w.messages.data());

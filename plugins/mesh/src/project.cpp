@@ -95,7 +95,8 @@ ProjectResult project_to_surface(const std::shared_ptr<const Tape>& tape, std::v
         double scale = len > req.max_step ? req.max_step / len : 1.0;
         std::array<double, 3> q;
         double dist = 0;
-        for (int k = 0; k < 3; ++k) q[k] = p[i][k] + scale * step[k], dist += (q[k] - origin[i][k]) * (q[k] - origin[i][k]);
+        for (int k = 0; k < 3; ++k)
+          q[k] = p[i][k] + scale * step[k], dist += (q[k] - origin[i][k]) * (q[k] - origin[i][k]);
         if (std::sqrt(dist) > max_distance) continue;
         p[i] = q;
         live[kept++] = i;

@@ -1,18 +1,18 @@
 // mesh_io.h: round trips through OpenMesh for PLY (uchar and float colours) and OBJ, an
 // independent parse of the binary PLY's bytes, the format rules and every error path.
+#include "hfx/mesh/mesh_io.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <functional>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
-
-#include "hfx/mesh/mesh_io.h"
 
 namespace fs = std::filesystem;
 using namespace hfx::mesh;
@@ -143,7 +143,8 @@ TEST(MeshIo, RgbaPly) {
   TempDir dir;
   Mesh m = cube();
   std::vector<float> rgba;
-  for (size_t v = 0; v < 8; ++v) rgba.insert(rgba.end(), {m.colors[v * 3], m.colors[v * 3 + 1], m.colors[v * 3 + 2], 0.5f});
+  for (size_t v = 0; v < 8; ++v)
+    rgba.insert(rgba.end(), {m.colors[v * 3], m.colors[v * 3 + 1], m.colors[v * 3 + 2], 0.5f});
   m.colors = rgba;
   m.color_channels = 4;
   write_mesh(dir / "c.ply", m);

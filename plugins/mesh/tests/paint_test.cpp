@@ -1,11 +1,12 @@
 // paint.h: vertex colours equal the scalar evaluator's attributes after the colour module's
 // conversion; --map parsing; runtime-error vertices; transforms and extra coordinates.
+#include "hfx/mesh/paint.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "hfx/color.h"
-#include "hfx/mesh/paint.h"
 #include "test_util.h"
 
 using namespace hfx;

@@ -1,9 +1,10 @@
 // project.h: vertices near a surface end on it; steps are bounded; failing points stay.
+#include "hfx/mesh/project.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "hfx/mesh/project.h"
 #include "test_util.h"
 
 using namespace hfx;
@@ -16,7 +17,8 @@ TEST(Project, PointsNearASphereLandOnIt) {
   for (int i = 0; i < 500; ++i) {
     double t = i * 0.37, u = i * 0.11;
     double r = 0.8 + 0.02 * std::sin(i * 1.3);  // up to 0.02 off
-    points.push_back({float(r * std::cos(t) * std::sin(u)), float(r * std::sin(t) * std::sin(u)), float(r * std::cos(u))});
+    points.push_back(
+        {float(r * std::cos(t) * std::sin(u)), float(r * std::sin(t) * std::sin(u)), float(r * std::cos(u))});
   }
   mesh::ProjectRequest req;
   req.max_step = 0.025;

@@ -33,8 +33,8 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 // -F on the evaluated blocks (one OpenVDB leaf each), inside tiles on the culled full blocks,
 // the outside background elsewhere (empty blocks and beyond the box). Runtime-error points
 // count as outside.
-openvdb::FloatGrid::Ptr sample_minus_f(const std::shared_ptr<const Tape>& tape, const BoxRequest& box_in,
-                                       float outside, BoxResult& sampled) {
+openvdb::FloatGrid::Ptr sample_minus_f(const std::shared_ptr<const Tape>& tape, const BoxRequest& box_in, float outside,
+                                       BoxResult& sampled) {
   BoxRequest box = box_in;
   box.attributes = false;
   static_assert(kBoxLeaf == openvdb::FloatTree::LeafNodeType::DIM, "sampler blocks must be OpenVDB leaves");
@@ -126,8 +126,8 @@ PolygonMesh polygonize_here(const std::shared_ptr<const Tape>& tape, const BoxRe
 
 }  // namespace
 
-PolygonMesh polygonize(const std::shared_ptr<const Tape>& tape, const BoxRequest& box,
-                       const PolygonizeOptions& options, PolygonizeStats* stats) {
+PolygonMesh polygonize(const std::shared_ptr<const Tape>& tape, const BoxRequest& box, const PolygonizeOptions& options,
+                       PolygonizeStats* stats) {
   // volumeToMesh runs on TBB too: keep it inside the thread count the caller asked for.
   if (box.threads > 0) {
     PolygonMesh mesh;

@@ -56,7 +56,8 @@ Topology topology(const vdb::PolygonMesh& m) {
 double signed_volume(const vdb::PolygonMesh& m) {
   auto tri = [&](uint32_t a, uint32_t b, uint32_t c) {
     const auto &p = m.points[a], &q = m.points[b], &r = m.points[c];
-    return (double(p[0]) * (double(q[1]) * r[2] - double(q[2]) * r[1]) - double(p[1]) * (double(q[0]) * r[2] - double(q[2]) * r[0]) +
+    return (double(p[0]) * (double(q[1]) * r[2] - double(q[2]) * r[1]) -
+            double(p[1]) * (double(q[0]) * r[2] - double(q[2]) * r[0]) +
             double(p[2]) * (double(q[0]) * r[1] - double(q[1]) * r[0])) /
            6.0;
   };

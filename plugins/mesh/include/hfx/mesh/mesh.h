@@ -34,7 +34,9 @@ struct Mesh {
     face_vertices.insert(face_vertices.end(), vertices.begin(), vertices.end());
     face_starts.push_back(static_cast<uint32_t>(face_vertices.size()));
   }
-  void add_face(std::initializer_list<uint32_t> vertices) { add_face(std::span<const uint32_t>(vertices.begin(), vertices.size())); }
+  void add_face(std::initializer_list<uint32_t> vertices) {
+    add_face(std::span<const uint32_t>(vertices.begin(), vertices.size()));
+  }
   // Resizes `colors` for `channels` per vertex (0 drops the colours), filled with `value`.
   void set_color_channels(int channels, float value = 0.0f) {
     color_channels = channels;

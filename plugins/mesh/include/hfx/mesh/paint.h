@@ -57,7 +57,7 @@ struct PaintResult {
   long clamped = 0;         // vertices with a converted channel outside 0..1 (before any clamping)
   std::string first_error;  // the message of the first such vertex (in vertex order)
   SourceLoc first_error_loc;
-  double eval_ms = 0;       // evaluation and colour conversion
+  double eval_ms = 0;  // evaluation and colour conversion
 };
 
 // Sets mesh.colors (map.channels() per vertex; nothing when the map is empty). The tape

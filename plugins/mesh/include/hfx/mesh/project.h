@@ -21,16 +21,16 @@
 namespace hfx::mesh {
 
 struct ProjectRequest {
-  double max_step = 0;        // the largest move of one step (required: > 0), e.g. half a voxel
-  double max_distance = 0;    // the largest total move (0: 2 * max_step)
+  double max_step = 0;      // the largest move of one step (required: > 0), e.g. half a voxel
+  double max_distance = 0;  // the largest total move (0: 2 * max_step)
   int iterations = 4;
-  std::vector<double> at;     // the value of every coordinate; the first three come from the points
-  int threads = 0;            // 0: all cores
+  std::vector<double> at;  // the value of every coordinate; the first three come from the points
+  int threads = 0;         // 0: all cores
 };
 
 struct ProjectResult {
-  long moved = 0;       // vertices that moved
-  long stuck = 0;       // vertices left where they were (errors, zero gradient, no decrease)
+  long moved = 0;  // vertices that moved
+  long stuck = 0;  // vertices left where they were (errors, zero gradient, no decrease)
   double max_abs_f_before = 0, max_abs_f_after = 0;
   double ms = 0;
 };

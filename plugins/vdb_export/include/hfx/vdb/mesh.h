@@ -21,7 +21,7 @@
 namespace hfx::vdb {
 
 struct PolygonMesh {
-  std::vector<std::array<float, 3>> points;       // world (model) coordinates
+  std::vector<std::array<float, 3>> points;        // world (model) coordinates
   std::vector<std::array<uint32_t, 3>> triangles;  // counter-clockwise seen from outside
   std::vector<std::array<uint32_t, 4>> quads;
 };
@@ -34,12 +34,12 @@ struct PolygonizeOptions {
 };
 
 struct PolygonizeStats {
-  BoxStats sample;           // the sampler's figures (errors: points that count as outside)
-  std::string first_error;   // the first runtime error of the sampling, if any
+  BoxStats sample;          // the sampler's figures (errors: points that count as outside)
+  std::string first_error;  // the first runtime error of the sampling, if any
   SourceLoc first_error_loc;
-  long active_voxels = 0;    // of the sampled grid (the evaluated blocks' points)
-  double sample_ms = 0;      // sampling and filling the grid
-  double mesh_ms = 0;        // volumeToMesh and the copy into PolygonMesh
+  long active_voxels = 0;  // of the sampled grid (the evaluated blocks' points)
+  double sample_ms = 0;    // sampling and filling the grid
+  double mesh_ms = 0;      // volumeToMesh and the copy into PolygonMesh
 };
 
 // The surface of `tape` sampled on `box` (its threads field sets the TBB threads; runtime-error
