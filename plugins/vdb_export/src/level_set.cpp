@@ -6,14 +6,20 @@
 #include <openvdb/tools/Prune.h>
 #include <openvdb/tree/LeafManager.h>
 #include <openvdb/util/NullInterrupter.h>
+#include <tbb/blocked_range.h>
 #include <tbb/concurrent_vector.h>
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
+
+#include "hfx/batch.h"
+#include "hfx/interval.h"
 
 namespace hfx::vdb {
 namespace {
@@ -52,6 +58,147 @@ void trim_band(openvdb::FloatGrid& grid, float width) {
   });
   openvdb::tools::changeLevelSetBackground(grid.tree(), width);
   openvdb::tools::pruneLevelSet(grid.tree());
+}
+
+
+using Leaf = openvdb::FloatTree::LeafNodeType;
+constexpr int kLeafDim = int(Leaf::DIM);
+
+// The culled leaves that border a sign change. Their voxels hold one tile value (+-band),
+// not -F, and the rebuild would place the surface wrongly (up to a voxel) on any edge from
+// such a voxel to one of the other sign. Two cases: a culled leaf beside an evaluated leaf
+// whose face has a voxel of the other sign, and full blocks beside empty ones.
+std::vector<openvdb::Coord> border_leaves(const openvdb::FloatTree& tree,
+                                          const tbb::concurrent_vector<openvdb::CoordBBox>& full_blocks,
+                                          const int n[3]) {
+  std::vector<openvdb::Coord> out;
+  auto in_grid = [&](const openvdb::Coord& o) {
+    return o.x() >= 0 && o.y() >= 0 && o.z() >= 0 && o.x() < n[0] && o.y() < n[1] && o.z() < n[2];
+  };
+  for (auto it = tree.cbeginLeaf(); it; ++it) {
+    const Leaf& leaf = *it;
+    for (int a = 0; a < 3; ++a)
+      for (int dir : {-1, 1}) {
+        openvdb::Coord o = leaf.origin();
+        o[a] += dir * kLeafDim;
+        if (!in_grid(o) || tree.probeConstLeaf(o)) continue;
+        const bool tile_inside = tree.getValue(o) < 0;
+        bool change = false;
+        openvdb::Coord c;
+        c[a] = dir < 0 ? 0 : kLeafDim - 1;
+        const int b = (a + 1) % 3, d = (a + 2) % 3;
+        for (c[b] = 0; c[b] < kLeafDim && !change; ++c[b])
+          for (c[d] = 0; c[d] < kLeafDim && !change; ++c[d])
+            change = leaf.isValueOn(Leaf::coordToOffset(c)) && (leaf.getValue(Leaf::coordToOffset(c)) < 0) != tile_inside;
+        if (change) out.push_back(o);
+      }
+  }
+  for (const openvdb::CoordBBox& bb : full_blocks)
+    for (int a = 0; a < 3; ++a)
+      for (int dir : {-1, 1}) {
+        // The leaves just outside this face of the block, and the block's own leaves along it.
+        const int b = (a + 1) % 3, d = (a + 2) % 3;
+        const int inner = dir < 0 ? bb.min()[a] : (bb.max()[a] & ~(kLeafDim - 1));
+        const int outer = inner + dir * kLeafDim;
+        for (int u = bb.min()[b]; u <= bb.max()[b]; u += kLeafDim)
+          for (int v = bb.min()[d]; v <= bb.max()[d]; v += kLeafDim) {
+            openvdb::Coord o;
+            o[a] = outer, o[b] = u, o[d] = v;
+            if (!in_grid(o) || tree.probeConstLeaf(o) || tree.getValue(o) < 0) continue;
+            openvdb::Coord i = o;
+            i[a] = inner;
+            out.push_back(o);
+            out.push_back(i);
+          }
+      }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+// Evaluates F at every grid point of the given leaves (as the sampler does: float batches,
+// the tape pruned for the leaf) and stores -F there as active voxels.
+void evaluate_leaves(const std::shared_ptr<const Tape>& tape, const BoxRequest& box, const int n[3],
+                     const std::vector<openvdb::Coord>& origins, openvdb::FloatTree& tree, float outside) {
+  const size_t kPoints = size_t(kLeafDim) * kLeafDim * kLeafDim;
+  std::vector<float> values(origins.size() * kPoints, outside);
+  std::vector<uint8_t> valid(origins.size() * kPoints, 0);
+  struct Worker {
+    explicit Worker(const std::shared_ptr<const Tape>& t) : interval(t), batch(t) {}
+    IntervalEvaluator interval;
+    BatchEvaluator<float> batch;
+    std::vector<std::vector<float>> x;
+    std::vector<const float*> xs;
+    std::vector<Interval> ibox, is_in;
+    std::vector<std::vector<float>> s;
+    std::vector<float*> sp;
+    std::vector<std::vector<float>> s_in;
+    std::vector<const float*> sip;
+    std::vector<float> f;
+    std::vector<int32_t> err;
+    std::vector<int> local;  // leaf offset of each evaluated point
+  };
+  auto value_or_zero = [](const std::vector<double>& v, int i) { return i < int(v.size()) ? v[i] : 0.0; };
+  tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(tape); });
+  const Tape& root = *tape;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, origins.size()), [&](const tbb::blocked_range<size_t>& r) {
+    Worker& w = workers.local();
+    for (size_t li = r.begin(); li != r.end(); ++li) {
+      const openvdb::Coord o = origins[li];
+      int hi[3];
+      for (int a = 0; a < 3; ++a) hi[a] = std::min(o[a] + kLeafDim, n[a]);
+      auto coord = [&](int a, int i) { return (a == 0 ? box.x0 : a == 1 ? box.y0 : box.z0) + i * box.h; };
+      w.ibox.resize(root.x_dim);
+      for (int c = 0; c < root.x_dim; ++c) w.ibox[c] = {value_or_zero(box.at, c), value_or_zero(box.at, c)};
+      for (int a = 0; a < 3; ++a) w.ibox[box.axis[a]] = {coord(a, o[a]), coord(a, hi[a] - 1)};
+      w.is_in.resize(root.s_dim);
+      for (int m = 0; m < root.s_dim; ++m) w.is_in[m] = {value_or_zero(box.s_in, m), value_or_zero(box.s_in, m)};
+      w.interval.retarget(tape);
+      bool may_fail = false;
+      w.interval.eval(w.ibox.data(), w.is_in.data(), &may_fail);
+      std::shared_ptr<const Tape> pruned = w.interval.prune();
+      w.local.clear();
+      w.x.assign(root.x_dim, {});
+      for (int c = 0; c < root.x_dim; ++c) w.x[c].clear();
+      for (int k = o[2]; k < hi[2]; ++k)
+        for (int j = o[1]; j < hi[1]; ++j)
+          for (int i = o[0]; i < hi[0]; ++i) {
+            const int idx[3] = {i, j, k};
+            for (int c = 0; c < root.x_dim; ++c) w.x[c].push_back(static_cast<float>(value_or_zero(box.at, c)));
+            for (int a = 0; a < 3; ++a) w.x[box.axis[a]].back() = static_cast<float>(coord(a, idx[a]));
+            w.local.push_back(int(Leaf::coordToOffset(openvdb::Coord(i - o[0], j - o[1], k - o[2]))));
+          }
+      const size_t np = w.local.size();
+      w.xs.clear();
+      for (auto& c : w.x) w.xs.push_back(c.data());
+      w.s.assign(root.s_dim, std::vector<float>(np));
+      w.sp.clear();
+      for (auto& c : w.s) w.sp.push_back(c.data());
+      w.sip.clear();
+      if (!box.s_in.empty()) {
+        w.s_in.assign(root.s_dim, {});
+        for (int m = 0; m < root.s_dim; ++m) {
+          w.s_in[m].assign(np, static_cast<float>(value_or_zero(box.s_in, m)));
+          w.sip.push_back(w.s_in[m].data());
+        }
+      }
+      w.f.resize(np);
+      w.err.resize(np);
+      w.batch.eval_pruned(*pruned, np, w.xs.data(), w.sip.empty() ? nullptr : w.sip.data(), w.f.data(),
+                          w.sp.empty() ? nullptr : w.sp.data(), w.err.data());
+      for (size_t q = 0; q < np; ++q) {
+        const float f = w.f[q];
+        const bool bad = w.err[q] != kBatchOk || !std::isfinite(f);
+        values[li * kPoints + w.local[q]] = bad ? outside : -std::clamp(f, -1e30f, 1e30f);
+        valid[li * kPoints + w.local[q]] = 1;
+      }
+    }
+  });
+  for (size_t li = 0; li < origins.size(); ++li) {
+    Leaf* leaf = tree.touchLeaf(origins[li]);
+    for (size_t q = 0; q < kPoints; ++q)
+      if (valid[li * kPoints + q]) leaf->setValueOn(openvdb::Index(q), values[li * kPoints + q]);
+  }
 }
 
 }  // namespace
@@ -118,6 +265,10 @@ openvdb::FloatGrid::Ptr bake_level_set(const std::shared_ptr<const Tape>& tape, 
   // Every sign is then known where it is (no flood fill guessing across culled regions), and
   // an object that crosses the box's faces is closed there.
   for (const openvdb::CoordBBox& bb : full_blocks) raw->tree().fill(bb, -outside, /*active=*/false);
+  const int n[3] = {box.nx, box.ny, box.nz};
+  const std::vector<openvdb::Coord> border = border_leaves(raw->tree(), full_blocks, n);
+  evaluate_leaves(tape, box, n, border, raw->tree(), outside);
+  local.border_leaves = static_cast<long>(border.size());
   RebuildProgress interrupter(progress);
   openvdb::FloatGrid::Ptr surface;
   if (raw->tree().activeVoxelCount() == 0) {

@@ -8,8 +8,10 @@
 // How: sample_box culls the octree by intervals and batch-evaluates the 8^3 blocks that may
 // hold the surface; each evaluated block becomes one OpenVDB leaf holding -F (per-thread
 // trees, merged at the end; a block's origin is a multiple of 8, so blocks are leaves).
-// culled full blocks become inside tiles, and levelSetRebuild turns -F (not a
-// distance) into a redistanced narrow band. Runtime-error points count as outside.
+// Culled full blocks become inside tiles; culled leaves that border a sign change are
+// evaluated after all (the rebuild interpolates the surface between neighbouring values);
+// then levelSetRebuild turns -F (not a distance) into a redistanced narrow band.
+// Runtime-error points count as outside; the object is closed at the box's faces.
 #pragma once
 #include <openvdb/openvdb.h>
 
@@ -25,6 +27,7 @@ namespace hfx::vdb {
 struct LevelSetStats {
   BoxResult sample;             // the sampler's figures and first runtime error
   long active_voxels = 0;       // of the finished level set
+  long border_leaves = 0;        // culled leaves evaluated after all: they border a sign change
   double fill_ms = 0;           // sampling and filling the leaves (sample.stats.eval_ms is inside)
   double rebuild_ms = 0;        // flood fill and levelSetRebuild
 };

@@ -1,0 +1,76 @@
+// Baking a compiled object into an OpenVDB file: a narrow-band level set `surface`, a fog
+// volume `density`, a Vec3f colour grid and one float grid per other mapped attribute, with
+// metadata, written atomically. No OpenVDB types here: link hfx_vdb. See docs/vdb.md.
+//
+//   hfx::vdb::BakeRequest req;
+//   req.box = hfx::BoxRequest::cube(-1.2, 1.2, 257);      // grid geometry (voxel size 2.4/256)
+//   req.maps = {{"color", {0, 1, 2}}, {"opacity", {3}}};  // s[1..3] colour, s[4] opacity
+//   req.metadata = {{"hfx_model", "ball.hf"}};
+//   hfx::vdb::BakeStats st = hfx::vdb::bake_vdb(tape, req, "out/ball.vdb");  // throws BakeError
+#pragma once
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hfx/sampler.h"
+#include "hfx/source.h"
+#include "hfx/tape.h"
+
+namespace hfx::vdb {
+
+// Every failure of a bake (bad request, colour space, writing the file). The output file is
+// then untouched.
+struct BakeError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Attributes written as a grid: one index (a float grid) or three (a Vec3f grid); 0-based.
+struct GridMap {
+  std::string name;  // the grid's name; "color" is the colour grid (named BakeRequest::color_name)
+  std::vector<int> s;
+};
+
+struct BakeRequest {
+  BoxRequest box;                 // points, voxel size, axes, fixed coordinates (at), threads
+  bool surface = true;            // the level set `surface`
+  bool density = true;            // the fog volume `density` (0 outside, 1 deep inside)
+  std::vector<GridMap> maps;      // attribute grids, on the surface's narrow band
+  std::string color_name = "color";  // the colour grid's name: "color" (Blender), "Cd" (Houdini)
+  std::string color_from = "sRGB";       // the space the model's colours are authored in
+  std::string color_to = "lin_rec709";   // the scene-linear space written (e.g. "ACEScg")
+  std::string ocio_config;               // "" : $OCIO, else the bundled hfx.ocio
+  bool half = false;              // store float grids as 16-bit halves
+  float half_width = 3;           // the narrow band's half width, in voxels
+  // A box with no surface in it (the object misses it, or fills it) is an error unless this
+  // is set (a frame of a sequence where the object is gone): then the grids are empty.
+  bool allow_empty = false;
+  // Extra metadata written on the file and on every grid (e.g. hfx_model, hfx_object, hfx_a).
+  std::vector<std::pair<std::string, std::string>> metadata;
+  std::function<void(double)> progress;  // fraction done in [0,1], from any thread
+};
+
+struct GridSummary {
+  std::string name, type;  // e.g. "surface", "float"
+  long active_voxels = 0;
+};
+
+struct BakeStats {
+  BoxStats sample;               // the geometry sampler's figures (errors: F's runtime errors)
+  std::string first_error;       // the first runtime error of F, and where
+  SourceLoc first_error_loc;
+  long surface_voxels = 0;       // active voxels of the level set (0: no surface in the box)
+  long attribute_points = 0;     // attribute evaluations
+  long attribute_errors = 0;     // of those, points with a runtime error (written as 0)
+  std::vector<GridSummary> grids;
+  double sample_ms = 0, rebuild_ms = 0, attribute_ms = 0, write_ms = 0, total_ms = 0;
+};
+
+// Bakes and writes `path` atomically (a temporary file in the same folder, then rename).
+// Runtime-error points of F count as outside; of an attribute, give 0 (and are counted). No
+// NaN or infinity is written. Throws BakeError.
+BakeStats bake_vdb(const std::shared_ptr<const Tape>& tape, const BakeRequest& request, const std::string& path);
+
+}  // namespace hfx::vdb

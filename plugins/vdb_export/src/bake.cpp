@@ -1,0 +1,352 @@
+// A whole bake: the level set, the fog volume, the attribute grids on the narrow band, the
+// metadata, and the atomic write.
+#include "hfx/vdb/bake.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <openvdb/io/File.h>
+#include <openvdb/tools/LevelSetUtil.h>
+#include <openvdb/tree/LeafManager.h>
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <optional>
+#include <set>
+
+#include "attributes.h"
+#include "hfx/color.h"
+#include "hfx/version.h"
+#include "level_set.h"
+
+namespace hfx::vdb {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+// Progress shares of the phases: geometry, attributes, writing.
+constexpr double kGeometryShare = 0.7, kAttributeShare = 0.25;
+
+// Points of the band less than this deep inside (in voxels) take the attributes of the
+// surface point below them, this deep: models often give attributes only where F > 0, and
+// a value taken just at F = 0 would flicker between the colour and 0.
+constexpr double kInsideDepth = 0.5;
+
+bool is_color(const GridMap& m, const BakeRequest& req) {
+  return m.s.size() == 3 && (m.name == "color" || m.name == req.color_name);
+}
+
+void check_request(const Tape& tape, const BakeRequest& req, const std::string& path) {
+  if (path.empty()) throw BakeError("no output file given");
+  std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec))
+    throw BakeError("cannot write '" + path + "': the folder '" + dir.string() + "' does not exist; create it first");
+  if (!req.surface && !req.density && req.maps.empty()) throw BakeError("no grids asked for");
+  std::set<std::string> names;
+  if (req.surface) names.insert("surface");
+  if (req.density) names.insert("density");
+  int colors = 0;
+  for (const GridMap& m : req.maps) {
+    std::string name = is_color(m, req) ? req.color_name : m.name;
+    if (name.empty()) throw BakeError("an attribute grid needs a name");
+    if (m.s.size() != 1 && m.s.size() != 3)
+      throw BakeError("grid '" + name + "': map one attribute (a float grid) or three (a vector grid), not " +
+                      std::to_string(m.s.size()));
+    for (int s : m.s)
+      if (s < 0 || s >= tape.s_dim)
+        throw BakeError("grid '" + name + "': s[" + std::to_string(s + 1) + "] does not exist; object '" +
+                        tape.object_name + "' has " +
+                        (tape.s_dim ? "s[1.." + std::to_string(tape.s_dim) + "]" : std::string("no attributes")));
+    if (!names.insert(name).second)
+      throw BakeError("two grids are named '" + name + "'; give each --map a different name");
+    colors += is_color(m, req);
+  }
+  if (colors > 1) throw BakeError("more than one colour grid; map s[] to 'color' once");
+  if (!(req.half_width >= 1 && req.half_width <= 100)) throw BakeError("the narrow band's half width must be 1..100 voxels");
+}
+
+// The attribute grids: every active voxel of the band gets the attributes of its own point
+// when it is well inside, else of the surface point below it (projected along the level
+// set's gradient, kInsideDepth voxels deep). Leaves run in parallel; each writes only its
+// own leaf of each output grid (their topology is the band's, made before).
+struct AttributeGrids {
+  std::vector<openvdb::FloatGrid::Ptr> floats;  // per map (nullptr for vector maps)
+  std::vector<openvdb::Vec3SGrid::Ptr> vectors;
+  long points = 0, errors = 0;
+};
+
+AttributeGrids bake_attributes(const std::shared_ptr<const Tape>& tape, const BakeRequest& req,
+                               const openvdb::FloatGrid& surface, const hfx::color::Converter* to_target,
+                               const std::function<void(double)>& progress) {
+  AttributeGrids out;
+  // Every attribute any map wants, evaluated once per point.
+  std::vector<int> wanted;
+  for (const GridMap& m : req.maps)
+    for (int s : m.s)
+      if (std::find(wanted.begin(), wanted.end(), s) == wanted.end()) wanted.push_back(s);
+  const size_t k = wanted.size();
+  auto column = [&](int s) { return size_t(std::find(wanted.begin(), wanted.end(), s) - wanted.begin()); };
+
+  for (const GridMap& m : req.maps) {
+    if (m.s.size() == 1) {
+      auto g = openvdb::FloatGrid::create(0.0f);
+      g->setTree(std::make_shared<openvdb::FloatTree>(surface.tree(), 0.0f, openvdb::TopologyCopy()));
+      out.floats.push_back(g);
+      out.vectors.push_back(nullptr);
+    } else {
+      auto g = openvdb::Vec3SGrid::create(openvdb::Vec3s(0));
+      g->setTree(std::make_shared<openvdb::Vec3STree>(surface.tree(), openvdb::Vec3s(0), openvdb::TopologyCopy()));
+      out.floats.push_back(nullptr);
+      out.vectors.push_back(g);
+    }
+  }
+
+  openvdb::tree::LeafManager<const openvdb::FloatTree> leaves(surface.tree());
+  const double h = surface.voxelSize()[0];
+  const openvdb::math::Transform& xform = surface.transform();
+  struct Scratch {
+    explicit Scratch(AttributePoints p) : points(std::move(p)) {}
+    AttributePoints points;
+    std::vector<double> xyz;
+    std::vector<float> values, rgb;
+    std::vector<uint8_t> error;
+    std::vector<openvdb::Index> offsets;
+  };
+  tbb::enumerable_thread_specific<Scratch> scratch([&] { return Scratch(AttributePoints(tape, req.box, wanted)); });
+  std::atomic<long> points{0}, errors{0};
+  std::atomic<size_t> leaves_done{0};
+  const size_t leaf_count = leaves.leafCount();
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, leaf_count, 4), [&](const tbb::blocked_range<size_t>& range) {
+    Scratch& w = scratch.local();
+    auto acc = surface.getConstUnsafeAccessor();
+    for (size_t li = range.begin(); li != range.end(); ++li) {
+      const openvdb::FloatTree::LeafNodeType& leaf = leaves.leaf(li);
+      w.xyz.clear();
+      w.offsets.clear();
+      double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+      for (auto it = leaf.cbeginValueOn(); it; ++it) {
+        const openvdb::Coord ijk = it.getCoord();
+        openvdb::Vec3d p = xform.indexToWorld(ijk);
+        const double d = *it;
+        if (d > -kInsideDepth * h) {
+          // Central differences of the level set: its gradient is the outward normal.
+          openvdb::Vec3d g(acc.getValue(ijk.offsetBy(1, 0, 0)) - acc.getValue(ijk.offsetBy(-1, 0, 0)),
+                           acc.getValue(ijk.offsetBy(0, 1, 0)) - acc.getValue(ijk.offsetBy(0, -1, 0)),
+                           acc.getValue(ijk.offsetBy(0, 0, 1)) - acc.getValue(ijk.offsetBy(0, 0, -1)));
+          const double len = g.length();
+          if (len > 1e-12) p -= g * ((d + kInsideDepth * h) / len);
+        }
+        for (int a = 0; a < 3; ++a) {
+          w.xyz.push_back(p[a]);
+          lo[a] = std::min(lo[a], p[a]);
+          hi[a] = std::max(hi[a], p[a]);
+        }
+        w.offsets.push_back(it.pos());
+      }
+      const size_t n = w.offsets.size();
+      if (n == 0) continue;
+      w.values.resize(n * k);
+      w.error.resize(n);
+      errors += w.points.eval(n, w.xyz.data(), lo, hi, w.values.data(), w.error.data());
+      points += static_cast<long>(n);
+      for (size_t mi = 0; mi < req.maps.size(); ++mi) {
+        const GridMap& m = req.maps[mi];
+        if (out.floats[mi]) {
+          auto* dst = out.floats[mi]->tree().probeLeaf(leaf.origin());
+          const size_t c = column(m.s[0]);
+          for (size_t q = 0; q < n; ++q) dst->setValueOnly(w.offsets[q], w.values[q * k + c]);
+        } else {
+          w.rgb.resize(n * 3);
+          const size_t c0 = column(m.s[0]), c1 = column(m.s[1]), c2 = column(m.s[2]);
+          for (size_t q = 0; q < n; ++q) {
+            w.rgb[q * 3] = w.values[q * k + c0];
+            w.rgb[q * 3 + 1] = w.values[q * k + c1];
+            w.rgb[q * 3 + 2] = w.values[q * k + c2];
+          }
+          if (is_color(m, req) && to_target && !to_target->is_noop()) to_target->apply(w.rgb.data(), n);
+          auto* dst = out.vectors[mi]->tree().probeLeaf(leaf.origin());
+          for (size_t q = 0; q < n; ++q) {
+            openvdb::Vec3s v(w.rgb[q * 3], w.rgb[q * 3 + 1], w.rgb[q * 3 + 2]);
+            for (int a = 0; a < 3; ++a)
+              if (!std::isfinite(v[a])) v[a] = 0;  // a conversion can overflow: still no NaN
+            dst->setValueOnly(w.offsets[q], v);
+          }
+        }
+      }
+      if (progress) progress(double(++leaves_done) / double(leaf_count));
+    }
+  });
+  out.points = points;
+  out.errors = errors;
+  return out;
+}
+
+// A temporary file beside `path`, renamed over it once complete; removed on failure.
+class AtomicFile {
+ public:
+  explicit AtomicFile(const std::string& path) : path_(path) {
+    std::filesystem::path p(path);
+    std::string dir = p.parent_path().empty() ? "." : p.parent_path().string();
+    std::string tmpl = dir + "/." + p.filename().string() + ".tmp-XXXXXX";
+    std::vector<char> buf(tmpl.begin(), tmpl.end());
+    buf.push_back('\0');
+    int fd = mkstemp(buf.data());
+    if (fd < 0) throw BakeError("cannot write in '" + dir + "': " + std::strerror(errno));
+    fchmod(fd, 0644);  // mkstemp makes 0600; a bake is an ordinary file
+    close(fd);
+    tmp_ = buf.data();
+  }
+  ~AtomicFile() {
+    if (!tmp_.empty()) std::remove(tmp_.c_str());
+  }
+  const std::string& temp_path() const { return tmp_; }
+  void commit() {
+    if (std::rename(tmp_.c_str(), path_.c_str()) != 0)
+      throw BakeError("cannot rename the finished file to '" + path_ + "': " + std::strerror(errno));
+    tmp_.clear();
+  }
+
+ private:
+  std::string path_, tmp_;
+};
+
+template <class GridT>
+void describe(GridT& grid, const BakeRequest& req) {
+  for (const auto& [key, value] : req.metadata) grid.insertMeta(key, openvdb::StringMetadata(value));
+  if (req.half) grid.setSaveFloatAsHalf(true);
+}
+
+}  // namespace
+
+BakeStats bake_vdb(const std::shared_ptr<const Tape>& tape, const BakeRequest& req, const std::string& path) {
+  auto t0 = Clock::now();
+  if (!tape) throw BakeError("no compiled object to bake");
+  check_request(*tape, req, path);
+  openvdb::initialize();
+
+  std::optional<hfx::color::Converter> to_target;
+  for (const GridMap& m : req.maps)
+    if (is_color(m, req)) {
+      try {
+        to_target = hfx::color::Config::load(req.ocio_config).converter(req.color_from, req.color_to);
+      } catch (const hfx::color::ColorError& e) {
+        throw BakeError(e.what());
+      }
+    }
+  // One thread limit for every parallel phase (the sampler sets its own too).
+  int threads = req.box.threads > 0 ? req.box.threads : tbb::this_task_arena::max_concurrency();
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  auto report = [&](double base, double share) -> std::function<void(double)> {
+    if (!req.progress) return {};
+    return [&req, base, share](double f) { req.progress(base + share * std::clamp(f, 0.0, 1.0)); };
+  };
+
+  BakeStats stats;
+  openvdb::GridPtrVec grids;
+  LevelSetStats ls;
+  openvdb::FloatGrid::Ptr surface;
+  try {
+    surface = bake_level_set(tape, req.box, req.half_width, &ls, report(0, kGeometryShare));
+  } catch (const std::invalid_argument& e) {
+    throw BakeError(e.what());
+  }
+  stats.sample = ls.sample.stats;
+  stats.first_error = ls.sample.first_error;
+  stats.first_error_loc = ls.sample.first_error_loc;
+  stats.surface_voxels = ls.active_voxels;
+  stats.sample_ms = ls.fill_ms;
+  stats.rebuild_ms = ls.rebuild_ms;
+  if (stats.surface_voxels == 0 && !req.allow_empty) {
+    const double points = double(req.box.nx) * req.box.ny * req.box.nz;
+    if (stats.sample.inside == 0)
+      throw BakeError("object '" + tape->object_name +
+                      "' has no point inside the box (F <= 0 everywhere): give a box around it (--bbox)");
+    if (double(stats.sample.inside) >= points)
+      throw BakeError("the box lies entirely inside object '" + tape->object_name +
+                      "' (F > 0 everywhere): give a larger box (--bbox)");
+    throw BakeError("object '" + tape->object_name + "' has no surface the grid resolves: use a smaller voxel size");
+  }
+
+  auto t_attr = Clock::now();
+  const openvdb::math::Transform::Ptr xform = surface->transformPtr();
+  if (!req.maps.empty()) {
+    AttributeGrids attrs =
+        bake_attributes(tape, req, *surface, to_target ? &*to_target : nullptr, report(kGeometryShare, kAttributeShare));
+    stats.attribute_points = attrs.points;
+    stats.attribute_errors = attrs.errors;
+    for (size_t mi = 0; mi < req.maps.size(); ++mi) {
+      const GridMap& m = req.maps[mi];
+      if (attrs.floats[mi]) {
+        auto& g = *attrs.floats[mi];
+        g.setName(m.name);
+        g.setTransform(xform);
+        describe(g, req);
+        grids.push_back(attrs.floats[mi]);
+        stats.grids.push_back({m.name, "float", long(g.activeVoxelCount())});
+      } else {
+        auto& g = *attrs.vectors[mi];
+        const bool colour = is_color(m, req);
+        g.setName(colour ? req.color_name : m.name);
+        g.setTransform(xform);
+        g.setVectorType(openvdb::VEC_INVARIANT);
+        describe(g, req);
+        if (colour) g.insertMeta("hfx_colorspace", openvdb::StringMetadata(req.color_to));
+        grids.push_back(attrs.vectors[mi]);
+        stats.grids.push_back({g.getName(), "vec3f", long(g.activeVoxelCount())});
+      }
+    }
+  }
+  stats.attribute_ms = ms_since(t_attr);
+  if (req.density) {
+    // The fog volume: 0 outside, a ramp across the inner half of the band, 1 inside.
+    openvdb::FloatGrid::Ptr fog = surface->deepCopy();
+    openvdb::tools::sdfToFogVolume(*fog);
+    fog->setName("density");
+    fog->setGridClass(openvdb::GRID_FOG_VOLUME);
+    fog->setTransform(xform);
+    describe(*fog, req);
+    grids.insert(grids.begin(), fog);
+    stats.grids.insert(stats.grids.begin(), {"density", "fog", long(fog->activeVoxelCount())});
+  }
+  if (req.surface) {
+    describe(*surface, req);
+    grids.insert(grids.begin(), surface);
+    stats.grids.insert(stats.grids.begin(), {"surface", "level set", stats.surface_voxels});
+  }
+
+  auto t_write = Clock::now();
+  openvdb::MetaMap file_meta;
+  for (const auto& [key, value] : req.metadata) file_meta.insertMeta(key, openvdb::StringMetadata(value));
+  file_meta.insertMeta("hfx_version", openvdb::StringMetadata(HFX_VERSION_STRING));
+  for (auto& g : grids) g->insertMeta("hfx_version", openvdb::StringMetadata(HFX_VERSION_STRING));
+  AtomicFile out(path);
+  try {
+    openvdb::io::File file(out.temp_path());
+    file.write(grids, file_meta);
+    file.close();
+  } catch (const openvdb::Exception& e) {
+    throw BakeError("cannot write '" + path + "': " + e.what());
+  } catch (const std::exception& e) {
+    throw BakeError("cannot write '" + path + "': " + e.what());
+  }
+  out.commit();
+  stats.write_ms = ms_since(t_write);
+  if (req.progress) req.progress(1.0);
+  stats.total_ms = ms_since(t0);
+  return stats;
+}
+
+}  // namespace hfx::vdb
