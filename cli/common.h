@@ -29,7 +29,7 @@ struct Command {
   const char* usage;  // full help text
   int (*run)(const std::vector<std::string>& words);
 };
-extern const Command kCheckCommand, kInfoCommand, kEvalCommand, kSliceCommand;
+extern const Command kCheckCommand, kInfoCommand, kEvalCommand, kSliceCommand, kVdbCommand;
 
 // Parses a whole string as one finite number.
 bool parse_number(std::string_view text, double& out);

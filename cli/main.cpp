@@ -14,7 +14,7 @@
 
 using namespace hfx::cli;
 
-static const Command* const kCommands[] = {&kCheckCommand, &kInfoCommand, &kEvalCommand, &kSliceCommand};
+static const Command* const kCommands[] = {&kCheckCommand, &kInfoCommand, &kEvalCommand, &kSliceCommand, &kVdbCommand};
 
 static const Command* find_command(const std::string& name) {
   for (const Command* c : kCommands)
