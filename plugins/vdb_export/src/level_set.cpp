@@ -2,10 +2,10 @@
 #include "level_set.h"
 
 #include <openvdb/tools/ChangeBackground.h>
-#include <openvdb/tools/LevelSetRebuild.h>
+#include <openvdb/tools/FastSweeping.h>
+#include <openvdb/tools/Morphology.h>
 #include <openvdb/tools/Prune.h>
 #include <openvdb/tree/LeafManager.h>
-#include <openvdb/util/NullInterrupter.h>
 #include <tbb/blocked_range.h>
 #include <tbb/concurrent_vector.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -15,6 +15,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -27,18 +28,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
-// The share of the progress bar the sampling phase takes (the rebuild gets the rest).
+// The share of the progress bar the sampling phase takes (redistancing gets the rest).
 constexpr double kSampleShare = 0.6;
 
-// levelSetRebuild reports its progress through an interrupter.
-struct RebuildProgress : openvdb::util::NullInterrupter {
-  const ProgressFn& progress;
-  explicit RebuildProgress(const ProgressFn& p) : progress(p) {}
-  bool wasInterrupted(int percent = -1) override {
-    if (progress && percent >= 0) progress(kSampleShare + (1 - kSampleShare) * percent / 100.0);
-    return false;
-  }
-};
 
 void check_box(const BoxRequest& box) {
   if (!(box.h > 0) || !std::isfinite(box.h))
@@ -48,8 +40,8 @@ void check_box(const BoxRequest& box) {
     throw std::invalid_argument("the box's corner must be finite");
 }
 
-// Deactivates the voxels at or beyond `width` from the surface (setting them to +-width) and
-// makes `width` the background: a band of exactly that half width.
+// Deactivates the voxels at or beyond `width` from the surface and makes +-width the
+// inactive values and the background: a band of exactly that half width.
 void trim_band(openvdb::FloatGrid& grid, float width) {
   openvdb::tree::LeafManager<openvdb::FloatTree> leaves(grid.tree());
   leaves.foreach([width](openvdb::FloatTree::LeafNodeType& leaf, size_t) {
@@ -65,7 +57,7 @@ using Leaf = openvdb::FloatTree::LeafNodeType;
 constexpr int kLeafDim = int(Leaf::DIM);
 
 // The culled leaves that border a sign change. Their voxels hold one tile value (+-band),
-// not -F, and the rebuild would place the surface wrongly (up to a voxel) on any edge from
+// not -F, and redistancing would place the surface wrongly (up to a voxel) on any edge from
 // such a voxel to one of the other sign. Two cases: a culled leaf beside an evaluated leaf
 // whose face has a voxel of the other sign, and full blocks beside empty ones.
 std::vector<openvdb::Coord> border_leaves(const openvdb::FloatTree& tree,
@@ -201,6 +193,52 @@ void evaluate_leaves(const std::shared_ptr<const Tape>& tape, const BoxRequest& 
   }
 }
 
+
+// Turns the grid of -F into the seed of a level set: the voxels with a neighbour of the
+// other sign (along an axis) get their distance to the surface and stay active; every
+// other voxel becomes inactive with +-width (its sign kept). The distance is |F| / |grad F|
+// (central differences where both neighbours were evaluated, else one-sided), capped by
+// the distance to the nearest crossing along an axis, which the surface can only be
+// closer than (that cap keeps CSG creases, where the gradient estimate fails, right).
+void seed_interface(openvdb::FloatGrid& grid, float width) {
+  openvdb::tree::LeafManager<openvdb::FloatTree> leaves(grid.tree(), 1);
+  const float h = static_cast<float>(grid.voxelSize()[0]);
+  std::vector<Leaf::NodeMaskType> masks(leaves.leafCount());
+  leaves.foreach([&](Leaf& leaf, size_t li) {
+    auto acc = grid.getConstUnsafeAccessor();
+    float* out = leaves.getBuffer(li, 1).data();
+    Leaf::NodeMaskType& on = masks[li];
+    on.setOff();
+    for (auto it = leaf.cbeginValueAll(); it; ++it) {
+      const float v = *it;
+      const bool inside = v < 0;
+      out[it.pos()] = inside ? -width : width;
+      if (!it.isValueOn()) continue;
+      const openvdb::Coord c = it.getCoord();
+      float g2 = 0, t_min = std::numeric_limits<float>::infinity();
+      for (int a = 0; a < 3; ++a) {
+        openvdb::Coord m = c, p = c;
+        m[a] -= 1;
+        p[a] += 1;
+        float vm, vp;
+        const bool real_m = acc.probeValue(m, vm), real_p = acc.probeValue(p, vp);
+        if ((vm < 0) != inside) t_min = std::min(t_min, v / (v - vm));
+        if ((vp < 0) != inside) t_min = std::min(t_min, v / (v - vp));
+        const float g = real_m && real_p ? 0.5f * (vp - vm) : real_p ? vp - v : real_m ? v - vm : 0.0f;
+        g2 += g * g;
+      }
+      if (!std::isfinite(t_min)) continue;  // no neighbour of the other sign
+      float d = g2 > 0 ? std::fabs(v) / std::sqrt(g2) : t_min;
+      d = std::min(d, t_min) * h;
+      out[it.pos()] = inside ? -d : d;
+      on.setOn(it.pos());
+    }
+  });
+  leaves.swapLeafBuffer(1);
+  leaves.foreach([&](Leaf& leaf, size_t li) { leaf.setValueMask(masks[li]); });
+  grid.tree().root().setBackground(width, /*updateChildNodes=*/false);
+}
+
 }  // namespace
 
 openvdb::math::Transform::Ptr box_transform(const BoxRequest& box) {
@@ -269,18 +307,20 @@ openvdb::FloatGrid::Ptr bake_level_set(const std::shared_ptr<const Tape>& tape, 
   const std::vector<openvdb::Coord> border = border_leaves(raw->tree(), full_blocks, n);
   evaluate_leaves(tape, box, n, border, raw->tree(), outside);
   local.border_leaves = static_cast<long>(border.size());
-  RebuildProgress interrupter(progress);
   openvdb::FloatGrid::Ptr surface;
   if (raw->tree().activeVoxelCount() == 0) {
     surface = openvdb::FloatGrid::create(outside);  // no surface in the box
     surface->setTransform(box_transform(box));
   } else {
-    // One voxel wider than asked, then trimmed: the voxels at the edge of the band keep exact
-    // distances (the rebuild's own outermost layer is less accurate, and CheckLevelSet's
-    // gradient test fails at a few of its voxels).
-    surface = openvdb::tools::levelSetRebuild(*raw, 0.0f, half_width_voxels + 1, half_width_voxels + 1, nullptr,
-                                              &interrupter);
+    // Distances at the voxels next to the surface from -F and its gradient, then fast
+    // sweeping (tools::dilateSdf) outwards from them, keeping them fixed, over the band.
+    if (progress) progress(kSampleShare);
+    seed_interface(*raw, outside);
+    surface = openvdb::tools::dilateSdf(*raw, static_cast<int>(std::ceil(half_width_voxels)) + 1,
+                                        openvdb::tools::NN_FACE_EDGE_VERTEX, 1);
+    if (progress) progress(kSampleShare + 0.9 * (1 - kSampleShare));
     trim_band(*surface, outside);
+    surface->setTransform(box_transform(box));
   }
   surface->setGridClass(openvdb::GRID_LEVEL_SET);
   surface->setName("surface");

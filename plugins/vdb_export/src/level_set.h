@@ -9,8 +9,9 @@
 // hold the surface; each evaluated block becomes one OpenVDB leaf holding -F (per-thread
 // trees, merged at the end; a block's origin is a multiple of 8, so blocks are leaves).
 // Culled full blocks become inside tiles; culled leaves that border a sign change are
-// evaluated after all (the rebuild interpolates the surface between neighbouring values);
-// then levelSetRebuild turns -F (not a distance) into a redistanced narrow band.
+// evaluated after all (the crossings are interpolated between neighbouring values);
+// then the voxels next to a sign change get their distance from -F and its gradient (F need
+// not be a distance) and fast sweeping (tools::dilateSdf) fills the band from them.
 // Runtime-error points count as outside; the object is closed at the box's faces.
 #pragma once
 #include <openvdb/openvdb.h>
@@ -29,7 +30,7 @@ struct LevelSetStats {
   long active_voxels = 0;       // of the finished level set
   long border_leaves = 0;        // culled leaves evaluated after all: they border a sign change
   double fill_ms = 0;           // sampling and filling the leaves (sample.stats.eval_ms is inside)
-  double rebuild_ms = 0;        // flood fill and levelSetRebuild
+  double rebuild_ms = 0;        // border leaves and redistancing
 };
 
 // Progress in [0, 1]; called from any thread, often (the callee rate-limits its output).
