@@ -2,8 +2,6 @@
 #include "level_set.h"
 
 #include <openvdb/tools/ChangeBackground.h>
-#include <openvdb/tools/FastSweeping.h>
-#include <openvdb/tools/Morphology.h>
 #include <openvdb/tools/Prune.h>
 #include <openvdb/tree/LeafManager.h>
 #include <tbb/blocked_range.h>
@@ -40,17 +38,6 @@ void check_box(const BoxRequest& box) {
     throw std::invalid_argument("the box's corner must be finite");
 }
 
-// Deactivates the voxels at or beyond `width` from the surface and makes +-width the
-// inactive values and the background: a band of exactly that half width.
-void trim_band(openvdb::FloatGrid& grid, float width) {
-  openvdb::tree::LeafManager<openvdb::FloatTree> leaves(grid.tree());
-  leaves.foreach([width](openvdb::FloatTree::LeafNodeType& leaf, size_t) {
-    for (auto it = leaf.beginValueOn(); it; ++it)
-      if (std::fabs(*it) >= width) leaf.setValueOff(it.pos(), *it < 0 ? -width : width);
-  });
-  openvdb::tools::changeLevelSetBackground(grid.tree(), width);
-  openvdb::tools::pruneLevelSet(grid.tree());
-}
 
 
 using Leaf = openvdb::FloatTree::LeafNodeType;
@@ -194,21 +181,18 @@ void evaluate_leaves(const std::shared_ptr<const Tape>& tape, const BoxRequest& 
 }
 
 
-// Turns the grid of -F into the seed of a level set: the voxels with a neighbour of the
-// other sign (along an axis) get their distance to the surface and stay active; every
-// other voxel becomes inactive with +-width (its sign kept). The distance is |F| / |grad F|
-// (central differences where both neighbours were evaluated, else one-sided), capped by
-// the distance to the nearest crossing along an axis, which the surface can only be
-// closer than (that cap keeps CSG creases, where the gradient estimate fails, right).
-void seed_interface(openvdb::FloatGrid& grid, float width) {
-  openvdb::tree::LeafManager<openvdb::FloatTree> leaves(grid.tree(), 1);
+// Signed distances from -F: |F| / |grad F| at every evaluated voxel (central differences
+// where both neighbours were evaluated, else one-sided), and at voxels next to a sign change
+// capped by the distance to the nearest crossing along an axis (the surface can only be
+// closer; the cap keeps CSG creases right, where the gradient estimate fails). Clamped to
+// +-width and written to buffer 1 of `leaves`. A first-order redistancing at O(1) per voxel,
+// as createLevelSetSphere costs for its sphere.
+void estimate_distances(const openvdb::FloatGrid& grid, openvdb::tree::LeafManager<openvdb::FloatTree>& leaves,
+                        float width) {
   const float h = static_cast<float>(grid.voxelSize()[0]);
-  std::vector<Leaf::NodeMaskType> masks(leaves.leafCount());
   leaves.foreach([&](Leaf& leaf, size_t li) {
     auto acc = grid.getConstUnsafeAccessor();
     float* out = leaves.getBuffer(li, 1).data();
-    Leaf::NodeMaskType& on = masks[li];
-    on.setOff();
     for (auto it = leaf.cbeginValueAll(); it; ++it) {
       const float v = *it;
       const bool inside = v < 0;
@@ -227,16 +211,56 @@ void seed_interface(openvdb::FloatGrid& grid, float width) {
         const float g = real_m && real_p ? 0.5f * (vp - vm) : real_p ? vp - v : real_m ? v - vm : 0.0f;
         g2 += g * g;
       }
-      if (!std::isfinite(t_min)) continue;  // no neighbour of the other sign
-      float d = g2 > 0 ? std::fabs(v) / std::sqrt(g2) : t_min;
-      d = std::min(d, t_min) * h;
+      float d = g2 > 0 ? std::fabs(v) / std::sqrt(g2) : width / h;
+      d = std::min({d, t_min, width / h}) * h;
       out[it.pos()] = inside ? -d : d;
-      on.setOn(it.pos());
     }
   });
+}
+
+// The culled leaves the band reaches into: beside a leaf whose face has a voxel nearer the
+// surface than `width` (buffer 1 of `leaves`).
+std::vector<openvdb::Coord> band_leaves(const openvdb::FloatTree& tree,
+                                        openvdb::tree::LeafManager<openvdb::FloatTree>& leaves, float width,
+                                        const int n[3]) {
+  std::vector<std::vector<openvdb::Coord>> found(leaves.leafCount());
+  leaves.foreach([&](Leaf& leaf, size_t li) {
+    const float* d = leaves.getBuffer(li, 1).data();
+    for (int a = 0; a < 3; ++a)
+      for (int dir : {-1, 1}) {
+        openvdb::Coord o = leaf.origin();
+        o[a] += dir * kLeafDim;
+        if (o.x() < 0 || o.y() < 0 || o.z() < 0 || o.x() >= n[0] || o.y() >= n[1] || o.z() >= n[2]) continue;
+        if (tree.probeConstLeaf(o)) continue;
+        bool near = false;
+        openvdb::Coord c;
+        c[a] = dir < 0 ? 0 : kLeafDim - 1;
+        const int b = (a + 1) % 3, e = (a + 2) % 3;
+        for (c[b] = 0; c[b] < kLeafDim && !near; ++c[b])
+          for (c[e] = 0; c[e] < kLeafDim && !near; ++c[e]) near = std::fabs(d[Leaf::coordToOffset(c)]) < width;
+        if (near) found[li].push_back(o);
+      }
+  });
+  std::vector<openvdb::Coord> out;
+  for (auto& f : found) out.insert(out.end(), f.begin(), f.end());
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+// Replaces -F by the distances of buffer 1: active where nearer than `width`, else inactive
+// with +-width; +-width become the background and the inactive values.
+void to_band(openvdb::FloatGrid& grid, openvdb::tree::LeafManager<openvdb::FloatTree>& leaves, float width) {
   leaves.swapLeafBuffer(1);
-  leaves.foreach([&](Leaf& leaf, size_t li) { leaf.setValueMask(masks[li]); });
-  grid.tree().root().setBackground(width, /*updateChildNodes=*/false);
+  leaves.foreach([width](Leaf& leaf, size_t) {
+    for (auto it = leaf.beginValueAll(); it; ++it) {
+      const float d = *it;
+      if (std::fabs(d) < width) it.setValueOn();
+      else leaf.setValueOff(it.pos(), d < 0 ? -width : width);
+    }
+  });
+  openvdb::tools::changeLevelSetBackground(grid.tree(), width);
+  openvdb::tools::pruneLevelSet(grid.tree());
 }
 
 }  // namespace
@@ -312,14 +336,21 @@ openvdb::FloatGrid::Ptr bake_level_set(const std::shared_ptr<const Tape>& tape, 
     surface = openvdb::FloatGrid::create(outside);  // no surface in the box
     surface->setTransform(box_transform(box));
   } else {
-    // Distances at the voxels next to the surface from -F and its gradient, then fast
-    // sweeping (tools::dilateSdf) outwards from them, keeping them fixed, over the band.
+    // Distances from -F and its gradient; the culled leaves the band reaches into are
+    // evaluated too, then the distances are estimated again over all leaves.
     if (progress) progress(kSampleShare);
-    seed_interface(*raw, outside);
-    surface = openvdb::tools::dilateSdf(*raw, static_cast<int>(std::ceil(half_width_voxels)) + 1,
-                                        openvdb::tools::NN_FACE_EDGE_VERTEX, 1);
-    if (progress) progress(kSampleShare + 0.9 * (1 - kSampleShare));
-    trim_band(*surface, outside);
+    {
+      openvdb::tree::LeafManager<openvdb::FloatTree> leaves(raw->tree(), 1);
+      estimate_distances(*raw, leaves, outside);
+      const std::vector<openvdb::Coord> reach = band_leaves(raw->tree(), leaves, outside, n);
+      evaluate_leaves(tape, box, n, reach, raw->tree(), outside);
+      local.border_leaves += static_cast<long>(reach.size());
+    }
+    if (progress) progress(kSampleShare + 0.5 * (1 - kSampleShare));
+    openvdb::tree::LeafManager<openvdb::FloatTree> leaves(raw->tree(), 1);
+    estimate_distances(*raw, leaves, outside);
+    to_band(*raw, leaves, outside);
+    surface = raw;
     surface->setTransform(box_transform(box));
   }
   surface->setGridClass(openvdb::GRID_LEVEL_SET);

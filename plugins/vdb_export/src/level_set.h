@@ -10,8 +10,9 @@
 // trees, merged at the end; a block's origin is a multiple of 8, so blocks are leaves).
 // Culled full blocks become inside tiles; culled leaves that border a sign change are
 // evaluated after all (the crossings are interpolated between neighbouring values);
-// then the voxels next to a sign change get their distance from -F and its gradient (F need
-// not be a distance) and fast sweeping (tools::dilateSdf) fills the band from them.
+// then every voxel gets its distance from -F and its gradient (|F|/|grad F|, capped next to
+// a sign change by the nearest axis crossing; F need not be a distance), the culled leaves
+// the band reaches into are evaluated too, and the band is trimmed to the half width.
 // Runtime-error points count as outside; the object is closed at the box's faces.
 #pragma once
 #include <openvdb/openvdb.h>
@@ -28,9 +29,9 @@ namespace hfx::vdb {
 struct LevelSetStats {
   BoxResult sample;             // the sampler's figures and first runtime error
   long active_voxels = 0;       // of the finished level set
-  long border_leaves = 0;        // culled leaves evaluated after all: they border a sign change
+  long border_leaves = 0;        // culled leaves evaluated after all (at a sign change or in the band)
   double fill_ms = 0;           // sampling and filling the leaves (sample.stats.eval_ms is inside)
-  double rebuild_ms = 0;        // border leaves and redistancing
+  double rebuild_ms = 0;        // border leaves and distances
 };
 
 // Progress in [0, 1]; called from any thread, often (the callee rate-limits its output).
