@@ -1,12 +1,12 @@
 // hfx/vdb/mesh.h: the sampled -F as an OpenVDB grid, then openvdb::tools::volumeToMesh at
 // isovalue 0.
 //
-// Why not bake_level_set's redistanced level set: volumeToMesh needs only the sign change of
-// F across voxel edges, which the sampled -F already has, and levelSetRebuild costs 30-100x
-// the sampling (docs/PERFORMANCE.md). It also lost parts of doc_sample_superell_torus_soft
-// at some box origins (a rebuild from a mesh whose sign flood fails there), while the sampled
-// grid meshed them whole. So the fill below is bake_level_set's first phase (same leaves,
-// same tiles), without the rebuild.
+// Why not bake_level_set's narrow band: volumeToMesh needs only the sign change of F along
+// voxel edges, which the sampled -F already has; distances over a band are work a mesh does
+// not use. (The first bake_level_set, with levelSetRebuild, cost 30-100x the sampling and lost
+// parts of doc_sample_superell_torus_soft at some box origins: docs/PERFORMANCE.md.) So the
+// fill below is the bake's first phase (same leaves, same tiles), plus the active layers
+// that volumeToMesh needs where culled blocks meet the surface.
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Morphology.h>
 #include <openvdb/tools/VolumeToMesh.h>
