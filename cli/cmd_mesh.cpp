@@ -78,6 +78,7 @@ int run_mesh(const std::vector<std::string>& words) {
   const ObjectInfo& info = model.program->objects()[object];
   std::vector<double> at = mesh_fixed_coordinates(args, info, "mesh");
   MeshColours colours = mesh_colours(args, model, info);
+  mesh_output_format(*out_path, colours);
   auto tape = compile_object(model, object, args.get("--a"));
 
   // The box: --bbox as given, else the object's bounds found by interval culling, widened by

@@ -50,6 +50,7 @@ int run_paint(const std::vector<std::string>& words) {
   const ObjectInfo& info = model.program->objects()[object];
   request.at = mesh_fixed_coordinates(args, info, "paint");
   MeshColours colours = mesh_colours(args, model, info);
+  mesh_output_format(*out_path, colours);
   if (colours.map.empty())
     throw usage_error("paint: object '" + info.name + "' " +
                       (info.s_dim == 0 ? std::string("declares no s[] attributes: there is nothing to paint with")

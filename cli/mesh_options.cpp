@@ -39,6 +39,18 @@ MeshColours mesh_colours(const Args& args, const Model& model, const ObjectInfo&
   return c;
 }
 
+hfx::mesh::MeshFormat mesh_output_format(const std::string& path, const MeshColours& colours) {
+  hfx::mesh::MeshFormat format;
+  try {
+    format = hfx::mesh::format_of(path, true);
+  } catch (const hfx::mesh::MeshError& e) {
+    throw usage_error(e.what());
+  }
+  if (format == hfx::mesh::MeshFormat::Obj && colours.map.opacity >= 0)
+    throw usage_error("'" + path + "': OBJ vertex colours have no alpha; write the opacity map to a .ply file");
+  return format;
+}
+
 std::vector<double> mesh_fixed_coordinates(const Args& args, const ObjectInfo& info, const char* command) {
   std::vector<double> x(static_cast<size_t>(info.x_dim), 0.0);
   if (info.x_dim < 3)

@@ -30,6 +30,10 @@ struct MeshColours {
 // Throws usage errors for a bad --map or an unknown colour space.
 MeshColours mesh_colours(const Args& args, const Model& model, const ObjectInfo& info);
 
+// The output's format from its name (a usage error for an unknown one); an opacity map needs
+// PLY (OBJ's vertex colours have no alpha).
+hfx::mesh::MeshFormat mesh_output_format(const std::string& path, const MeshColours& colours);
+
 // --at k=v,... (repeatable) on top of zeros for every coordinate; coordinates 1..3 come from
 // the mesh and may not be fixed. Throws usage errors.
 std::vector<double> mesh_fixed_coordinates(const Args& args, const ObjectInfo& info, const char* command);

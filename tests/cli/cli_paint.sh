@@ -201,6 +201,9 @@ err_has "s9 does not exist" "--map range message"
 run "$HFX" paint "$T/cube.obj" "$T/ball.hf" -o "$T/keep.ply" --target-colorspace NoSuchSpace
 expect 2 "an unknown colour space"
 err_has "NoSuchSpace" "colour space message"
+run "$HFX" paint "$T/cube.obj" "$T/ball.hf" -o "$T/keep.obj" --map s4=opacity
+expect 2 "opacity into an OBJ"
+err_has "no alpha" "OBJ alpha message"
 run "$HFX" paint "$T/cube.obj" "$T/flat.hf" -o "$T/keep.ply"
 expect 2 "a 2-D model"
 err_has "meshes live in three coordinates" "2-D message"
