@@ -29,8 +29,8 @@ struct Command {
   const char* usage;  // full help text
   int (*run)(const std::vector<std::string>& words);
 };
-extern const Command kCheckCommand, kInfoCommand, kEvalCommand, kSliceCommand;
-extern const Command kPovCommand;
+extern const Command kCheckCommand, kInfoCommand, kEvalCommand, kSliceCommand, kVdbCommand;
+extern const Command kMeshCommand, kPaintCommand, kPovCommand;
 
 // Parses a whole string as one finite number.
 bool parse_number(std::string_view text, double& out);
