@@ -186,9 +186,9 @@ int run_pov(const std::vector<std::string>& words) {
   if (auto b = args.get("--bbox")) {
     std::vector<double> v = parse_number_list("--bbox", *b);
     if (v.size() != 6)
-      throw usage_error("--bbox: give six numbers x0,x1,y0,y1,z0,z1 (got " + std::to_string(v.size()) + ")");
+      throw usage_error("--bbox: give six numbers x0,y0,z0,x1,y1,z1 (got " + std::to_string(v.size()) + ")");
     for (int a = 0; a < 3; ++a) {
-      opt.lo[a] = v[2 * a], opt.hi[a] = v[2 * a + 1];
+      opt.lo[a] = v[a], opt.hi[a] = v[a + 3];
       if (!(opt.hi[a] > opt.lo[a])) throw usage_error("--bbox: need x0 < x1, y0 < y1 and z0 < z1 (got '" + *b + "')");
     }
   } else {
@@ -230,7 +230,7 @@ int run_pov(const std::vector<std::string>& words) {
     } else if (found.status == Bounds::Unbounded) {
       throw usage_error(
           "pov: cannot find a box around object '" + info.name +
-          "' (it may be unbounded, or intervals cannot bound it); give one with --bbox x0,x1,y0,y1,z0,z1");
+          "' (it may be unbounded, or intervals cannot bound it); give one with --bbox x0,y0,z0,x1,y1,z1");
     } else {
       // A margin of 2% (at least a little) so that the surface never touches the box.
       for (int a = 0; a < 3; ++a) {
@@ -312,7 +312,7 @@ int run_pov(const std::vector<std::string>& words) {
 const Command kPovCommand = {
     "pov", "write a POV-Ray 3.7 include (isosurface and pigment) for an object",
     "usage: hfx pov MODEL -o model.inc [--object NAME] [--a LIST] [--name PREFIX]\n"
-    "               [--mode sdl|df3|auto] [--bbox x0,x1,y0,y1,z0,z1] [--res N]\n"
+    "               [--mode sdl|df3|auto] [--bbox x0,y0,z0,x1,y1,z1] [--res N]\n"
     "               [--map s1,s2,s3=color,s4=opacity] [--colorspace NAME] [--at k=v,...]\n\n"
     "Writes an include that declares PREFIX_F(x,y,z) (POV-Ray's sign: < 0 inside; with t\n"
     "and further coordinates for models of more than three), PREFIX_s1.. for the attributes,\n"

@@ -18,14 +18,14 @@ my_model(x[3], a[1])
   my_model = 0.8 - r + 0.001 * n;
 }
 HF
-if "$HFX" pov "$T/loop.hf" -o "$T/sdl.inc" --mode sdl --bbox -1,1,-1,1,-1,1 2>"$T/sdl.err"; then
+if "$HFX" pov "$T/loop.hf" -o "$T/sdl.inc" --mode sdl --bbox -1,-1,-1,1,1,1 2>"$T/sdl.err"; then
   fail "--mode sdl accepted a data-dependent loop"
 else
   grep -q "while loop" "$T/sdl.err" && grep -q "loop.hf:8:" "$T/sdl.err" && grep -q "use --mode df3" "$T/sdl.err" ||
     fail "--mode sdl: the message should name the while loop, its line and df3: $(cat "$T/sdl.err")"
   [ ! -e "$T/sdl.inc" ] || fail "--mode sdl left a file behind"
 fi
-povcheck "$T/loop.hf" loop_auto --mode auto --expect-mode df3 --size 64 --hfx-arg=--bbox --hfx-arg=-1,1,-1,1,-1,1 \
+povcheck "$T/loop.hf" loop_auto --mode auto --expect-mode df3 --size 64 --hfx-arg=--bbox --hfx-arg=-1,-1,-1,1,1,1 \
   --hfx-arg=--res --hfx-arg=80
 grep -q "auto chose df3: a while loop" "$T/loop_auto.log" || fail "auto: no reason on stderr: $(cat "$T/loop_auto.log")"
 finish

@@ -20,7 +20,7 @@ want_left="0.4375 0.01448 0.09364"
 want_right="0.00438 0.13936 0.34449"
 for mode in sdl df3; do
   mkdir -p "$T/$mode"
-  if ! "$HFX" pov "$T/col.hf" -o "$T/$mode/col.inc" --name C --mode $mode --bbox -1.1,1.1,-1.1,1.1,-1.1,1.1 \
+  if ! "$HFX" pov "$T/col.hf" -o "$T/$mode/col.inc" --name C --mode $mode --bbox -1.1,-1.1,-1.1,1.1,1.1,1.1 \
       --map s1,s2,s3=color,s4=opacity --res 64 2>"$T/$mode/err"; then
     fail "$mode: hfx pov failed: $(cat "$T/$mode/err")"
     continue
@@ -45,14 +45,14 @@ POV
 done
 grep -q 'sRGB decoding curve and a 3x3 matrix' "$T/sdl/err" || fail "sdl: the colour note does not name the decoding curve"
 # A colour space whose conversion is no matrix (CIELab) cannot go into SDL functions...
-if "$HFX" pov "$T/col.hf" -o "$T/lab.inc" --mode sdl --colorspace CIELab --bbox -1,1,-1,1,-1,1 2>"$T/lab.err"; then
+if "$HFX" pov "$T/col.hf" -o "$T/lab.inc" --mode sdl --colorspace CIELab --bbox -1,-1,-1,1,1,1 2>"$T/lab.err"; then
   fail "CIELab colours in --mode sdl should fail"
 else
   grep -q "use --mode df3" "$T/lab.err" || fail "CIELab sdl: no hint: $(cat "$T/lab.err")"
   [ ! -e "$T/lab.inc" ] || fail "CIELab sdl: a failed run left an include"
 fi
 # ...auto takes df3 and says why.
-"$HFX" pov "$T/col.hf" -o "$T/lab2.inc" --colorspace CIELab --bbox -1,1,-1,1,-1,1 --res 24 2>"$T/lab2.err" ||
+"$HFX" pov "$T/col.hf" -o "$T/lab2.inc" --colorspace CIELab --bbox -1,-1,-1,1,1,1 --res 24 2>"$T/lab2.err" ||
   fail "CIELab auto failed: $(cat "$T/lab2.err")"
 grep -q "auto chose df3: the colour conversion" "$T/lab2.err" || fail "CIELab auto: no reason on stderr: $(cat "$T/lab2.err")"
 finish

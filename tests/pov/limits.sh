@@ -21,14 +21,14 @@ my_model(x[3], a[1])
   my_model = f;
 }
 HF
-if ! "$PY" "$SRC/tests/pov/povvalues.py" "$HFX" "$T/many.hf" "$T/many" --bbox -1,1,-1,1,-1,1 --gradient-res 24 \
+if ! "$PY" "$SRC/tests/pov/povvalues.py" "$HFX" "$T/many.hf" "$T/many" --bbox -1,-1,-1,1,1,1 --gradient-res 24 \
     >"$T/many.log" 2>&1; then
   fail "1,000 primitives: $(tail -n 3 "$T/many.log" | tr '\n' ' ')"
 else
   cat "$T/many.log"
 fi
 # The report on stderr: how many functions, how deep the chain.
-"$HFX" pov "$T/many.hf" -o "$T/many.inc" --mode sdl --bbox -1,1,-1,1,-1,1 --gradient-res 24 2>"$T/err" ||
+"$HFX" pov "$T/many.hf" -o "$T/many.inc" --mode sdl --bbox -1,-1,-1,1,1,1 --gradient-res 24 2>"$T/err" ||
   fail "hfx pov failed: $(cat "$T/err")"
 chain=$(sed -n 's/.*call chain \([0-9]*\).*/\1/p' "$T/err")
 [ -n "$chain" ] && [ "$chain" -lt 1000 ] || fail "call chain '$chain' is not below POV-Ray's 1,024: $(cat "$T/err")"

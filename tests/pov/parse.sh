@@ -43,7 +43,7 @@ err() {
 EX=$SRC/examples
 err 2 "no output" "$EX/drilled_block.hf"
 err 2 "bad mode" "$EX/drilled_block.hf" -o "$T/bad.inc" --mode fast
-err 2 "bad bbox" "$EX/drilled_block.hf" -o "$T/bad.inc" --bbox 1,0,0,1,0,1
+err 2 "bad bbox" "$EX/drilled_block.hf" -o "$T/bad.inc" --bbox 1,0,0,0,1,1
 err 2 "short bbox" "$EX/drilled_block.hf" -o "$T/bad.inc" --bbox 0,1
 err 2 "bad name" "$EX/drilled_block.hf" -o "$T/bad.inc" --name 9lives
 err 2 "bad map" "$EX/paper_fig8_textured_union.hf" -o "$T/bad.inc" --map s1,s2=color
@@ -54,7 +54,7 @@ err 1 "sdl with a native call" "$EX/paper_fig8_textured_union.hf" -o "$T/bad.inc
 grep -q 'hfA_NoiseP at .*paper_fig8_textured_union.hf:[0-9]*:[0-9]*.*use --mode df3' "$T/e" ||
   fail "sdl with a native call: the message should name hfA_NoiseP, its place and df3: $(cat "$T/e")"
 echo 'my_model(x[2], a[1]) { my_model = 1 - x[1]*x[1] - x[2]*x[2]; }' >"$T/disc.hf"
-err 1 "a 2-D model" "$T/disc.hf" -o "$T/bad.inc" --bbox -1,1,-1,1,-1,1
+err 1 "a 2-D model" "$T/disc.hf" -o "$T/bad.inc" --bbox -1,-1,-1,1,1,1
 grep -q 'three coordinates' "$T/e" || fail "a 2-D model: the message should ask for x[3]: $(cat "$T/e")"
 echo 'my_model(x[3], a[1]) { my_model = 1 - ; }' >"$T/broken.hf"
 err 1 "broken model" "$T/broken.hf" -o "$T/bad.inc"

@@ -6,7 +6,7 @@
 vals() {
   local model=$1 name=$2
   shift 2
-  if ! "$PY" "$SRC/tests/pov/povvalues.py" "$HFX" "$model" "$T/$name" --bbox -1,1,-1,1,-1,1 --gradient-res 16 "$@" \
+  if ! "$PY" "$SRC/tests/pov/povvalues.py" "$HFX" "$model" "$T/$name" --bbox -1,-1,-1,1,1,1 --gradient-res 16 "$@" \
       >"$T/$name.log" 2>&1; then
     fail "$name: $(tail -n 3 "$T/$name.log" | tr '\n' ' ')"
   else
