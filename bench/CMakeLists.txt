@@ -6,3 +6,16 @@ if(benchmark_FOUND AND HFX_BENCH_SOURCES)
   target_compile_options(hfx_bench PRIVATE ${HFX_WARNINGS})
   target_compile_definitions(hfx_bench PRIVATE HFX_SHARED_DIR="${HFX_SHARED_DIR}")
 endif()
+
+# The OpenVDB bakes: a binary of their own (OpenVDB headers compile slowly).
+if(benchmark_FOUND AND TARGET hfx_vdb)
+  list(APPEND CMAKE_MODULE_PATH "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB")
+  find_package(OpenVDB 10 REQUIRED)
+  add_executable(hfx_vdb_bench vdb/vdb_bench.cpp)
+  target_link_libraries(hfx_vdb_bench PRIVATE hfx_vdb hfx_core OpenVDB::openvdb benchmark::benchmark
+                                              benchmark::benchmark_main)
+  target_include_directories(hfx_vdb_bench PRIVATE ${CMAKE_SOURCE_DIR}/plugins/vdb_export/src)
+  target_compile_options(hfx_vdb_bench PRIVATE ${HFX_WARNINGS})
+  target_compile_definitions(hfx_vdb_bench PRIVATE HFX_SHARED_DIR="${HFX_SHARED_DIR}" HFX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  set_target_properties(hfx_vdb_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench/vdb)
+endif()

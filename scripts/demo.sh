@@ -26,9 +26,12 @@ echo "== hfx slice $model, top view at z = 0.5 -> out/drilled_block_top.png"
 echo "== hfx slice $model, front view at y = 0 -> out/drilled_block_front.png"
 "$hfx" slice "$model" -o out/drilled_block_front.png --res 512 --region -1.6,1.6,-1.4,2 --axes 1,3 --at 2=0
 
+echo "== hfx vdb $model -> out/drilled_block.vdb (OpenVDB: level set surface + fog density)"
+"$hfx" vdb "$model" -o out/drilled_block.vdb --bbox -1.2,-1.2,-1.2,1.2,1.2,1.9 --res 256
+echo "== hfx vdb examples/paper_fig8_textured_union.hf -> out/fig8.vdb (+ colour in Rec.709 linear)"
+"$hfx" vdb examples/paper_fig8_textured_union.hf -o out/fig8.vdb --bbox -7,-11,-6,10,11,7 --res 256
+
 # -- Coming with the host issues (not built yet):
-# echo "== hfx vdb $model -> out/drilled_block.vdb"            # OpenVDB bake (level set + fog)
-# "$hfx" vdb "$model" -o out/drilled_block.vdb ...
 # echo "== hfx pov $model -> out/drilled_block.png (POV-Ray)"  # POV-Ray include + render
 # "$hfx" pov "$model" -o out/drilled_block.inc ... && povray ...
 

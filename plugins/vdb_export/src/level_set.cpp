@@ -188,24 +188,48 @@ void evaluate_leaves(const std::shared_ptr<const Tape>& tape, const BoxRequest& 
 // +-width and written to buffer 1 of `leaves`. A first-order redistancing at O(1) per voxel,
 // as createLevelSetSphere costs for its sphere.
 void estimate_distances(const openvdb::FloatGrid& grid, openvdb::tree::LeafManager<openvdb::FloatTree>& leaves,
-                        float width) {
+                        float width, bool faces_only = false) {
   const float h = static_cast<float>(grid.voxelSize()[0]);
+  constexpr openvdb::Index kStride[3] = {kLeafDim * kLeafDim, kLeafDim, 1};  // offset of +1 along x, y, z
+  constexpr int kShift[3] = {2 * Leaf::LOG2DIM, Leaf::LOG2DIM, 0};
   leaves.foreach([&](Leaf& leaf, size_t li) {
     auto acc = grid.getConstUnsafeAccessor();
     float* out = leaves.getBuffer(li, 1).data();
-    for (auto it = leaf.cbeginValueAll(); it; ++it) {
-      const float v = *it;
+    const float* in = leaf.buffer().data();
+    const Leaf::NodeMaskType& on = leaf.getValueMask();
+    for (openvdb::Index pos = 0; pos < Leaf::SIZE; ++pos) {
+      const float v = in[pos];
       const bool inside = v < 0;
-      out[it.pos()] = inside ? -width : width;
-      if (!it.isValueOn()) continue;
-      const openvdb::Coord c = it.getCoord();
+      out[pos] = inside ? -width : width;
+      if (!on.isOn(pos)) continue;
+      int local[3];
+      bool face = false;
+      for (int a = 0; a < 3; ++a) {
+        local[a] = int(pos >> kShift[a]) & (kLeafDim - 1);
+        face |= local[a] == 0 || local[a] == kLeafDim - 1;
+      }
+      if (faces_only && !face) continue;
       float g2 = 0, t_min = std::numeric_limits<float>::infinity();
       for (int a = 0; a < 3; ++a) {
-        openvdb::Coord m = c, p = c;
-        m[a] -= 1;
-        p[a] += 1;
+        // Neighbours inside the leaf straight from its buffer; across its faces through the tree.
         float vm, vp;
-        const bool real_m = acc.probeValue(m, vm), real_p = acc.probeValue(p, vp);
+        bool real_m, real_p;
+        if (local[a] > 0) {
+          vm = in[pos - kStride[a]];
+          real_m = on.isOn(pos - kStride[a]);
+        } else {
+          openvdb::Coord m = leaf.offsetToGlobalCoord(pos);
+          m[a] -= 1;
+          real_m = acc.probeValue(m, vm);
+        }
+        if (local[a] < kLeafDim - 1) {
+          vp = in[pos + kStride[a]];
+          real_p = on.isOn(pos + kStride[a]);
+        } else {
+          openvdb::Coord p = leaf.offsetToGlobalCoord(pos);
+          p[a] += 1;
+          real_p = acc.probeValue(p, vp);
+        }
         if ((vm < 0) != inside) t_min = std::min(t_min, v / (v - vm));
         if ((vp < 0) != inside) t_min = std::min(t_min, v / (v - vp));
         const float g = real_m && real_p ? 0.5f * (vp - vm) : real_p ? vp - v : real_m ? v - vm : 0.0f;
@@ -213,7 +237,7 @@ void estimate_distances(const openvdb::FloatGrid& grid, openvdb::tree::LeafManag
       }
       float d = g2 > 0 ? std::fabs(v) / std::sqrt(g2) : width / h;
       d = std::min({d, t_min, width / h}) * h;
-      out[it.pos()] = inside ? -d : d;
+      out[pos] = inside ? -d : d;
     }
   });
 }
@@ -341,7 +365,7 @@ openvdb::FloatGrid::Ptr bake_level_set(const std::shared_ptr<const Tape>& tape, 
     if (progress) progress(kSampleShare);
     {
       openvdb::tree::LeafManager<openvdb::FloatTree> leaves(raw->tree(), 1);
-      estimate_distances(*raw, leaves, outside);
+      estimate_distances(*raw, leaves, outside, /*faces_only=*/true);
       const std::vector<openvdb::Coord> reach = band_leaves(raw->tree(), leaves, outside, n);
       evaluate_leaves(tape, box, n, reach, raw->tree(), outside);
       local.border_leaves += static_cast<long>(reach.size());

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "hfx/compile.h"
+#include "hfx/program.h"
 #include "level_set.h"
 #include "test_util.h"
 
@@ -80,6 +82,73 @@ TEST(LevelSet, SphereIsAValidNarrowBandWithTheRightVolume) {
   openvdb::Vec3d corner = grid->transform().indexToWorld(openvdb::Coord(0, 0, 0));
   EXPECT_NEAR(corner.x(), -1.25, 1e-12);
   EXPECT_NEAR(corner.z(), -1.25, 1e-12);
+}
+
+// Voxels where the discrete gradient (Godunov, first order, as CheckLevelSet's) is outside
+// [0.5, 1.5]: at sharp CSG edges even an exact distance field has such voxels (at a box's
+// corner one-sided differences give sqrt 3), so CSG models are held to a share of them.
+double bad_gradient_share(const openvdb::FloatGrid& grid) {
+  auto acc = grid.getConstAccessor();
+  const double h = grid.voxelSize()[0];
+  long bad = 0, all = 0;
+  for (auto it = grid.cbeginValueOn(); it; ++it, ++all) {
+    double g = std::sqrt(openvdb::math::ISGradientNormSqrd<openvdb::math::FIRST_BIAS>::result(acc, it.getCoord())) / h;
+    bad += g < 0.5 || g > 1.5;
+  }
+  return all ? double(bad) / all : 1.0;
+}
+
+// Smooth models that are not distances (scaled, blobby): valid bands, gradient test included.
+TEST(LevelSet, SmoothNonDistanceModelsGiveValidBands) {
+  const char* models[] = {
+      "my_model(x[3], a[1]) { my_model = 100 * (1 - (x[1]^2 + 4 * x[2]^2 + x[3]^2)); }",
+      "my_model(x[3], a[1]) { my_model = exp(-4*((x[1]-0.3)^2 + x[2]^2 + x[3]^2)) + exp(-4*((x[1]+0.3)^2 + x[2]^2 + x[3]^2)) - 0.6; }",
+  };
+  for (const char* text : models) {
+    auto tape = tape_of(text);
+    BoxRequest box = BoxRequest::cube(-1.3, 1.3, 105);
+    openvdb::FloatGrid::Ptr grid = bake_level_set(tape, box);
+    ASSERT_GT(grid->activeVoxelCount(), 1000u) << text;
+    openvdb::tools::CheckLevelSet<openvdb::FloatGrid> check(*grid);
+    std::string problems = check.check();
+    EXPECT_EQ(problems, "") << text << "\n" << problems << bad_gradients(*grid);
+  }
+}
+
+// CSG: every check but the gradient's, and few voxels off in that one (the distances are
+// first order: near CSG edges they are the distance to the nearer face's surface, 7.6 % of
+// the gear's band voxels fail the gradient test); the sign agrees with F.
+void expect_valid_csg_band(const std::shared_ptr<const Tape>& tape, const BoxRequest& box) {
+  openvdb::FloatGrid::Ptr grid = bake_level_set(tape, box);
+  ASSERT_GT(grid->activeVoxelCount(), 1000u);
+  openvdb::tools::CheckLevelSet<openvdb::FloatGrid> check(*grid);
+  std::string problems = check.check(8);
+  EXPECT_EQ(problems, "") << problems;
+  EXPECT_LT(bad_gradient_share(*grid), 0.10) << bad_gradients(*grid);
+  int checked = 0;
+  for (auto it = grid->cbeginValueOn(); it; ++it) {
+    openvdb::Vec3d p = grid->transform().indexToWorld(it.getCoord());
+    test::Point ref = test::eval_at(*tape, {p.x(), p.y(), p.z()});
+    if (!ref.ok || std::fabs(ref.f) < 1e-3) continue;
+    ASSERT_EQ(*it < 0, ref.f > 0) << "at " << p << " F = " << ref.f << " level set " << *it;
+    if (++checked == 20000) break;
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+TEST(LevelSet, CsgBlockMinusBallIsAValidBand) {
+  expect_valid_csg_band(tape_of("my_model(x[3], a[1]) { b = min(min(0.8 - abs(x[1]), 0.6 - abs(x[2])), 0.5 - abs(x[3]));"
+                                " my_model = min(b, (x[1]-0.8)^2 + (x[2]-0.6)^2 + x[3]^2 - 0.25); }"),
+                        BoxRequest::cube(-1.3, 1.3, 105));
+}
+
+TEST(LevelSet, CorpusGearIsAValidBand) {
+  std::vector<Diagnostic> diags;
+  auto program = Program::parse_file(std::string(HFX_SHARED_DIR) + "/corpus/models/bench_c1_gear.hf", diags);
+  if (!program) GTEST_SKIP() << "../shared/corpus is absent";
+  auto tape = compile(*program, program->default_object(), {}, diags);
+  ASSERT_TRUE(tape);
+  expect_valid_csg_band(tape, BoxRequest::cube(-1.5, 1.5, 129));
 }
 
 TEST(LevelSet, EmptyBoxGivesAnEmptyGrid) {
