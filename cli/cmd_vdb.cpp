@@ -148,7 +148,7 @@ int run_vdb(const std::vector<std::string>& words) {
   Args args("vdb", words,
             {{"-o", true, "--output"}, {"--object"}, {"--a"}, {"--bbox"}, {"--voxel-size"}, {"--res"}, {"--grids"},
              {"--map"}, {"--color-name"}, {"--half", false}, {"--colorspace"}, {"--target-colorspace"},
-             {"--ocio-config"}, {"--frames"}, {"--time"}, {"--at"}, {"--band"}, {"--units"}, {"--threads"},
+             {"--ocio-config"}, {"--frames"}, {"--time"}, {"--at"}, {"--band"}, {"--eikonal", false}, {"--units"}, {"--threads"},
              {"--stats", false}});
   if (args.positionals().size() != 1)
     throw usage_error("vdb: give exactly one model; usage: hfx vdb MODEL -o out.vdb (--voxel-size H | --res N)");
@@ -350,6 +350,7 @@ int run_vdb(const std::vector<std::string>& words) {
     req.ocio_config = args.get("--ocio-config").value_or("");
     req.half = args.has("--half");
     req.half_width = band;
+    req.eikonal = args.has("--eikonal");
     req.allow_empty = frames.has_value();
     req.metadata = {{"hfx_model", model.path},
                     {"hfx_object", info.name},
@@ -447,6 +448,8 @@ const Command kVdbCommand = {
     "                           (default 0:1) spread evenly over the frames\n"
     "  --at k=v,...             fix the coordinates beyond x[3] (default 0), e.g. 5=0.5,6=1\n"
     "  --band N                 the level set's half width in voxels (default 3)\n"
+    "  --eikonal                exact distances by fast sweeping (CSG edges; 5-10x slower than\n"
+    "                           the default first-order |F|/|grad F|)\n"
     "  --units NAME             what one model unit is, for the metadata (e.g. m, cm)\n"
     "  --threads N              worker threads (default: all cores)\n"
     "  --stats                  one line of key=value figures per file on stderr\n",

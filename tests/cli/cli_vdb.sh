@@ -39,6 +39,12 @@ expect 0 "--color-name Cd --grids surface,Cd --half"
 run $PY "$CHECK" "$T/cd.vdb" --grids surface,Cd --meta hfx_colorspace=lin_rec709
 expect 0 "Cd file"
 
+# --eikonal: distances by fast sweeping, same grids.
+run "$HFX" vdb "$T/ball.hf" -o "$T/eik.vdb" $BOX --res 30 --eikonal --grids surface
+expect 0 "--eikonal"
+run $PY "$CHECK" "$T/eik.vdb" --grids surface
+expect 0 "--eikonal file"
+
 # --a is used and recorded.
 run "$HFX" vdb "$T/ball.hf" -o "$T/a.vdb" --bbox -1.5,-1.5,-1.5,1.5,1.5,1.5 --res 30 --a 1 --grids surface
 expect 0 "--a 1"

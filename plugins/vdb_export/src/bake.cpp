@@ -259,7 +259,8 @@ BakeStats bake_vdb(const std::shared_ptr<const Tape>& tape, const BakeRequest& r
   LevelSetStats ls;
   openvdb::FloatGrid::Ptr surface;
   try {
-    surface = bake_level_set(tape, req.box, req.half_width, &ls, report(0, kGeometryShare));
+    surface = bake_level_set(tape, req.box, req.half_width, &ls, report(0, kGeometryShare),
+                             req.eikonal ? Redistance::Eikonal : Redistance::FirstOrder);
   } catch (const std::invalid_argument& e) {
     throw BakeError(e.what());
   }

@@ -2,6 +2,7 @@
 #include "level_set.h"
 
 #include <openvdb/tools/ChangeBackground.h>
+#include <openvdb/tools/FastSweeping.h>
 #include <openvdb/tools/Prune.h>
 #include <openvdb/tree/LeafManager.h>
 #include <tbb/blocked_range.h>
@@ -187,8 +188,10 @@ void evaluate_leaves(const std::shared_ptr<const Tape>& tape, const BoxRequest& 
 // closer; the cap keeps CSG creases right, where the gradient estimate fails). Clamped to
 // +-width and written to buffer 1 of `leaves`. A first-order redistancing at O(1) per voxel,
 // as createLevelSetSphere costs for its sphere.
+// With seeds_only, only the voxels next to a sign change get a distance (the seeds of fast
+// sweeping); the others keep +-width.
 void estimate_distances(const openvdb::FloatGrid& grid, openvdb::tree::LeafManager<openvdb::FloatTree>& leaves,
-                        float width, bool faces_only = false) {
+                        float width, bool faces_only = false, bool seeds_only = false) {
   const float h = static_cast<float>(grid.voxelSize()[0]);
   constexpr openvdb::Index kStride[3] = {kLeafDim * kLeafDim, kLeafDim, 1};  // offset of +1 along x, y, z
   constexpr int kShift[3] = {2 * Leaf::LOG2DIM, Leaf::LOG2DIM, 0};
@@ -235,6 +238,7 @@ void estimate_distances(const openvdb::FloatGrid& grid, openvdb::tree::LeafManag
         const float g = real_m && real_p ? 0.5f * (vp - vm) : real_p ? vp - v : real_m ? v - vm : 0.0f;
         g2 += g * g;
       }
+      if (seeds_only && !std::isfinite(t_min)) continue;
       float d = g2 > 0 ? std::fabs(v) / std::sqrt(g2) : width / h;
       d = std::min({d, t_min, width / h}) * h;
       out[pos] = inside ? -d : d;
@@ -274,8 +278,9 @@ std::vector<openvdb::Coord> band_leaves(const openvdb::FloatTree& tree,
 
 // Replaces -F by the distances of buffer 1: active where nearer than `width`, else inactive
 // with +-width; +-width become the background and the inactive values.
-void to_band(openvdb::FloatGrid& grid, openvdb::tree::LeafManager<openvdb::FloatTree>& leaves, float width) {
-  leaves.swapLeafBuffer(1);
+void to_band(openvdb::FloatGrid& grid, openvdb::tree::LeafManager<openvdb::FloatTree>& leaves, float width,
+             bool swap = true) {
+  if (swap) leaves.swapLeafBuffer(1);
   leaves.foreach([width](Leaf& leaf, size_t) {
     for (auto it = leaf.beginValueAll(); it; ++it) {
       const float d = *it;
@@ -296,7 +301,8 @@ openvdb::math::Transform::Ptr box_transform(const BoxRequest& box) {
 }
 
 openvdb::FloatGrid::Ptr bake_level_set(const std::shared_ptr<const Tape>& tape, const BoxRequest& box_in,
-                                       float half_width_voxels, LevelSetStats* stats, const ProgressFn& progress) {
+                                       float half_width_voxels, LevelSetStats* stats, const ProgressFn& progress,
+                                       Redistance redistance) {
   openvdb::initialize();
   check_box(box_in);
   if (!(half_width_voxels >= 1) || !(half_width_voxels <= 1000))
@@ -360,21 +366,36 @@ openvdb::FloatGrid::Ptr bake_level_set(const std::shared_ptr<const Tape>& tape, 
     surface = openvdb::FloatGrid::create(outside);  // no surface in the box
     surface->setTransform(box_transform(box));
   } else {
-    // Distances from -F and its gradient; the culled leaves the band reaches into are
-    // evaluated too, then the distances are estimated again over all leaves.
-    if (progress) progress(kSampleShare);
-    {
+    if (redistance == Redistance::Eikonal) {
+      // Seeds next to the surface, then fast sweeping (the Eikonal equation) over the band.
+      if (progress) progress(kSampleShare);
+      {
+        openvdb::tree::LeafManager<openvdb::FloatTree> leaves(raw->tree(), 1);
+        estimate_distances(*raw, leaves, outside, /*faces_only=*/false, /*seeds_only=*/true);
+        to_band(*raw, leaves, outside);
+      }
+      if (progress) progress(kSampleShare + 0.3 * (1 - kSampleShare));
+      surface = openvdb::tools::dilateSdf(*raw, static_cast<int>(std::ceil(half_width_voxels)),
+                                          openvdb::tools::NN_FACE_EDGE_VERTEX, 1);
+      openvdb::tree::LeafManager<openvdb::FloatTree> leaves(surface->tree());
+      to_band(*surface, leaves, outside, /*swap=*/false);
+    } else {
+      // Distances from -F and its gradient; the culled leaves the band reaches into are
+      // evaluated too, then the distances are estimated again over all leaves.
+      if (progress) progress(kSampleShare);
+      {
+        openvdb::tree::LeafManager<openvdb::FloatTree> leaves(raw->tree(), 1);
+        estimate_distances(*raw, leaves, outside, /*faces_only=*/true);
+        const std::vector<openvdb::Coord> reach = band_leaves(raw->tree(), leaves, outside, n);
+        evaluate_leaves(tape, box, n, reach, raw->tree(), outside);
+        local.border_leaves += static_cast<long>(reach.size());
+      }
+      if (progress) progress(kSampleShare + 0.5 * (1 - kSampleShare));
       openvdb::tree::LeafManager<openvdb::FloatTree> leaves(raw->tree(), 1);
-      estimate_distances(*raw, leaves, outside, /*faces_only=*/true);
-      const std::vector<openvdb::Coord> reach = band_leaves(raw->tree(), leaves, outside, n);
-      evaluate_leaves(tape, box, n, reach, raw->tree(), outside);
-      local.border_leaves += static_cast<long>(reach.size());
+      estimate_distances(*raw, leaves, outside);
+      to_band(*raw, leaves, outside);
+      surface = raw;
     }
-    if (progress) progress(kSampleShare + 0.5 * (1 - kSampleShare));
-    openvdb::tree::LeafManager<openvdb::FloatTree> leaves(raw->tree(), 1);
-    estimate_distances(*raw, leaves, outside);
-    to_band(*raw, leaves, outside);
-    surface = raw;
     surface->setTransform(box_transform(box));
   }
   surface->setGridClass(openvdb::GRID_LEVEL_SET);

@@ -34,6 +34,11 @@ struct LevelSetStats {
   double rebuild_ms = 0;        // border leaves and distances
 };
 
+// How the band's distances are made: FirstOrder, |F|/|grad F| per voxel (fast; near CSG
+// edges the distance to the nearer face's surface), or Eikonal, fast sweeping from the
+// voxels next to the surface (tools::dilateSdf; exact at CSG edges, 5-10x slower).
+enum class Redistance { FirstOrder, Eikonal };
+
 // Progress in [0, 1]; called from any thread, often (the callee rate-limits its output).
 using ProgressFn = std::function<void(double)>;
 
@@ -41,7 +46,8 @@ using ProgressFn = std::function<void(double)>;
 // redistanced), voxel size box.h, index (0,0,0) at (box.x0, box.y0, box.z0).
 openvdb::FloatGrid::Ptr bake_level_set(const std::shared_ptr<const hfx::Tape>& tape, const hfx::BoxRequest& box,
                                        float half_width_voxels = 3.0f, LevelSetStats* stats = nullptr,
-                                       const ProgressFn& progress = {});
+                                       const ProgressFn& progress = {},
+                                       Redistance redistance = Redistance::FirstOrder);
 
 // The transform every grid of a bake shares: voxel size h (a double, so that index i maps
 // to x0 + i*h exactly as the sampler places its points) and index (0,0,0) at (x0, y0, z0).

@@ -118,13 +118,14 @@ TEST(LevelSet, SmoothNonDistanceModelsGiveValidBands) {
 // CSG: every check but the gradient's, and few voxels off in that one (the distances are
 // first order: near CSG edges they are the distance to the nearer face's surface, 7.6 % of
 // the gear's band voxels fail the gradient test); the sign agrees with F.
-void expect_valid_csg_band(const std::shared_ptr<const Tape>& tape, const BoxRequest& box) {
-  openvdb::FloatGrid::Ptr grid = bake_level_set(tape, box);
+void expect_valid_csg_band(const std::shared_ptr<const Tape>& tape, const BoxRequest& box,
+                           Redistance redistance = Redistance::FirstOrder, double max_bad_share = 0.10) {
+  openvdb::FloatGrid::Ptr grid = bake_level_set(tape, box, 3.0f, nullptr, {}, redistance);
   ASSERT_GT(grid->activeVoxelCount(), 1000u);
   openvdb::tools::CheckLevelSet<openvdb::FloatGrid> check(*grid);
   std::string problems = check.check(8);
   EXPECT_EQ(problems, "") << problems;
-  EXPECT_LT(bad_gradient_share(*grid), 0.10) << bad_gradients(*grid);
+  EXPECT_LT(bad_gradient_share(*grid), max_bad_share) << bad_gradients(*grid);
   int checked = 0;
   for (auto it = grid->cbeginValueOn(); it; ++it) {
     openvdb::Vec3d p = grid->transform().indexToWorld(it.getCoord());
@@ -149,6 +150,17 @@ TEST(LevelSet, CorpusGearIsAValidBand) {
   auto tape = compile(*program, program->default_object(), {}, diags);
   ASSERT_TRUE(tape);
   expect_valid_csg_band(tape, BoxRequest::cube(-1.5, 1.5, 129));
+  // Fast sweeping: distances exact at the edges, so far fewer voxels off.
+  expect_valid_csg_band(tape, BoxRequest::cube(-1.5, 1.5, 129), Redistance::Eikonal, 0.03);
+}
+
+TEST(LevelSet, EikonalSphereIsAValidBandWithTheRightVolume) {
+  auto tape = tape_of(kSphere);
+  openvdb::FloatGrid::Ptr grid = bake_level_set(tape, BoxRequest::cube(-1.25, 1.25, 101), 3.0f, nullptr, {},
+                                                Redistance::Eikonal);
+  openvdb::tools::CheckLevelSet<openvdb::FloatGrid> check(*grid);
+  EXPECT_EQ(check.check(), "") << bad_gradients(*grid);
+  EXPECT_NEAR(openvdb::tools::levelSetVolume(*grid) / (4.0 / 3.0 * std::numbers::pi), 1.0, 0.01);
 }
 
 TEST(LevelSet, EmptyBoxGivesAnEmptyGrid) {

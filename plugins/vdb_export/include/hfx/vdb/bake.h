@@ -44,6 +44,7 @@ struct BakeRequest {
   std::string ocio_config;               // "" : $OCIO, else the bundled hfx.ocio
   bool half = false;              // store float grids as 16-bit halves
   float half_width = 3;           // the narrow band's half width, in voxels
+  bool eikonal = false;           // exact distances by fast sweeping (slower; see level_set.h)
   // A box with no surface in it (the object misses it, or fills it) is an error unless this
   // is set (a frame of a sequence where the object is gone): then the grids are empty.
   bool allow_empty = false;
