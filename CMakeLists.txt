@@ -23,6 +23,7 @@ set(HFX_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The shared folder
 
 add_subdirectory(core)
 add_subdirectory(colorspaces)
+add_subdirectory(plugins/povray)
 add_subdirectory(cli)
 if(HFX_BUILD_TESTS)
   enable_testing()
@@ -30,6 +31,7 @@ if(HFX_BUILD_TESTS)
 endif()
 # After enable_testing(): the plugins register their own test binaries.
 add_subdirectory(plugins/vdb_export)
+add_subdirectory(plugins/mesh)
 if(HFX_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -3,7 +3,7 @@ include(GoogleTest)
 file(GLOB HFX_TEST_SOURCES CONFIGURE_DEPENDS *_test.cpp)
 add_executable(hfx_tests ${HFX_TEST_SOURCES})
 target_link_libraries(hfx_tests PRIVATE hfx_core GTest::gtest GTest::gtest_main)
-target_link_libraries(hfx_tests PRIVATE hfx_color)
+target_link_libraries(hfx_tests PRIVATE hfx_color hfx_povray)
 target_include_directories(hfx_tests PRIVATE ${CMAKE_SOURCE_DIR}/core/src)
 target_compile_options(hfx_tests PRIVATE ${HFX_WARNINGS})
 target_compile_definitions(hfx_tests PRIVATE
@@ -20,3 +20,18 @@ foreach(script ${HFX_CLI_TESTS})
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:hfx_cli> ${CMAKE_SOURCE_DIR} ${HFX_SHARED_DIR})
 endforeach()
 target_sources(hfx_tests PRIVATE ${CMAKE_SOURCE_DIR}/core/src/capi/hfx_capi.cpp)
+
+# POV-Ray tests (tests/pov/*.sh, real POV-Ray 3.7 headless): each a ctest case `pov.NAME`.
+add_executable(hfx_pov_mask pov/pov_mask.cpp)
+target_link_libraries(hfx_pov_mask PRIVATE hfx_core)
+target_compile_options(hfx_pov_mask PRIVATE ${HFX_WARNINGS})
+file(GLOB HFX_POV_TESTS CONFIGURE_DEPENDS pov/*.sh)
+foreach(script ${HFX_POV_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME pov.${name} COMMAND bash ${script} $<TARGET_FILE:hfx_cli> ${CMAKE_SOURCE_DIR} ${HFX_SHARED_DIR}
+           $<TARGET_FILE:hfx_pov_mask>)
+endforeach()
+
+# The per-level batch objects share no code with the rest of the program (see the script).
+add_test(NAME simd.level_objects_share_no_code
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simd_symbols.sh "$<TARGET_OBJECTS:hfx_core>")

@@ -39,6 +39,18 @@ expect 0 "--color-name Cd --grids surface,Cd --half"
 run $PY "$CHECK" "$T/cd.vdb" --grids surface,Cd --meta hfx_colorspace=lin_rec709
 expect 0 "Cd file"
 
+# Without --bbox the bounds are found by interval culling (and said); unbounded: --bbox asked for.
+run "$HFX" vdb "$T/ball.hf" -o "$T/found.vdb" --res 24 --grids surface
+expect 0 "bounds found"
+err_has "bounds:" "bounds found"
+run $PY "$CHECK" "$T/found.vdb" --grids surface
+expect 0 "bounds found: file"
+echo 'my_model(x[3], a[1]) { my_model = x[1]; }' >"$T/half.hf"
+run "$HFX" vdb "$T/half.hf" -o "$T/half.vdb" --res 24
+expect 1 "an unbounded object"
+err_has "--bbox" "an unbounded object"
+[ -e "$T/half.vdb" ] && fail "an unbounded object wrote a file"
+
 # --eikonal: distances by fast sweeping, same grids.
 run "$HFX" vdb "$T/ball.hf" -o "$T/eik.vdb" $BOX --res 30 --eikonal --grids surface
 expect 0 "--eikonal"

@@ -2,57 +2,20 @@
 #include "hfx/interval.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
 #include "compile/operands.h"
+#include "interval_call.h"
+#include "interval_math.h"
 #include "kernels.h"
 
 namespace hfx {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr Interval kAll{-kInf, kInf};
-constexpr Interval kBool{0, 1};
+using namespace interval_math;
 
-Interval hull(Interval a, Interval b) { return {std::min(a.lo, b.lo), std::max(a.hi, b.hi)}; }
-Interval point(double v) { return {v, v}; }
-bool is_point(Interval a) { return a.lo == a.hi; }
-
-// Products of endpoints; 0 * inf is taken as 0 (the limit inside a bounded box).
-double mul0(double a, double b) { return (a == 0 || b == 0) ? 0.0 : a * b; }
-Interval mul(Interval a, Interval b) {
-  double p[4] = {mul0(a.lo, b.lo), mul0(a.lo, b.hi), mul0(a.hi, b.lo), mul0(a.hi, b.hi)};
-  return {*std::min_element(p, p + 4), *std::max_element(p, p + 4)};
-}
-Interval square(Interval a) {
-  if (a.lo >= 0) return {a.lo * a.lo, a.hi * a.hi};
-  if (a.hi <= 0) return {a.hi * a.hi, a.lo * a.lo};
-  return {0, std::max(a.lo * a.lo, a.hi * a.hi)};
-}
-Interval abs(Interval a) {
-  if (a.lo >= 0) return a;
-  if (a.hi <= 0) return {-a.hi, -a.lo};
-  return {0, std::max(-a.lo, a.hi)};
-}
-// Range of sin or cos over [lo, hi]: the endpoint values, and +-1 where a peak lies
-// inside (`peak` is where the function is 1: pi/2 for sin, 0 for cos).
-template <class F>
-Interval periodic_range(Interval a, F f, double peak) {
-  if (!(a.hi - a.lo < 2 * M_PI)) return {-1, 1};
-  double lo = std::min(f(a.lo), f(a.hi)), hi = std::max(f(a.lo), f(a.hi));
-  double k = std::ceil((a.lo - peak) / (2 * M_PI));
-  if (peak + 2 * M_PI * k <= a.hi) hi = 1;
-  k = std::ceil((a.lo - peak + M_PI) / (2 * M_PI));
-  if (peak - M_PI + 2 * M_PI * k <= a.hi) lo = -1;
-  return {lo, hi};
-}
-Interval sin_range(Interval a) { return periodic_range(a, [](double v) { return std::sin(v); }, M_PI / 2); }
-Interval cos_range(Interval a) { return periodic_range(a, [](double v) { return std::cos(v); }, 0.0); }
-template <class F>
-Interval monotone(Interval a, F f) {
-  return {f(a.lo), f(a.hi)};
-}
 Interval truth(Interval a) {
   Interval m = abs(a);
   if (m.lo >= kEps) return point(1);
@@ -94,6 +57,13 @@ Interval power(Interval b, Interval e, bool& fail) {
   return kAll;
 }
 
+// A NaN end (inf - inf) becomes the whole line on that side.
+inline Interval finite_or_whole(Interval o) {
+  if (std::isnan(o.lo)) o.lo = -kInf;
+  if (std::isnan(o.hi)) o.hi = kInf;
+  return o;
+}
+
 bool rounds(Op op) {
   switch (op) {
     case Op::Mov: case Op::Neg: case Op::Abs: case Op::Sign: case Op::Ceil: case Op::Floor: case Op::Int:
@@ -116,8 +86,9 @@ void IntervalEvaluator::retarget(std::shared_ptr<const Tape> tape) {
     regs_.resize(tape_->num_regs);
     for (size_t i = 0; i < tape_->constants().size(); ++i) regs_[i] = point(tape_->constants()[i]);
   }
-  choice_.assign(tape_->code.size(), 0);
-  can_fail_.assign(tape_->code.size(), 0);
+  // eval() writes every entry.
+  choice_.resize(tape_->code.size());
+  can_fail_.resize(tape_->code.size());
   evaluated_ = false;
 }
 
@@ -135,8 +106,62 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
   for (int i = 0; i < t.x_dim; ++i) R[t.x_regs[i]] = x[i];
   for (int i = 0; i < t.s_dim; ++i) R[t.s_in_regs[i]] = s_in ? s_in[i] : point(0);
   bool any_fail = false;
-  for (size_t pc = 0; pc < t.code.size(); ++pc) {
+  decided_ = 0;
+  uint8_t* choice_out = choice_.data();
+  uint8_t* fail_out = can_fail_.data();
+  const size_t n = t.code.size();
+  for (size_t pc = 0; pc < n; ++pc) {
     const Instr& in = t.code[pc];
+    // The arithmetic most tapes consist of, without the general path's bookkeeping (these
+    // ops raise no errors). They are correctly rounded and monotone in each operand, so
+    // endpoints computed in double contain every point value computed in double: no
+    // outward rounding is needed (libm's functions below do need it).
+    switch (in.op) {
+      case Op::Add:
+        R[in.dst] = finite_or_whole({R[in.a].lo + R[in.b].lo, R[in.a].hi + R[in.b].hi});
+        choice_out[pc] = 0, fail_out[pc] = 0;
+        continue;
+      case Op::Sub:
+        R[in.dst] = finite_or_whole({R[in.a].lo - R[in.b].hi, R[in.a].hi - R[in.b].lo});
+        choice_out[pc] = 0, fail_out[pc] = 0;
+        continue;
+      case Op::Mul:
+        R[in.dst] = finite_or_whole(in.a == in.b ? square(R[in.a]) : mul(R[in.a], R[in.b]));
+        choice_out[pc] = 0, fail_out[pc] = 0;
+        continue;
+      case Op::Square:
+        R[in.dst] = finite_or_whole(square(R[in.a]));
+        choice_out[pc] = 0, fail_out[pc] = 0;
+        continue;
+      case Op::Neg:
+        R[in.dst] = {-R[in.a].hi, -R[in.a].lo};
+        choice_out[pc] = 0, fail_out[pc] = 0;
+        continue;
+      case Op::SqrtRaw: {
+        Interval a = R[in.a];
+        R[in.dst] = {std::sqrt(std::max(a.lo, 0.0)), std::sqrt(std::max(a.hi, 0.0))};
+        choice_out[pc] = 0, fail_out[pc] = 0;
+        continue;
+      }
+      case Op::Max: {
+        Interval a = R[in.a], b = R[in.b];
+        uint8_t choice = a.lo >= b.hi ? 1 : b.lo >= a.hi ? 2 : 0;
+        R[in.dst] = {std::max(a.lo, b.lo), std::max(a.hi, b.hi)};
+        choice_out[pc] = choice, fail_out[pc] = 0;
+        decided_ += choice != 0;
+        continue;
+      }
+      case Op::Min: {
+        Interval a = R[in.a], b = R[in.b];
+        uint8_t choice = a.hi <= b.lo ? 1 : b.hi <= a.lo ? 2 : 0;
+        R[in.dst] = {std::min(a.lo, b.lo), std::min(a.hi, b.hi)};
+        choice_out[pc] = choice, fail_out[pc] = 0;
+        decided_ += choice != 0;
+        continue;
+      }
+      default:
+        break;
+    }
     Interval a = in.a >= 0 ? R[in.a] : Interval{}, b = in.b >= 0 ? R[in.b] : Interval{};
     Interval c = in.c >= 0 ? R[in.c] : Interval{};
     bool fail = false;
@@ -312,11 +337,7 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
         for (int i = lo; i <= hi; ++i) out = hull(out, R[t.extra[in.b + i - 1]]);
         break;
       }
-      case Op::Call:
-        // Library kernels have no interval form yet: unknown, may fail.
-        fail = true;
-        for_each_reg(t, in, [](int) {}, [&](int r) { if (r >= 0) R[r] = kAll; });
-        break;
+      case Op::Call: fail = eval_interval_call(t, in, R); break;
       case Op::JumpIfNot: case Op::Jump: case Op::LoopCheck: break;
     }
     if (in.op == Op::Union || in.op == Op::Inter || in.op == Op::Diff) {
@@ -342,6 +363,7 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
     if (in.guard == kGuardNever) fail = false;
     choice_[pc] = choice;
     can_fail_[pc] = fail;
+    decided_ += choice != 0 || ((op_info(in.op).flags & kOpErr) && in.op != Op::Call && !fail && in.guard != kGuardNever);
     any_fail |= fail && (op_info(in.op).flags & kOpErr);
     if (in.dst >= 0 && in.op != Op::Call) R[in.dst] = out;
   }
@@ -352,9 +374,14 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
 std::shared_ptr<const Tape> IntervalEvaluator::prune() const {
   const Tape& t = *tape_;
   if (!evaluated_ || unbounded_) return tape_;
+  // No branch decided and no check disarmed: the tape (already free of dead code) stays.
+  if (decided_ == 0) return tape_;
+  if (t.single_assignment) return prune_single_assignment();
   auto out = std::make_shared<Tape>(t.without_code());
-  std::vector<Instr> code;
-  code.reserve(t.code.size());
+  // Written by index into scratch sized once (push_back costs more than the work here).
+  std::vector<Instr>& code = code_;
+  if (code.size() < t.code.size()) code.resize(t.code.size());
+  size_t m = 0;
   // Forward: a decided choice renames its result to the chosen operand (or, where
   // registers are reused, copies it); checks that cannot fire are disarmed.
   const bool rename = t.single_assignment;
@@ -368,7 +395,8 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune() const {
     for (size_t r = old; r < alias.size(); ++r) alias[r] = static_cast<int32_t>(r);
     live.resize(t.num_regs, 0);
   }
-  std::vector<int32_t> renamed;
+  std::vector<int32_t>& renamed = renamed_;
+  renamed.clear();
   auto simple = [](Op op) { return op_info(op).flags == 0 || op_info(op).flags == kOpBuiltin; };
   for (size_t pc = 0; pc < t.code.size(); ++pc) {
     Instr in = t.code[pc];
@@ -385,14 +413,14 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune() const {
     if (choice_[pc]) {
       int32_t src = choice_[pc] == 1 ? in.a : choice_[pc] == 2 ? in.b : in.c;
       if (rename) alias[in.dst] = src, renamed.push_back(in.dst);
-      else code.push_back({Op::Mov, in.dst, src, -1, -1, kGuardAlways, -1});
+      else code[m++] = {Op::Mov, in.dst, src, -1, -1, kGuardAlways, -1};
       continue;
     }
     if ((op_info(in.op).flags & kOpErr) && in.op != Op::Call && !can_fail_[pc]) {
       if (in.op == Op::Assert) continue;
       in.guard = kGuardNever;
     }
-    code.push_back(in);
+    code[m++] = in;
   }
   if (rename) {
     out->f_reg = alias[out->f_reg];
@@ -403,12 +431,14 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune() const {
   // outputs and the armed checks need.
   live[out->f_reg] = 1;
   for (int32_t r : out->s_out_regs) live[r] = 1;
-  std::vector<uint8_t> keep(code.size(), 0);
-  for (size_t i = code.size(); i-- > 0;) {
+  std::vector<uint8_t>& keep = keep_;
+  keep.assign(m, 0);
+  size_t kept = 0;
+  for (size_t i = m; i-- > 0;) {
     Instr& in = code[i];
     if (simple(in.op)) {
       if (!live[in.dst]) continue;
-      keep[i] = 1;
+      keep[i] = 1, ++kept;
       live[in.dst] = 0;
       int arity = op_info(in.op).arity;
       if (arity >= 1) live[in.a] = 1;
@@ -419,13 +449,13 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune() const {
     bool needed = (op_info(in.op).flags & kOpErr) && in.op != Op::Call && in.guard != kGuardNever;
     for_each_reg(*out, in, [](int32_t&) {}, [&](int32_t& r) { if (r >= 0 && live[r]) needed = true; });
     if (!needed) continue;
-    keep[i] = 1;
+    keep[i] = 1, ++kept;
     for_each_reg(*out, in, [](int32_t&) {}, [&](int32_t& r) { if (r >= 0) live[r] = 0; });
     for_each_reg(*out, in, [&](int32_t& r) { if (r >= 0) live[r] = 1; }, [](int32_t&) {});
   }
-  out->code.clear();
-  for (size_t i = 0; i < code.size(); ++i)
-    if (keep[i]) out->code.push_back(code[i]);
+  out->code.resize(kept);
+  for (size_t i = 0, k = 0; i < m; ++i)
+    if (keep[i]) out->code[k++] = code[i];
   // Leave the scratch clean: what is still marked live is read by a kept instruction.
   for (Instr& in : out->code) {
     if (simple(in.op)) {
@@ -439,6 +469,134 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune() const {
   }
   live[out->f_reg] = 0;
   for (int32_t r : out->s_out_regs) live[r] = 0;
+  return out;
+}
+
+// Per op: its arity when it reads only a, b, c, writes dst and raises no error (the ops
+// pruning handles inline), else kComplex.
+constexpr uint8_t kComplex = 0xff;
+constexpr auto kSimpleArity = [] {
+  std::array<uint8_t, kOpCount> t{};
+  for (int i = 0; i < kOpCount; ++i) {
+    unsigned f = kOpInfo[i].flags;
+    t[i] = (f == 0 || f == kOpBuiltin) ? static_cast<uint8_t>(kOpInfo[i].arity) : kComplex;
+  }
+  return t;
+}();
+
+// Single assignment (no register is written twice): one backward pass marks what the
+// outputs and the armed checks need, following a decided choice to its chosen operand only;
+// one forward pass over the marked instructions renames and copies them. Dead code costs a
+// few loads, which matters because most of a long tape dies in a small region. The result
+// is single assignment too, with its registers renumbered densely after the constants
+// (which stay where they are, shared by the family): the evaluators of a small region then
+// touch a few kilobytes of registers, not ones spread over the whole tape's register file.
+std::shared_ptr<const Tape> IntervalEvaluator::prune_single_assignment() const {
+  const Tape& t = *tape_;
+  const size_t n = t.code.size();
+  std::vector<int32_t>& alias = alias_;
+  std::vector<uint8_t>& live_v = live_;
+  if (alias.size() < static_cast<size_t>(t.num_regs)) {
+    size_t old = alias.size();
+    alias.resize(t.num_regs);
+    for (size_t r = old; r < alias.size(); ++r) alias[r] = static_cast<int32_t>(r);
+    live_v.resize(t.num_regs, 0);
+  }
+  // A check that cannot fire in the box is disarmed (an Assert disappears).
+  auto disarmed = [&](const Instr& in, size_t pc) {
+    return (op_info(in.op).flags & kOpErr) && in.op != Op::Call && !can_fail_[pc];
+  };
+  enum : uint8_t { kDrop = 0, kKeep = 1, kAlias = 2 };
+  keep_.assign(n, kDrop);
+  uint8_t* keep = keep_.data();
+  uint8_t* live = live_v.data();
+  int32_t* al = alias.data();
+  const Instr* code = t.code.data();
+  const uint8_t* choice = choice_.data();
+  live[t.f_reg] = 1;
+  for (int32_t r : t.s_out_regs) live[r] = 1;
+  size_t kept = 0;
+  for (size_t pc = n; pc-- > 0;) {
+    const Instr& in = code[pc];
+    const uint8_t arity = kSimpleArity[static_cast<int>(in.op)];
+    if (arity != kComplex) {
+      if (!live[in.dst]) continue;
+      if (uint8_t ch = choice[pc]) {
+        live[ch == 1 ? in.a : ch == 2 ? in.b : in.c] = 1;
+        keep[pc] = kAlias;
+        continue;
+      }
+      keep[pc] = kKeep, ++kept;
+      if (arity >= 1) live[in.a] = 1;
+      if (arity >= 2) live[in.b] = 1;
+      if (arity >= 3) live[in.c] = 1;
+      continue;
+    }
+    Instr copy = in;
+    bool armed = (op_info(in.op).flags & kOpErr) && in.op != Op::Call && in.guard != kGuardNever;
+    if (disarmed(in, pc)) {
+      if (in.op == Op::Assert) continue;
+      copy.guard = kGuardNever;
+      armed = false;
+    }
+    bool needed = armed;
+    for_each_reg(t, copy, [](int) {}, [&](int r) { if (r >= 0 && live[r]) needed = true; });
+    if (!needed) continue;
+    keep[pc] = kKeep, ++kept;
+    for_each_reg(t, copy, [&](int r) { if (r >= 0) live[r] = 1; }, [](int) {});
+  }
+  auto out = std::make_shared<Tape>(t.without_code());
+  out->code.resize(kept);
+  Instr* dst_code = out->code.data();
+  // The original registers given new numbers, to reset alias[] at the end.
+  std::vector<int32_t>& renamed = renamed_;
+  // Every instruction renames its dst, a Call also the outputs of its 'w' arrays (in extra).
+  const size_t most = n + t.extra.size() + t.x_regs.size() + t.s_in_regs.size();
+  if (renamed.size() < most) renamed.resize(most);
+  int32_t* ren = renamed.data();
+  size_t nren = 0;
+  int32_t next = static_cast<int32_t>(t.constants().size());
+  auto fresh = [&](int32_t& r) {
+    if (r < 0) return;
+    al[r] = next;
+    ren[nren++] = r;
+    r = next++;
+  };
+  for (int32_t& r : out->x_regs) fresh(r);
+  for (int32_t& r : out->s_in_regs) fresh(r);
+  size_t k = 0;
+  for (size_t pc = 0; pc < n; ++pc) {
+    const uint8_t what = keep[pc];
+    if (what == kDrop) continue;
+    Instr in = code[pc];
+    if (what == kAlias) {
+      const uint8_t ch = choice[pc];
+      const int32_t src = ch == 1 ? in.a : ch == 2 ? in.b : in.c;
+      live[src] = 0;
+      al[in.dst] = al[src];
+      ren[nren++] = in.dst;
+      continue;
+    }
+    const uint8_t arity = kSimpleArity[static_cast<int>(in.op)];
+    if (arity != kComplex) {
+      if (arity >= 1) live[in.a] = 0, in.a = al[in.a];
+      if (arity >= 2) live[in.b] = 0, in.b = al[in.b];
+      if (arity >= 3) live[in.c] = 0, in.c = al[in.c];
+      al[in.dst] = next;
+      ren[nren++] = in.dst;
+      in.dst = next++;
+    } else {
+      if (disarmed(in, pc)) in.guard = kGuardNever;
+      for_each_reg(*out, in, [&](int32_t& r) { if (r >= 0) live[r] = 0, r = al[r]; }, fresh);
+    }
+    dst_code[k++] = in;
+  }
+  out->num_regs = next;
+  live[t.f_reg] = 0;
+  for (int32_t r : t.s_out_regs) live[r] = 0;
+  out->f_reg = al[t.f_reg];
+  for (int32_t& r : out->s_out_regs) r = al[r];
+  for (size_t i = 0; i < nren; ++i) al[ren[i]] = ren[i];
   return out;
 }
 
