@@ -148,7 +148,7 @@ int run_vdb(const std::vector<std::string>& words) {
   Args args("vdb", words,
             {{"-o", true, "--output"}, {"--object"}, {"--a"}, {"--bbox"}, {"--voxel-size"}, {"--res"}, {"--grids"},
              {"--map"}, {"--color-name"}, {"--half", false}, {"--colorspace"}, {"--target-colorspace"},
-             {"--ocio-config"}, {"--frames"}, {"--time"}, {"--at"}, {"--band"}, {"--units"}, {"--threads"},
+             {"--ocio-config"}, {"--frames"}, {"--time"}, {"--at"}, {"--band"}, {"--eikonal", false}, {"--units"}, {"--threads"},
              {"--stats", false}});
   if (args.positionals().size() != 1)
     throw usage_error("vdb: give exactly one model; usage: hfx vdb MODEL -o out.vdb (--voxel-size H | --res N)");
@@ -304,8 +304,30 @@ int run_vdb(const std::vector<std::string>& words) {
   if (bbox) {
     box_lo_hi = *bbox;
   } else {
-    throw usage_error("vdb: give the box to bake with --bbox x0,y0,z0,x1,y1,z1 (finding it by itself comes with "
-                      "find_bounds)");
+    bool found = false;
+    for (auto [frame, time] : jobs) {
+      BoundsRequest br;
+      br.at = at;
+      if (info.x_dim >= kTimeAxis) br.at[kTimeAxis - 1] = time;
+      br.threads = threads;
+      Bounds b = find_bounds(tape, br);
+      const std::string when = frames ? " at x[4] = " + join_numbers({time}) : std::string();
+      if (b.status == Bounds::Unbounded)
+        throw model_error("object '" + info.name + "' may reach the faces of the search box [-1000, 1000]^3" + when +
+                          " (or intervals cannot bound it there); give the box to bake with --bbox x0,y0,z0,x1,y1,z1");
+      if (b.status == Bounds::Empty) continue;
+      std::cerr << "hfx: " << b.describe() << when << "\n";
+      for (int a = 0; a < 3; ++a) {
+        box_lo_hi[a] = found ? std::min(box_lo_hi[a], b.lo[a]) : b.lo[a];
+        box_lo_hi[a + 3] = found ? std::max(box_lo_hi[a + 3], b.hi[a]) : b.hi[a];
+      }
+      found = true;
+    }
+    if (!found)
+      throw model_error("object '" + info.name + "' is empty: F < 0 everywhere in [-1000, 1000]^3" +
+                        std::string(frames ? " at every frame" : "") + "; nothing to bake (check --a and --at)");
+    for (int a = 0; a < 3; ++a)  // a flat object (a plane's slab): give it some extent
+      if (!(box_lo_hi[a + 3] > box_lo_hi[a])) box_lo_hi[a] -= 0.5, box_lo_hi[a + 3] += 0.5;
   }
 
   // Grid points: spacing h, the box grown by band + 1 voxels on every side so that the
@@ -350,6 +372,7 @@ int run_vdb(const std::vector<std::string>& words) {
     req.ocio_config = args.get("--ocio-config").value_or("");
     req.half = args.has("--half");
     req.half_width = band;
+    req.eikonal = args.has("--eikonal");
     req.allow_empty = frames.has_value();
     req.metadata = {{"hfx_model", model.path},
                     {"hfx_object", info.name},
@@ -429,7 +452,8 @@ const Command kVdbCommand = {
     "                           or a run of # in the name: out.####.vdb)\n"
     "  --voxel-size H           grid spacing in model units, or\n"
     "  --res N                  N voxels along the box's longest side\n"
-    "  --bbox x0,y0,z0,x1,y1,z1 the box to bake (grown by band+1 voxels on every side)\n"
+    "  --bbox x0,y0,z0,x1,y1,z1 the box to bake (grown by band+1 voxels on every side);\n"
+    "                           default: the object's bounds found by interval culling\n"
     "  --object NAME            the object (default: my_model, else the first)\n"
     "  --a LIST                 the object's a[] values\n"
     "  --grids LIST             the grids to write, e.g. surface,color (default: surface,\n"
@@ -447,6 +471,8 @@ const Command kVdbCommand = {
     "                           (default 0:1) spread evenly over the frames\n"
     "  --at k=v,...             fix the coordinates beyond x[3] (default 0), e.g. 5=0.5,6=1\n"
     "  --band N                 the level set's half width in voxels (default 3)\n"
+    "  --eikonal                exact distances by fast sweeping (CSG edges; 5-10x slower than\n"
+    "                           the default first-order |F|/|grad F|)\n"
     "  --units NAME             what one model unit is, for the metadata (e.g. m, cm)\n"
     "  --threads N              worker threads (default: all cores)\n"
     "  --stats                  one line of key=value figures per file on stderr\n",
