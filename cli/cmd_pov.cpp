@@ -153,26 +153,14 @@ int run_pov(const std::vector<std::string>& words) {
 
   // --at k=v,... for x[4..] (df3 bakes and the default frame).
   opt.at.assign(tape->x_dim, 0.0);
-  for (const std::string& list : args.all("--at")) {
-    size_t start = 0;
-    while (true) {
-      size_t comma = list.find(',', start);
-      std::string item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-      size_t eq = item.find('=');
-      double k, v;
-      if (eq == std::string::npos || !parse_number(item.substr(0, eq), k) || k != std::floor(k) ||
-          !parse_number(item.substr(eq + 1), v))
-        throw usage_error("--at: '" + list + "' is not a list of k=value (e.g. 4=0.5)");
-      if (k < 4 || k > tape->x_dim)
-        throw usage_error("--at: coordinate " + std::to_string(static_cast<long>(k)) + " cannot be fixed; object '" +
-                          info.name + "' has x[" + std::to_string(tape->x_dim) +
-                          "] and x[1..3] are POV-Ray's x, y, z (fix 4.." + std::to_string(tape->x_dim) + ")");
-      opt.at[static_cast<size_t>(k) - 1] = v;
-      opt.fixed.resize(tape->x_dim, 0);
-      opt.fixed[static_cast<size_t>(k) - 1] = 1;
-      if (comma == std::string::npos) break;
-      start = comma + 1;
-    }
+  for (auto [k, v] : parse_at_lists(args.all("--at"), "4=0.5")) {
+    if (k < 4 || k > tape->x_dim)
+      throw usage_error("--at: coordinate " + std::to_string(k) + " cannot be fixed; object '" + info.name + "' has x[" +
+                        std::to_string(tape->x_dim) + "] and x[1..3] are POV-Ray's x, y, z (fix 4.." +
+                        std::to_string(tape->x_dim) + ")");
+    opt.at[static_cast<size_t>(k) - 1] = v;
+    opt.fixed.resize(tape->x_dim, 0);
+    opt.fixed[static_cast<size_t>(k) - 1] = 1;
   }
 
   // The model's comment may give the ranges of x[4..] for the max_gradient

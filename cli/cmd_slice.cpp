@@ -85,22 +85,7 @@ int run_slice(const std::vector<std::string>& words) {
     if (ax == ay) throw usage_error("--axes: the two axes must differ (got '" + *r + "')");
   }
   // --at k=v,... (may be repeated).
-  std::vector<std::pair<int, double>> fixed;
-  for (const std::string& list : args.all("--at")) {
-    size_t start = 0;
-    while (true) {
-      size_t comma = list.find(',', start);
-      std::string item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-      size_t eq = item.find('=');
-      double k, v;
-      if (eq == std::string::npos || !parse_number(item.substr(0, eq), k) || k != std::floor(k) || std::fabs(k) > 1e6 ||
-          !parse_number(item.substr(eq + 1), v))
-        throw usage_error("--at: '" + list + "' is not a list of k=value (e.g. 3=0.5,4=1)");
-      fixed.push_back({static_cast<int>(k), v});
-      if (comma == std::string::npos) break;
-      start = comma + 1;
-    }
-  }
+  std::vector<std::pair<int, double>> fixed = parse_at_lists(args.all("--at"), "3=0.5,4=1");
   bool attr = args.has("--attr");
   // The image is sRGB: attribute colours authored in another space are converted by OCIO.
   if ((args.get("--colorspace") || args.get("--ocio-config")) && !attr)

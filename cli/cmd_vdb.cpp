@@ -200,16 +200,7 @@ int run_vdb(const std::vector<std::string>& words) {
     if (!frames) throw usage_error("--time applies to a frame sequence; add --frames F0:F1");
     times = parse_range("--time", *t, "0:1");
   }
-  std::vector<std::pair<int, double>> fixed;
-  for (const std::string& list : args.all("--at"))
-    for (const std::string& item : split(list, ',')) {
-      size_t eq = item.find('=');
-      double k, v;
-      if (eq == std::string::npos || !parse_number(item.substr(0, eq), k) || k != std::floor(k) || std::fabs(k) > 1e6 ||
-          !parse_number(item.substr(eq + 1), v))
-        throw usage_error("--at: '" + list + "' is not a list of k=value (e.g. 5=0.5,6=1)");
-      fixed.push_back({static_cast<int>(k), v});
-    }
+  std::vector<std::pair<int, double>> fixed = parse_at_lists(args.all("--at"), "5=0.5,6=1");
 
   auto parse_start = std::chrono::steady_clock::now();
   Model model = load_model(args.positionals()[0]);

@@ -25,6 +25,26 @@ bool parse_number(std::string_view text, double& out) {
   return true;
 }
 
+std::vector<std::pair<int, double>> parse_at_lists(const std::vector<std::string>& lists, const std::string& example) {
+  std::vector<std::pair<int, double>> fixed;
+  for (const std::string& list : lists) {
+    size_t start = 0;
+    while (true) {
+      size_t comma = list.find(',', start);
+      std::string item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+      size_t eq = item.find('=');
+      double k, v;
+      if (eq == std::string::npos || !parse_number(item.substr(0, eq), k) || k != std::floor(k) || std::fabs(k) > 1e6 ||
+          !parse_number(item.substr(eq + 1), v))
+        throw usage_error("--at: '" + list + "' is not a list of k=value (e.g. " + example + ")");
+      fixed.push_back({static_cast<int>(k), v});
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+  }
+  return fixed;
+}
+
 std::vector<double> parse_number_list(const std::string& flag, const std::string& text) {
   std::vector<double> values;
   size_t start = 0;

@@ -36,6 +36,10 @@ extern const Command kMeshCommand, kPaintCommand, kPovCommand;
 bool parse_number(std::string_view text, double& out);
 // "1,2.5,-3" -> numbers; throws a usage error naming `flag` otherwise.
 std::vector<double> parse_number_list(const std::string& flag, const std::string& text);
+// The values of every --at flag ("k=v,k=v", the flag may be repeated): (k, v) pairs in order,
+// k a whole number (1-based coordinate; the caller checks its range). Throws a usage error
+// showing `example` (e.g. "4=0.5") on a malformed item.
+std::vector<std::pair<int, double>> parse_at_lists(const std::vector<std::string>& lists, const std::string& example);
 
 // A parsed model. Diagnostics (warnings too) have been printed to stderr.
 struct Model {

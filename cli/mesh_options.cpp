@@ -56,27 +56,13 @@ std::vector<double> mesh_fixed_coordinates(const Args& args, const ObjectInfo& i
   if (info.x_dim < 3)
     throw usage_error(std::string(command) + ": object '" + info.name + "' has x[" + std::to_string(info.x_dim) +
                       "]; meshes live in three coordinates x[1..3]");
-  for (const std::string& list : args.all("--at")) {
-    size_t start = 0;
-    while (true) {
-      size_t comma = list.find(',', start);
-      std::string item = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-      size_t eq = item.find('=');
-      double k, v;
-      if (eq == std::string::npos || !parse_number(item.substr(0, eq), k) || k != std::floor(k) || std::fabs(k) > 1e6 ||
-          !parse_number(item.substr(eq + 1), v))
-        throw usage_error("--at: '" + list + "' is not a list of k=value (e.g. 4=0.5)");
-      int axis = static_cast<int>(k);
-      if (axis < 1 || axis > info.x_dim)
-        throw usage_error("--at: coordinate " + std::to_string(axis) + " does not exist; object '" + info.name +
-                          "' has x[" + std::to_string(info.x_dim) + "]");
-      if (axis <= 3)
-        throw usage_error("--at: coordinate " + std::to_string(axis) +
-                          " comes from the mesh's points; fix only x[4] and up");
-      x[axis - 1] = v;
-      if (comma == std::string::npos) break;
-      start = comma + 1;
-    }
+  for (auto [axis, v] : parse_at_lists(args.all("--at"), "4=0.5")) {
+    if (axis < 1 || axis > info.x_dim)
+      throw usage_error("--at: coordinate " + std::to_string(axis) + " does not exist; object '" + info.name +
+                        "' has x[" + std::to_string(info.x_dim) + "]");
+    if (axis <= 3)
+      throw usage_error("--at: coordinate " + std::to_string(axis) + " comes from the mesh's points; fix only x[4] and up");
+    x[axis - 1] = v;
   }
   return x;
 }
