@@ -49,7 +49,7 @@ constexpr int kLeafDim = int(Leaf::DIM);
 // such a voxel to one of the other sign. Two cases: a culled leaf beside an evaluated leaf
 // whose face has a voxel of the other sign, and full blocks beside empty ones.
 std::vector<openvdb::Coord> border_leaves(const openvdb::FloatTree& tree,
-                                          const tbb::concurrent_vector<openvdb::CoordBBox>& full_blocks,
+                                          const std::vector<openvdb::CoordBBox>& full_blocks,
                                           const int n[3]) {
   std::vector<openvdb::Coord> out;
   auto in_grid = [&](const openvdb::Coord& o) {
@@ -300,6 +300,46 @@ openvdb::math::Transform::Ptr box_transform(const BoxRequest& box) {
   return xform;
 }
 
+SampledMinusF sample_minus_f(const std::shared_ptr<const Tape>& tape, const BoxRequest& box_in, float outside,
+                             const ProgressFn& progress) {
+  BoxRequest box = box_in;
+  box.attributes = false;  // geometry only: full blocks are culled too
+  // Every evaluated block is one leaf (origins are multiples of kBoxLeaf = 8, OpenVDB's leaf
+  // size). Each thread fills its own tree; the trees own disjoint leaves and merge for free.
+  static_assert(kBoxLeaf == openvdb::FloatTree::LeafNodeType::DIM, "sampler blocks must be OpenVDB leaves");
+  tbb::enumerable_thread_specific<std::unique_ptr<openvdb::FloatTree>> trees(
+      [&] { return std::make_unique<openvdb::FloatTree>(outside); });
+  const double total_points = double(box.nx) * box.ny * box.nz;
+  std::atomic<long long> done_points{0};
+  tbb::concurrent_vector<openvdb::CoordBBox> full_blocks;
+  SampledMinusF out;
+  out.sampled = sample_box(tape, box, [&](const BoxBlock& b) {
+    if (progress) progress(double(done_points += static_cast<long long>(b.ni) * b.nj * b.nk) / total_points);
+    if (b.kind == BoxBlockKind::Full) {
+      full_blocks.push_back(openvdb::CoordBBox(openvdb::Coord(b.i0, b.j0, b.k0),
+                                               openvdb::Coord(b.i0 + b.ni - 1, b.j0 + b.nj - 1, b.k0 + b.nk - 1)));
+      return;
+    }
+    if (b.kind == BoxBlockKind::Empty) return;  // the background is outside
+    auto* leaf = trees.local()->touchLeaf(openvdb::Coord(b.i0, b.j0, b.k0));
+    size_t p = 0;
+    for (int c = 0; c < b.nk; ++c)
+      for (int q = 0; q < b.nj; ++q)
+        for (int a = 0; a < b.ni; ++a, ++p) {
+          // -F: negative inside as level sets are. Error points (and any non-finite F) count
+          // as outside, so that no NaN reaches the grid.
+          float f = b.f[p];
+          float v = (b.error[p] || !std::isfinite(f)) ? outside : -std::clamp(f, -1e30f, 1e30f);
+          leaf->setValueOn(openvdb::FloatTree::LeafNodeType::coordToOffset(openvdb::Coord(a, q, c)), v);
+        }
+  });
+  out.grid = openvdb::FloatGrid::create(outside);
+  for (auto& t : trees) out.grid->tree().merge(*t);
+  out.grid->setTransform(box_transform(box));
+  out.full_blocks.assign(full_blocks.begin(), full_blocks.end());
+  return out;
+}
+
 openvdb::FloatGrid::Ptr bake_level_set(const std::shared_ptr<const Tape>& tape, const BoxRequest& box_in,
                                        float half_width_voxels, LevelSetStats* stats, const ProgressFn& progress,
                                        Redistance redistance) {
@@ -312,43 +352,13 @@ openvdb::FloatGrid::Ptr bake_level_set(const std::shared_ptr<const Tape>& tape, 
   auto t0 = Clock::now();
   const float outside = static_cast<float>(half_width_voxels * box.h);
 
-  // Every evaluated block is one leaf (origins are multiples of kBoxLeaf = 8, OpenVDB's leaf
-  // size). Each thread fills its own tree; the trees own disjoint leaves and merge for free.
-  static_assert(kBoxLeaf == openvdb::FloatTree::LeafNodeType::DIM, "sampler blocks must be OpenVDB leaves");
-  tbb::enumerable_thread_specific<std::unique_ptr<openvdb::FloatTree>> trees(
-      [&] { return std::make_unique<openvdb::FloatTree>(outside); });
-  const double total_points = double(box.nx) * box.ny * box.nz;
-  std::atomic<long long> done_points{0};
   LevelSetStats local;
-  // Culled full blocks: recorded, and filled with an inside value once the leaves are merged.
-  tbb::concurrent_vector<openvdb::CoordBBox> full_blocks;
-  local.sample = sample_box(tape, box, [&](const BoxBlock& b) {
-    if (progress) {
-      long long done = done_points += static_cast<long long>(b.ni) * b.nj * b.nk;
-      progress(kSampleShare * double(done) / total_points);
-    }
-    if (b.kind == BoxBlockKind::Full) {
-      full_blocks.push_back(openvdb::CoordBBox(openvdb::Coord(b.i0, b.j0, b.k0),
-                                               openvdb::Coord(b.i0 + b.ni - 1, b.j0 + b.nj - 1, b.k0 + b.nk - 1)));
-      return;
-    }
-    if (b.kind == BoxBlockKind::Empty) return;  // the background is outside
-    openvdb::FloatTree& tree = *trees.local();
-    auto* leaf = tree.touchLeaf(openvdb::Coord(b.i0, b.j0, b.k0));
-    size_t p = 0;
-    for (int c = 0; c < b.nk; ++c)
-      for (int q = 0; q < b.nj; ++q)
-        for (int a = 0; a < b.ni; ++a, ++p) {
-          // -F: negative inside as level sets are. Error points (and any non-finite F) count
-          // as outside, so that no NaN reaches the grid.
-          float f = b.f[p];
-          float v = (b.error[p] || !std::isfinite(f)) ? outside : -std::clamp(f, -1e30f, 1e30f);
-          leaf->setValueOn(openvdb::FloatTree::LeafNodeType::coordToOffset(openvdb::Coord(a, q, c)), v);
-        }
+  SampledMinusF sampled = sample_minus_f(tape, box, outside, [&](double done) {
+    if (progress) progress(kSampleShare * done);
   });
-  auto raw = openvdb::FloatGrid::create(outside);
-  for (auto& t : trees) raw->tree().merge(*t);
-  raw->setTransform(box_transform(box));
+  local.sample = std::move(sampled.sampled);
+  openvdb::FloatGrid::Ptr raw = sampled.grid;
+  const std::vector<openvdb::CoordBBox>& full_blocks = sampled.full_blocks;
   local.fill_ms = ms_since(t0);
 
   auto t1 = Clock::now();

@@ -53,4 +53,17 @@ openvdb::FloatGrid::Ptr bake_level_set(const std::shared_ptr<const hfx::Tape>& t
 // to x0 + i*h exactly as the sampler places its points) and index (0,0,0) at (x0, y0, z0).
 openvdb::math::Transform::Ptr box_transform(const hfx::BoxRequest& box);
 
+// The box sampled as -F (negative inside), the first phase of the bake and of the polygoniser:
+// one active leaf per evaluated block (runtime-error points and non-finite values hold
+// `outside`), the `outside` background elsewhere, the transform of box_transform(box). The
+// culled full blocks are listed, not filled: each caller fills them its own way.
+struct SampledMinusF {
+  openvdb::FloatGrid::Ptr grid;
+  std::vector<openvdb::CoordBBox> full_blocks;
+  hfx::BoxResult sampled;
+};
+// progress(fraction of the box's points sampled) from the sampler's threads, when given.
+SampledMinusF sample_minus_f(const std::shared_ptr<const hfx::Tape>& tape, const hfx::BoxRequest& box, float outside,
+                             const ProgressFn& progress = {});
+
 }  // namespace hfx::vdb

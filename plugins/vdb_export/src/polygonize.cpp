@@ -10,8 +10,6 @@
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Morphology.h>
 #include <openvdb/tools/VolumeToMesh.h>
-#include <tbb/concurrent_vector.h>
-#include <tbb/enumerable_thread_specific.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -30,36 +28,13 @@ double ms_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
 
-// -F on the evaluated blocks (one OpenVDB leaf each), inside tiles on the culled full blocks,
-// the outside background elsewhere (empty blocks and beyond the box). Runtime-error points
-// count as outside.
-openvdb::FloatGrid::Ptr sample_minus_f(const std::shared_ptr<const Tape>& tape, const BoxRequest& box_in, float outside,
-                                       BoxResult& sampled) {
-  BoxRequest box = box_in;
-  box.attributes = false;
-  static_assert(kBoxLeaf == openvdb::FloatTree::LeafNodeType::DIM, "sampler blocks must be OpenVDB leaves");
-  tbb::enumerable_thread_specific<std::unique_ptr<openvdb::FloatTree>> trees(
-      [&] { return std::make_unique<openvdb::FloatTree>(outside); });
-  tbb::concurrent_vector<openvdb::CoordBBox> full_blocks;
-  sampled = sample_box(tape, box, [&](const BoxBlock& b) {
-    if (b.kind == BoxBlockKind::Full) {
-      full_blocks.push_back(openvdb::CoordBBox(openvdb::Coord(b.i0, b.j0, b.k0),
-                                               openvdb::Coord(b.i0 + b.ni - 1, b.j0 + b.nj - 1, b.k0 + b.nk - 1)));
-      return;
-    }
-    if (b.kind == BoxBlockKind::Empty) return;
-    auto* leaf = trees.local()->touchLeaf(openvdb::Coord(b.i0, b.j0, b.k0));
-    size_t p = 0;
-    for (int c = 0; c < b.nk; ++c)
-      for (int q = 0; q < b.nj; ++q)
-        for (int a = 0; a < b.ni; ++a, ++p) {
-          float f = b.f[p];
-          float v = (b.error[p] || !std::isfinite(f)) ? outside : -std::clamp(f, -1e30f, 1e30f);
-          leaf->setValueOn(openvdb::FloatTree::LeafNodeType::coordToOffset(openvdb::Coord(a, q, c)), v);
-        }
-  });
-  auto grid = openvdb::FloatGrid::create(outside);
-  for (auto& t : trees) grid->tree().merge(*t);
+// -F sampled as the bake does (sample_minus_f), then inside tiles on the culled full blocks.
+openvdb::FloatGrid::Ptr minus_f_for_meshing(const std::shared_ptr<const Tape>& tape, const BoxRequest& box,
+                                            float outside, BoxResult& sampled_out) {
+  SampledMinusF sampled = sample_minus_f(tape, box, outside);
+  sampled_out = std::move(sampled.sampled);
+  openvdb::FloatGrid::Ptr grid = sampled.grid;
+  const std::vector<openvdb::CoordBBox>& full_blocks = sampled.full_blocks;
   // The surface can pass between the last point of one block and the first of the next,
   // where neither block's interval sees it (a full block beside an empty one, or an evaluated
   // one beside a culled one). volumeToMesh meshes only edges at active voxels: so the full
@@ -95,7 +70,7 @@ PolygonMesh polygonize_here(const std::shared_ptr<const Tape>& tape, const BoxRe
   auto t0 = std::chrono::steady_clock::now();
   BoxResult sampled;
   const float outside = static_cast<float>(options.half_width_voxels * box.h);
-  openvdb::FloatGrid::Ptr grid = sample_minus_f(tape, box, outside, sampled);
+  openvdb::FloatGrid::Ptr grid = minus_f_for_meshing(tape, box, outside, sampled);
   double sample_ms = ms_since(t0);
 
   auto t1 = std::chrono::steady_clock::now();
