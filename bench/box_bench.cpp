@@ -8,17 +8,11 @@
 #include "hfx/compile.h"
 #include "hfx/program.h"
 #include "hfx/sampler.h"
+#include "bench_models.h"
 
 namespace {
 
-std::shared_ptr<const hfx::Tape> load(const std::string& path_or_text, bool file) {
-  std::vector<hfx::Diagnostic> diags;
-  auto program = file ? hfx::Program::parse_file(path_or_text, diags) : hfx::Program::parse("bench.hf", path_or_text, diags);
-  if (!program) return nullptr;
-  hfx::CompileOptions o;
-  if (program->objects()[program->default_object()].a_dim >= 1) o.a = {1};
-  return hfx::compile(*program, program->default_object(), o, diags);
-}
+using hfx::bench::load;
 
 void run(benchmark::State& state, const std::shared_ptr<const hfx::Tape>& tape, double lo, double hi) {
   hfx::BoxRequest r = hfx::BoxRequest::cube(lo, hi, 256);

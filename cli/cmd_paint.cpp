@@ -83,11 +83,7 @@ int run_paint(const std::vector<std::string>& words) {
   warn_vertex_errors(painted, mesh.points.size(), *tape);
 
   auto t1 = std::chrono::steady_clock::now();
-  try {
-    hfx::mesh::write_mesh(*out_path, mesh, colours.write);
-  } catch (const hfx::mesh::MeshError& e) {
-    throw model_error(e.what());
-  }
+  write_mesh_or_fail(*out_path, mesh, colours.write);
   if (args.has("--stats")) {
     char line[256];
     std::snprintf(line, sizeof line,

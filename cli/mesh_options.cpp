@@ -83,4 +83,12 @@ void warn_vertex_errors(const hfx::mesh::PaintResult& r, size_t vertices, const 
             << runtime_error_text(tape, r.first_error, r.first_error_loc) << "\n";
 }
 
+void write_mesh_or_fail(const std::string& path, const hfx::mesh::Mesh& mesh, const hfx::mesh::WriteOptions& write) {
+  try {
+    hfx::mesh::write_mesh(path, mesh, write);
+  } catch (const hfx::mesh::MeshError& e) {
+    throw model_error(e.what());
+  }
+}
+
 }  // namespace hfx::cli

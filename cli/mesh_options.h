@@ -43,5 +43,7 @@ int mesh_threads(const Args& args);
 
 // "hfx: warning: 3 of 1200 vertices had runtime errors (painted magenta); the first: ..."
 void warn_vertex_errors(const hfx::mesh::PaintResult& r, size_t vertices, const Tape& tape);
+// hfx::mesh::write_mesh with its failures as model errors (exit 1).
+void write_mesh_or_fail(const std::string& path, const hfx::mesh::Mesh& mesh, const hfx::mesh::WriteOptions& write);
 
 }  // namespace hfx::cli

@@ -12,17 +12,11 @@
 #include "hfx/program.h"
 #include "hfx/vdb/bake.h"
 #include "level_set.h"
+#include "../bench_models.h"
 
 namespace {
 
-std::shared_ptr<const hfx::Tape> load(const std::string& path_or_text, bool file) {
-  std::vector<hfx::Diagnostic> diags;
-  auto program = file ? hfx::Program::parse_file(path_or_text, diags) : hfx::Program::parse("bench.hf", path_or_text, diags);
-  if (!program) return nullptr;
-  hfx::CompileOptions o;
-  if (program->objects()[program->default_object()].a_dim >= 1) o.a = {1};
-  return hfx::compile(*program, program->default_object(), o, diags);
-}
+using hfx::bench::load;
 
 const char* kSphere = "my_model(x[3], a[1]) { my_model = 1 - x[1]^2 - x[2]^2 - x[3]^2; }";
 constexpr double kLo = -1.2, kHi = 1.2;
