@@ -2,9 +2,10 @@
 file(GLOB_RECURSE HFX_CORE_SOURCES CONFIGURE_DEPENDS src/lang/*.cpp src/compile/*.cpp src/eval/*.cpp
      src/library/*.cpp src/sample/*.cpp)
 # The batch evaluator: its lane loops must vectorise and agree with the scalar path bit for
-# bit (no FMA contraction). batch_run.h is compiled once per instruction-set level and the
+# bit (no FMA contraction; no errno from libm, which nothing reads and which keeps sqrt
+# from vectorising). batch_run.h is compiled once per instruction-set level and the
 # level is chosen at run time (src/eval/simd_level.cpp).
-set(HFX_BATCH_FLAGS -O3 -ffp-contract=off)
+set(HFX_BATCH_FLAGS -O3 -ffp-contract=off -fno-math-errno)
 set_source_files_properties(src/eval/batch.cpp src/eval/batch_portable.cpp PROPERTIES COMPILE_OPTIONS "${HFX_BATCH_FLAGS}")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   set_source_files_properties(src/eval/batch_avx2.cpp PROPERTIES COMPILE_OPTIONS "${HFX_BATCH_FLAGS};-march=x86-64-v3")

@@ -71,7 +71,12 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
   const int nconst = static_cast<int>(t.constants().size());
   int depth = 0;  // loops being executed: s.loop_pc[0..depth)
 
+  // Domain checks: one vectorised pass asks whether any lane is bad at all (the common
+  // answer is no); only then the branchy pass records errors lane by lane.
   auto fail_where = [&](const Instr& in, int pc, const char* message, auto&& bad) {
+    bool any = false;
+    for (int i = 0; i < nv; ++i) any |= bad(i);
+    if (!any) return;
     const T* g = in.guard >= 0 ? R + in.guard * kLanes : nullptr;
     for (int i = 0; i < n; ++i)
       if (err[i] == kBatchOk && mask[i] && (!g || g[i] != 0) && in.guard != kGuardNever && bad(i))
