@@ -66,7 +66,8 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
   int32_t* err = s.err;
   const char** msg = s.msg;
   uint8_t* mask = s.mask;
-  for (int i = 0; i < nv; ++i) err[i] = kBatchOk, mask[i] = i < n;
+  for (int i = 0; i < nv; ++i) err[i] = kBatchOk;
+  for (int i = 0; i < nv; ++i) mask[i] = i < n;
   const T eps = static_cast<T>(kEps);
   const int nconst = static_cast<int>(t.constants().size());
   int depth = 0;  // loops being executed: s.loop_pc[0..depth)
@@ -74,8 +75,8 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
   // Domain checks: one vectorised pass asks whether any lane is bad at all (the common
   // answer is no); only then the branchy pass records errors lane by lane.
   auto fail_where = [&](const Instr& in, int pc, const char* message, auto&& bad) {
-    bool any = false;
-    for (int i = 0; i < nv; ++i) any |= bad(i);
+    int any = 0;  // an int, not a bool: gcc vectorises this reduction only then
+    for (int i = 0; i < nv; ++i) any |= bad(i) ? 1 : 0;
     if (!any) return;
     const T* g = in.guard >= 0 ? R + in.guard * kLanes : nullptr;
     for (int i = 0; i < n; ++i)
