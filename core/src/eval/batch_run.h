@@ -204,19 +204,40 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
 #undef HFX_LANES
 
 // The batch's results: a point whose F or s[] is NaN gets kBatchNaN, an error point F = 0
-// and s = 0. Whole-array passes with selects (no per-lane branches), so they vectorise.
+// and s = 0. Whole-array passes with selects (no per-lane branches), so they vectorise; a
+// batch without any error or NaN (the usual case) is copied out plainly.
 template <class T>
 void finish(const Tape& t, int n, BatchLanes<T>& s) {
   constexpr int kLanes = BatchLanes<T>::kLanes;
   const T* R = s.regs;
   int32_t* e = s.err;
   const T* fr = R + t.f_reg * kLanes;
+  int bad = 0;  // an int: see fail_where
+  for (int k = 0; k < n; ++k) bad |= (e[k] != kBatchOk || std::isnan(fr[k])) ? 1 : 0;
+  for (int i = 0; i < t.s_dim; ++i) {
+    const T* sr = R + t.s_out_regs[i] * kLanes;
+    for (int k = 0; k < n; ++k) bad |= std::isnan(sr[k]) ? 1 : 0;
+  }
+  T* f = s.f + s.start;
+  if (!bad) {
+    for (int k = 0; k < n; ++k) f[k] = fr[k];
+    if (s.s_out)
+      for (int i = 0; i < t.s_dim; ++i) {
+        const T* sr = R + t.s_out_regs[i] * kLanes;
+        T* out = s.s_out[i] + s.start;
+        for (int k = 0; k < n; ++k) out[k] = sr[k];
+      }
+    if (s.errors)
+      for (int k = 0; k < n; ++k) s.errors[s.start + k] = kBatchOk;
+    if (s.messages)
+      for (int k = 0; k < n; ++k) s.messages[s.start + k] = nullptr;
+    return;
+  }
   for (int k = 0; k < n; ++k) e[k] = e[k] == kBatchOk && std::isnan(fr[k]) ? kBatchNaN : e[k];
   for (int i = 0; i < t.s_dim; ++i) {
     const T* sr = R + t.s_out_regs[i] * kLanes;
     for (int k = 0; k < n; ++k) e[k] = e[k] == kBatchOk && std::isnan(sr[k]) ? kBatchNaN : e[k];
   }
-  T* f = s.f + s.start;
   for (int k = 0; k < n; ++k) f[k] = e[k] == kBatchOk ? fr[k] : T(0);
   if (s.s_out)
     for (int i = 0; i < t.s_dim; ++i) {
