@@ -1,14 +1,14 @@
 #include "png_writer.h"
 
 #include <png.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <cerrno>
 #include <csetjmp>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+
+#include "hfx/atomic_file.h"
 
 namespace hfx::cli {
 
@@ -66,55 +66,27 @@ bool write_png_rgb(const std::string& path, int width, int height, const uint8_t
     error = "the image is empty";
     return false;
   }
-  // Only a regular file may be replaced: a rename over /dev/null or a FIFO would swap the
-  // device itself for an image. A symbolic link is followed so that the link survives.
-  std::string target = path;
-  struct stat st;
-  if (lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode)) {
-    char* real = realpath(path.c_str(), nullptr);
-    if (real) {
-      target = real;
-      std::free(real);
+  try {
+    AtomicFile file(path);
+    FILE* out = std::fopen(file.temp_path().c_str(), "wb");
+    if (!out) {
+      error = "cannot write '" + path + "': " + std::strerror(errno);
+      return false;
     }
-  }
-  if (stat(target.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
-    error = "'" + path + "' exists and is not a regular file; choose another output name";
+    PngError err;
+    bool ok = encode(out, width, height, rgb, err);
+    if (!ok) error = "cannot write '" + path + "': " + err.message;
+    if (std::fclose(out) != 0 && ok) {
+      ok = false;
+      error = "cannot write '" + path + "': " + std::strerror(errno);
+    }
+    if (!ok) return false;  // the temporary file goes with `file`
+    file.commit();
+    return true;
+  } catch (const FileError& e) {
+    error = e.what();
     return false;
   }
-  std::string tmp = target + ".tmp.XXXXXX";
-  int fd = mkstemp(tmp.data());
-  if (fd < 0) {
-    error = "cannot create a file beside '" + path + "': " + std::strerror(errno);
-    return false;
-  }
-  // mkstemp makes the file private (0600); give it the usual permissions.
-  mode_t mask = umask(0);
-  umask(mask);
-  fchmod(fd, 0666 & ~mask);
-  FILE* out = fdopen(fd, "wb");
-  if (!out) {
-    error = std::string("cannot write '") + tmp + "': " + std::strerror(errno);
-    close(fd);
-    unlink(tmp.c_str());
-    return false;
-  }
-  PngError err;
-  bool ok = encode(out, width, height, rgb, err);
-  if (!ok) error = "cannot write '" + path + "': " + err.message;
-  if (ok && (std::fflush(out) != 0 || fsync(fileno(out)) != 0)) {
-    ok = false;
-    error = "cannot write '" + path + "': " + std::strerror(errno);
-  }
-  if (std::fclose(out) != 0 && ok) {
-    ok = false;
-    error = "cannot write '" + path + "': " + std::strerror(errno);
-  }
-  if (ok && std::rename(tmp.c_str(), target.c_str()) != 0) {
-    ok = false;
-    error = "cannot rename the image to '" + path + "': " + std::strerror(errno);
-  }
-  if (!ok) unlink(tmp.c_str());
-  return ok;
 }
 
 }  // namespace hfx::cli

@@ -15,7 +15,7 @@
 #include <mutex>
 #include <sstream>
 
-#include "atomic_file.h"
+#include "hfx/atomic_file.h"
 
 namespace hfx::mesh {
 
@@ -264,16 +264,20 @@ void write_obj(std::ostream& out, const Mesh& mesh, const WriteOptions& options)
 void write_mesh(const std::string& path, const Mesh& mesh, const WriteOptions& options) {
   MeshFormat format = format_of(path, true);
   check_mesh(path, mesh);
-  AtomicFile file(path);
   try {
-    if (format == MeshFormat::Ply)
-      write_ply(file.stream(), mesh, options);
-    else
-      write_obj(file.stream(), mesh, options);
-  } catch (const MeshError& e) {
-    throw MeshError("cannot write '" + path + "': " + e.what());
+    AtomicFile file(path);
+    try {
+      if (format == MeshFormat::Ply)
+        write_ply(file.stream(), mesh, options);
+      else
+        write_obj(file.stream(), mesh, options);
+    } catch (const MeshError& e) {
+      throw MeshError("cannot write '" + path + "': " + e.what());
+    }
+    file.commit();
+  } catch (const FileError& e) {
+    throw MeshError(e.what());
   }
-  file.commit();
 }
 
 }  // namespace hfx::mesh

@@ -257,7 +257,7 @@ TEST(MeshIo, AtomicWriteKeepsTheOldFileOnError) {
   Mesh none;
   EXPECT_NE(error_of([&] { write_mesh(dir / "old.ply", none); }).find("no vertices"), std::string::npos);
   EXPECT_EQ(slurp(dir / "old.ply"), "old contents");
-  EXPECT_NE(error_of([&] { write_mesh(dir / "no/such/dir.ply", cube()); }).find("cannot create"), std::string::npos);
+  EXPECT_NE(error_of([&] { write_mesh(dir / "no/such/dir.ply", cube()); }).find("writable?"), std::string::npos);
   fs::create_directory(dir / "sub.ply");
   EXPECT_NE(error_of([&] { write_mesh(dir / "sub.ply", cube()); }).find("not a regular file"), std::string::npos);
   // Nothing but the old file is left in the folder.

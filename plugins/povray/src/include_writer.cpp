@@ -1,50 +1,24 @@
 // The include file: the model's functions (SDL or df3-backed), its box and max_gradient,
 // and the macros a scene uses: PREFIX_Isosurface(), PREFIX_Pigment(), PREFIX_Texture(),
 // for time-dependent models PREFIX_IsosurfaceAt(T), for 6-D models PREFIX_Spreadsheet(...).
-#include <fcntl.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <functional>
 
+#include "hfx/atomic_file.h"
 #include "hfx/color.h"
 #include "hfx/povray.h"
 
 namespace hfx::pov {
 
 void write_file_atomic(const std::string& path, const std::string& text) {
-  std::string dir = ".";
-  size_t slash = path.find_last_of('/');
-  if (slash != std::string::npos) dir = slash == 0 ? "/" : path.substr(0, slash);
-  struct stat st;
-  if (stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
-    throw PovWriteError("cannot write '" + path + "': it exists and is not a regular file");
-  std::string tmp = path + ".tmp.XXXXXX";
-  int fd = mkstemp(tmp.data());
-  if (fd < 0)
-    throw PovWriteError("cannot write '" + path + "': " + std::strerror(errno) + " (is the folder '" + dir +
-                        "' writable?)");
-  fchmod(fd, 0644);
-  size_t off = 0;
-  while (off < text.size()) {
-    ssize_t w = write(fd, text.data() + off, text.size() - off);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      int e = errno;
-      close(fd);
-      unlink(tmp.c_str());
-      throw PovWriteError("cannot write '" + path + "': " + std::strerror(e));
-    }
-    off += static_cast<size_t>(w);
-  }
-  if (close(fd) != 0 || rename(tmp.c_str(), path.c_str()) != 0) {
-    int e = errno;
-    unlink(tmp.c_str());
-    throw PovWriteError("cannot write '" + path + "': " + std::strerror(e));
+  try {
+    hfx::write_file_atomic(path, text);
+  } catch (const FileError& e) {
+    throw PovWriteError(e.what());
   }
 }
 
