@@ -14,6 +14,7 @@
 
 #include "batch_lanes.h"
 #include "kernels.h"
+#include "vec_math.h"
 
 #ifndef HFX_BATCH_NS
 #error "define HFX_BATCH_NS before including batch_run.h"
@@ -49,6 +50,12 @@ namespace hfx::HFX_BATCH_NS {
     }                                                                             \
   }
 
+// d[i] = F(a[i]) over the nv lanes, F one of vec_math.h's float functions.
+#define HFX_VEC_LANES(F)                        \
+  {                                             \
+    for (int i = 0; i < nv; ++i) d[i] = F(a[i]); \
+  }
+
 template <class T>
 void finish(const Tape& t, int n, BatchLanes<T>& s);
 
@@ -60,7 +67,9 @@ constexpr int kPad = 16;
 template <class T>
 void run(const Tape& t, int n, BatchLanes<T>& s) {
   constexpr int kLanes = BatchLanes<T>::kLanes;
+  constexpr bool kVecMath = std::is_same_v<T, float>;
   static_assert(kLanes % kPad == 0);
+  static_assert(kLanes <= vm::Patches::kMax);
   const int nv = (n + kPad - 1) & ~(kPad - 1);
   T* R = static_cast<T*>(__builtin_assume_aligned(s.regs, 64));
   int32_t* err = s.err;
@@ -101,13 +110,42 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
         break;
       case Op::SqrtRaw: HFX_LANES(std::sqrt(va)) break;
       case Op::Square: HFX_LANES(va * va) break;
-      case Op::Exp: HFX_LANES(std::exp(va)) break;
-      case Op::Sin: HFX_LANES(std::sin(va)) break;
-      case Op::Cos: HFX_LANES(std::cos(va)) break;
-      case Op::Atan: HFX_LANES(std::atan(va)) break;
-      case Op::Sinh: HFX_LANES(std::sinh(va)) break;
-      case Op::Cosh: HFX_LANES(std::cosh(va)) break;
-      case Op::Tanh: HFX_LANES(std::tanh(va)) break;
+      // The transcendental ops: in float the branch-free vec_math.h (which takes the
+      // constant registers' broadcast lanes as any other), in double libm (the reference).
+      case Op::Exp:
+        if constexpr (kVecMath) HFX_VEC_LANES(vm::exp_f)
+        else HFX_LANES(std::exp(va))
+        break;
+      case Op::Sin:
+        if constexpr (kVecMath) {
+          if (!vm::sincos_lanes(a, d, n, nv, 0)) HFX_LANES(std::sin(va))  // |x| > 2^20: libm
+        } else {
+          HFX_LANES(std::sin(va))
+        }
+        break;
+      case Op::Cos:
+        if constexpr (kVecMath) {
+          if (!vm::sincos_lanes(a, d, n, nv, 1)) HFX_LANES(std::cos(va))
+        } else {
+          HFX_LANES(std::cos(va))
+        }
+        break;
+      case Op::Atan:
+        if constexpr (kVecMath) HFX_VEC_LANES(vm::atan_f)
+        else HFX_LANES(std::atan(va))
+        break;
+      case Op::Sinh:
+        if constexpr (kVecMath) HFX_VEC_LANES(vm::sinh_f)
+        else HFX_LANES(std::sinh(va))
+        break;
+      case Op::Cosh:
+        if constexpr (kVecMath) HFX_VEC_LANES(vm::cosh_f)
+        else HFX_LANES(std::cosh(va))
+        break;
+      case Op::Tanh:
+        if constexpr (kVecMath) HFX_VEC_LANES(vm::tanh_f)
+        else HFX_LANES(std::tanh(va))
+        break;
       case Op::Sign: HFX_LANES(va > 0 ? T(1) : (va < 0 ? T(-1) : T(0))) break;
       case Op::Ceil: HFX_LANES(std::ceil(va)) break;
       case Op::Floor: HFX_LANES(std::floor(va)) break;
@@ -123,10 +161,16 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
         HFX_LANES(va / vb)
         break;
       case Op::DivRaw: HFX_LANES(va / vb) break;
-      case Op::PowRaw: HFX_LANES(std::pow(va, vb)) break;
+      case Op::PowRaw:
+        if constexpr (kVecMath) vm::pow_lanes(a, b, d, n, nv, [](float x, float y) { return std::pow(x, y); });
+        else HFX_LANES(std::pow(va, vb))
+        break;
       case Op::Max: HFX_LANES(va > vb ? va : vb) break;
       case Op::Min: HFX_LANES(va < vb ? va : vb) break;
-      case Op::Atan2: HFX_LANES(std::atan2(va, vb)) break;
+      case Op::Atan2:
+        if constexpr (kVecMath) vm::atan2_lanes(a, b, d, n, nv, [](float y, float x) { return std::atan2(y, x); });
+        else HFX_LANES(std::atan2(va, vb))
+        break;
       case Op::Union: HFX_LANES(va + vb + std::sqrt(va * va + vb * vb)) break;
       case Op::Inter: HFX_LANES(va + vb - std::sqrt(va * va + vb * vb)) break;
       case Op::Diff: HFX_LANES(va - vb - std::sqrt(va * va + vb * vb)) break;
@@ -139,7 +183,26 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
       case Op::And: HFX_LANES((std::fabs(va) >= eps && std::fabs(vb) >= eps) ? T(1) : T(0)) break;
       case Op::Or: HFX_LANES((std::fabs(va) >= eps || std::fabs(vb) >= eps) ? T(1) : T(0)) break;
       case Op::Select: HFX_LANES(va != 0 ? vb : vc) break;
-      case Op::Log: case Op::Logd: case Op::Tan: case Op::Asin: case Op::Acos: case Op::Pow: case Op::Mod:
+      case Op::Log:
+      case Op::Logd:
+        if constexpr (kVecMath) {
+          // kernels::apply's rule: an error and 0 for a <= 0; NaN and +Inf through libm
+          fail_where(in, pc, "logarithm of a non-positive value", [&](int i) { return a[i] <= 0; });
+          if (in.op == Op::Log)
+            vm::log_lanes(a, d, n, nv, false, [](float x) { return x <= 0 ? 0.0f : float(std::log(double(x))); });
+          else
+            vm::log_lanes(a, d, n, nv, true, [](float x) { return x <= 0 ? 0.0f : float(std::log10(double(x))); });
+        } else {
+          run_scalar_op_lanes(t, in, pc, n, s);
+        }
+        break;
+      case Op::Pow:
+        if constexpr (kVecMath) {
+          if (vm::hyperfun_pow_lanes(a, b, d, n, nv, kEps)) break;
+        }
+        run_scalar_op_lanes(t, in, pc, n, s);
+        break;
+      case Op::Tan: case Op::Asin: case Op::Acos: case Op::Mod:
         run_scalar_op_lanes(t, in, pc, n, s);
         break;
       case Op::Assert:
@@ -196,6 +259,7 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
 }
 
 #undef HFX_LANES
+#undef HFX_VEC_LANES
 
 // The batch's results: a point whose F or s[] is NaN gets kBatchNaN, an error point F = 0
 // and s = 0. Whole-array passes with selects (no per-lane branches), so they vectorise.

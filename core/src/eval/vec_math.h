@@ -1,0 +1,353 @@
+// Branch-free sin, cos, exp, log, pow, atan, atan2, sinh, cosh and tanh for the float
+// lanes of the batch evaluator: plain C++ loops that gcc vectorises at every instruction-set
+// level, instead of libm called lane by lane.
+//
+// Each function takes a float, computes in double (Cody-Waite range reduction, polynomials
+// with truncation errors below 2^-44 relative) and rounds once to float, so the result is
+// almost always the correctly rounded float (vec_math_test.cpp measures it against libm).
+// Only + - * / and bit operations are used, and -ffp-contract=off (core/CMakeLists.txt):
+// every level gives the same bits. Points the fast path does not cover (sin/cos arguments
+// beyond 2^20, pow and atan2 of zeros, negatives, infinities and NaNs, log of non-positive
+// or non-finite values) go through libm as before, per batch or per lane (*_lanes below).
+//
+// Vectorising with gcc 12 and -ftrapping-math takes two habits: a ?: whose operands are
+// computed is not if-converted (they could trap), and a double comparison cannot become
+// a 64-bit mask at SSE2. So every decision is a float comparison made into a 32-bit bit
+// select (sel) or a 0/1 factor (a * c + b * (1 - c) is exact for finite a, b).
+//
+// Like batch_run.h this is included once per level inside HFX_BATCH_NS, and everything is
+// in that namespace, so the levels share no weak symbol (tests/simd_symbols.sh).
+//
+//   for (int i = 0; i < nv; ++i) d[i] = vm::atan_f(a[i]);
+#pragma once
+#include <cstdint>
+
+#ifndef HFX_BATCH_NS
+#error "define HFX_BATCH_NS before including vec_math.h"
+#endif
+
+namespace hfx::HFX_BATCH_NS::vm {
+
+#define HFX_VM inline __attribute__((always_inline))
+
+HFX_VM uint64_t bits(double x) { return __builtin_bit_cast(uint64_t, x); }
+HFX_VM double as_double(uint64_t u) { return __builtin_bit_cast(double, u); }
+HFX_VM uint32_t bits(float x) { return __builtin_bit_cast(uint32_t, x); }
+HFX_VM float as_float(uint32_t u) { return __builtin_bit_cast(float, u); }
+HFX_VM float fabs_f(float x) { return as_float(bits(x) & 0x7fffffffu); }
+// c ? a : b as a bit select (see above).
+HFX_VM float sel(bool c, float a, float b) {
+  const uint32_t m = 0u - static_cast<uint32_t>(c);
+  return as_float((bits(a) & m) | (bits(b) & ~m));
+}
+// x with the sign of `sign` flipped in (for odd functions computed on |x|).
+HFX_VM float with_sign_of(float x, float sign) { return as_float(bits(x) ^ (bits(sign) & 0x80000000u)); }
+HFX_VM float to_float(double x) { return static_cast<float>(x); }
+// |x| < inf, false for NaN.
+HFX_VM bool finite(float x) { return fabs_f(x) < __builtin_inff(); }
+
+// x + kRound - kRound is x rounded to the nearest integer for |x| < 2^51, and the low bits
+// of x + kRound are that integer in two's complement.
+constexpr double kRound = 0x1.8p52;
+
+// pi/2 = kPio2a + kPio2b + kPio2c: kPio2a has 29 significant bits and kPio2b 24, so that
+// n * kPio2a and n * kPio2b are exact for |n| < 2^24.
+constexpr double kPio2 = 0x1.921fb54442d18p+0;
+constexpr double kPio2a = __builtin_bit_cast(double, __builtin_bit_cast(uint64_t, kPio2) & ~((1ull << 24) - 1));
+constexpr double kPio2b = kPio2 - kPio2a;
+constexpr double kPio2c = 0x1.1a62633145c07p-54;  // pi/2 - kPio2
+constexpr double kPio4 = 0x1.921fb54442d18p-1;
+constexpr double kPi = 0x1.921fb54442d18p+1;
+constexpr double k2OverPi = 0x1.45f306dc9c883p-1;
+// sin/cos reduce accurately for |x| <= kTrigMax (|n| < 2^20); beyond it, libm.
+constexpr float kTrigMax = 0x1p20f;
+
+// ln 2 = kLn2a + kLn2b + kLn2c, kLn2a with 37 significant bits (n * kLn2a exact, |n| < 2^16).
+constexpr double kLn2 = 0x1.62e42fefa39efp-1;
+constexpr double kLn2a = __builtin_bit_cast(double, __builtin_bit_cast(uint64_t, kLn2) & ~((1ull << 16) - 1));
+constexpr double kLn2b = kLn2 - kLn2a;
+constexpr double kLn2c = 0x1.abc9e3b39803fp-56;  // ln 2 - kLn2
+constexpr double kLog2e = 0x1.71547652b82fep+0;
+constexpr double kInvLn10 = 0x1.bcb7b1526e50ep-2;
+
+// sin(r), cos(r) for |r| <= pi/4 (a little more is fine): Taylor to r^13 and r^14, whose
+// truncation is below 2^-44 relative. sin as r * (1 + ...) keeps the sign of a zero.
+HFX_VM double sin_poly(double r) {
+  const double z = r * r;
+  double p = 1.0 / 6227020800.0;
+  p = p * z - 1.0 / 39916800.0;
+  p = p * z + 1.0 / 362880.0;
+  p = p * z - 1.0 / 5040.0;
+  p = p * z + 1.0 / 120.0;
+  p = p * z - 1.0 / 6.0;
+  return r * (1.0 + z * p);
+}
+HFX_VM double cos_poly(double r) {
+  const double z = r * r;
+  double p = 1.0 / 87178291200.0;
+  p = p * z - 1.0 / 479001600.0;
+  p = p * z + 1.0 / 3628800.0;
+  p = p * z - 1.0 / 40320.0;
+  p = p * z + 1.0 / 720.0;
+  p = p * z - 1.0 / 24.0;
+  p = p * z + 0.5;
+  return 1.0 - z * p;
+}
+
+// sin(x) (quarter 0) or cos(x) = sin(x + pi/2) (quarter 1) for |x| <= kTrigMax; NaN and
+// infinities give NaN.
+HFX_VM float sincos_f(float xf, uint64_t quarter) {
+  const double x = xf;
+  const double k = x * k2OverPi + kRound;
+  const double n = k - kRound;
+  const uint64_t q = bits(k) + quarter;  // the quadrant in the low two bits
+  double r = x - n * kPio2a;             // exact (Sterbenz)
+  r = r - n * kPio2b;
+  r = r - n * kPio2c;
+  const double s = sin_poly(r), c = cos_poly(r);
+  const uint64_t odd = 0 - (q & 1);  // all ones in quadrants 1 and 3: the cosine
+  const uint64_t v = (bits(s) & ~odd) | (bits(c) & odd);
+  return to_float(as_double(v ^ ((q & 2) << 62)));  // quadrants 2 and 3: negated
+}
+
+// e^x for |x| <= 700 (callers clamp: e^±200 is already Inf and 0 in float).
+HFX_VM double exp_d(double x) {
+  const double k = x * kLog2e + kRound;
+  const double n = k - kRound;
+  double r = x - n * kLn2a;  // exact
+  r = r - n * kLn2b;
+  r = r - n * kLn2c;  // |r| <= ln2/2: Taylor to r^11, below 2^-46
+  double p = 1.0 / 39916800.0;
+  p = p * r + 1.0 / 3628800.0;
+  p = p * r + 1.0 / 362880.0;
+  p = p * r + 1.0 / 40320.0;
+  p = p * r + 1.0 / 5040.0;
+  p = p * r + 1.0 / 720.0;
+  p = p * r + 1.0 / 120.0;
+  p = p * r + 1.0 / 24.0;
+  p = p * r + 1.0 / 6.0;
+  p = p * r + 0.5;
+  p = p * r + 1.0;
+  p = p * r + 1.0;
+  const double scale = as_double((bits(k) + 1023) << 52);  // 2^n, |n| <= 1010
+  return p * scale;
+}
+
+// e^x for a float; NaN stays NaN, overflow gives Inf and underflow 0 (or a denormal).
+HFX_VM float exp_f(float x) {
+  x = sel(x < -200.0f, -200.0f, x);
+  x = sel(x > 200.0f, 200.0f, x);
+  return to_float(exp_d(x));
+}
+
+// ln x for a positive finite normal double (every positive float is one).
+HFX_VM double log_d(double x) {
+  // x = 2^e m with m in [sqrt(1/2), sqrt(2)), by integer arithmetic (musl's log): the
+  // offset puts the exponent of x / sqrt(1/2) in the top bits, 2^62 keeps it positive.
+  constexpr uint64_t kOff = 0x3fe6a09e667f3bcdull;  // sqrt(1/2)
+  const uint64_t u = bits(x);
+  const uint64_t eb = (u - kOff + (1ull << 62)) >> 52;  // e + 1024
+  const double m = as_double(u - ((eb - 1024) << 52));
+  const double e = as_double(0x4330000000000000ull | eb) - 0x1p52 - 1024.0;
+  // ln m = 2 atanh(s), s = (m - 1) / (m + 1), |s| <= 0.172: the series to s^19, below 2^-52
+  const double f = m - 1.0, s = f / (2.0 + f), z = s * s;
+  double p = 1.0 / 19.0;
+  p = p * z + 1.0 / 17.0;
+  p = p * z + 1.0 / 15.0;
+  p = p * z + 1.0 / 13.0;
+  p = p * z + 1.0 / 11.0;
+  p = p * z + 1.0 / 9.0;
+  p = p * z + 1.0 / 7.0;
+  p = p * z + 1.0 / 5.0;
+  p = p * z + 1.0 / 3.0;
+  const double lnm = 2.0 * s + 2.0 * s * (z * p);
+  return e * kLn2a + (lnm + e * (kLn2b + kLn2c));
+}
+
+// The float points with a fast ln: positive and finite.
+HFX_VM bool log_regular(float x) { return (x > 0.0f) & (x < __builtin_inff()); }
+
+// ln x (log10 x when `decimal`) for a log_regular x; others give garbage, see log_lanes.
+HFX_VM float log_f(float x, bool decimal) {
+  const double v = log_d(sel(log_regular(x), x, 1.0f));
+  return to_float(decimal ? v * kInvLn10 : v);
+}
+
+// x^y for log_regular x and finite y: e^(y ln x), the exponent clamped to +-200.
+HFX_VM float pow_f(float x, float y) {
+  const bool regular = log_regular(x) & finite(y);
+  const double v = static_cast<double>(sel(regular, y, 0.0f)) * log_d(sel(regular, x, 1.0f));
+  const float vf = to_float(v);
+  const float inside = sel(fabs_f(vf) <= 200.0f, 1.0f, 0.0f);
+  const float limit = sel(vf > 0.0f, 200.0f, -200.0f);
+  return to_float(exp_d(v * inside + static_cast<double>(limit) * (1.0f - inside)));
+}
+
+// atan(u)/u for |u| <= tan(pi/8) as a polynomial in z = u^2: a Chebyshev fit (mpmath
+// chebyfit, 10 terms, |error| < 1e-15).
+HFX_VM double atan_poly(double u) {
+  const double z = u * u;
+  double p = -0x1.9ec1ac1391c13p-6;
+  p = p * z + 0x1.9b9e37b2f1638p-5;
+  p = p * z - 0x1.0a7bc4dc65f3bp-4;
+  p = p * z + 0x1.3a4ec8d3a6dbap-4;
+  p = p * z - 0x1.744e9f942507ep-4;
+  p = p * z + 0x1.c71bca91633a8p-4;
+  p = p * z - 0x1.249246f634ea7p-3;
+  p = p * z + 0x1.999999922b9c0p-3;
+  p = p * z - 0x1.5555555550687p-2;
+  p = p * z + 0x1.ffffffffffff7p-1;
+  return u * p;
+}
+
+// atan(t) for t >= 0 (not NaN): t <= tan(pi/8): atan(t); t <= tan(3pi/8):
+// pi/4 + atan((t - 1) / (t + 1)); beyond: pi/2 + atan(-1 / t). One division, the case
+// picked by 0/1 factors. `tf` is t rounded to float, for the decisions.
+HFX_VM double atan_pos(double t, float tf) {
+  const bool mid = tf > 0.41421356f, high = tf > 2.41421356f;
+  const double num_t = sel(high, 0.0f, 1.0f), num_1 = sel(mid, -1.0f, 0.0f);
+  const double den_t = sel(mid, 1.0f, 0.0f), den_1 = sel(high, 0.0f, 1.0f);
+  const double eighths = sel(mid, 1.0f, 0.0f) + sel(high, 1.0f, 0.0f);  // of pi/4
+  return eighths * kPio4 + atan_poly((num_t * t + num_1) / (den_t * t + den_1));
+}
+
+// atan(x) for any float; NaN stays NaN.
+HFX_VM float atan_f(float x) {
+  float ax = fabs_f(x);
+  ax = sel(ax > 1e30f, 1e30f, ax);  // atan is pi/2 there in float; no 0 * Inf below
+  return with_sign_of(to_float(atan_pos(ax, ax)), x);
+}
+
+// The points with a fast atan2: both operands finite and non-zero.
+HFX_VM bool atan2_regular(float y, float x) {
+  return (fabs_f(y) > 0.0f) & finite(y) & (fabs_f(x) > 0.0f) & finite(x);
+}
+
+// atan2(y, x) for atan2_regular operands; others give garbage, see atan2_lanes.
+HFX_VM float atan2_f(float y, float x) {
+  const bool regular = atan2_regular(y, x);
+  const float ax = sel(regular, fabs_f(x), 1.0f), ay = sel(regular, fabs_f(y), 1.0f);
+  const bool steep = ay > ax;
+  const double t = static_cast<double>(sel(steep, ax, ay)) / static_cast<double>(sel(steep, ay, ax));  // in (0, 1]
+  double a = atan_pos(t, to_float(t));
+  // steep: pi/2 - a; then x < 0: pi - a; exact 0/±1 factors
+  a = static_cast<double>(sel(steep, 1.0f, 0.0f)) * kPio2 + static_cast<double>(sel(steep, -1.0f, 1.0f)) * a;
+  a = static_cast<double>(sel(x < 0.0f, 1.0f, 0.0f)) * kPi + static_cast<double>(sel(x < 0.0f, -1.0f, 1.0f)) * a;
+  return with_sign_of(to_float(a), y);
+}
+
+// sinh x for |x| <= 0.5: the series to x^13, below 2^-50 (e^x - e^-x cancels there).
+HFX_VM double sinh_small(double x) {
+  const double z = x * x;
+  double p = 1.0 / 6227020800.0;
+  p = p * z + 1.0 / 39916800.0;
+  p = p * z + 1.0 / 362880.0;
+  p = p * z + 1.0 / 5040.0;
+  p = p * z + 1.0 / 120.0;
+  p = p * z + 1.0 / 6.0;
+  return x * (1.0 + z * p);
+}
+
+// sinh |x| from e = e^|x| (|x| <= 200).
+HFX_VM double sinh_abs(double ax, float axf, double e) {
+  const double small = sel(axf <= 0.5f, 1.0f, 0.0f);
+  return small * sinh_small(ax) + (1.0 - small) * (0.5 * e - 0.5 / e);
+}
+
+HFX_VM float sinh_f(float x) {
+  const float ax = sel(fabs_f(x) > 200.0f, 200.0f, fabs_f(x));
+  return with_sign_of(to_float(sinh_abs(ax, ax, exp_d(ax))), x);
+}
+HFX_VM float cosh_f(float x) {
+  const float ax = sel(fabs_f(x) > 200.0f, 200.0f, fabs_f(x));
+  const double e = exp_d(ax);
+  return to_float(0.5 * e + 0.5 / e);
+}
+HFX_VM float tanh_f(float x) {
+  const float ax = sel(fabs_f(x) > 20.0f, 20.0f, fabs_f(x));  // tanh(20) is 1 in float
+  const double e = exp_d(ax);
+  return with_sign_of(to_float(sinh_abs(ax, ax, e) / (0.5 * e + 0.5 / e)), x);
+}
+
+// The loops. Lanes [0, n) hold the batch's points; [n, nv) is padding that computes on
+// stale values that no one reads.
+
+// Counts the lanes i < n whose |a[i]| is finite and above `limit`.
+HFX_VM int count_beyond(const float* a, int n, float limit) {
+  int count = 0;
+  for (int i = 0; i < n; ++i) count += (fabs_f(a[i]) > limit) & finite(a[i]);
+  return count;
+}
+
+// d[i] = sin(a[i]) (quarter 0) or cos(a[i]) (quarter 1); false, and nothing written, when
+// some point's argument is beyond kTrigMax (the caller then uses libm for the batch).
+HFX_VM bool sincos_lanes(const float* a, float* d, int n, int nv, uint64_t quarter) {
+  if (count_beyond(a, n, kTrigMax) != 0) return false;
+  for (int i = 0; i < nv; ++i) d[i] = sincos_f(a[i], quarter);
+  return true;
+}
+
+// The lanes that go through libm: their results are computed before the vector loop
+// overwrites d, which may be one of the operands.
+struct Patches {
+  static constexpr int kMax = 256;  // BatchLanes<float>::kLanes
+  float value[kMax];
+  int lane[kMax];
+  int count = 0;
+  HFX_VM void apply(float* d) const {
+    for (int k = 0; k < count; ++k) d[lane[k]] = value[k];
+  }
+};
+
+// d[i] = ln a[i] (log10 when `decimal`), and `scalar(a[i])` where a[i] is not log_regular.
+template <class Scalar>
+HFX_VM void log_lanes(const float* a, float* d, int n, int nv, bool decimal, Scalar&& scalar) {
+  Patches p;
+  for (int i = 0; i < n; ++i)
+    if (!log_regular(a[i])) p.value[p.count] = scalar(a[i]), p.lane[p.count++] = i;
+  if (decimal) {
+    for (int i = 0; i < nv; ++i) d[i] = log_f(a[i], true);
+  } else {
+    for (int i = 0; i < nv; ++i) d[i] = log_f(a[i], false);
+  }
+  p.apply(d);
+}
+
+// d[i] = pow(a[i], b[i]), and `scalar(a[i], b[i])` (powf, with its special values) where
+// the base is not log_regular or the exponent not finite.
+template <class Scalar>
+HFX_VM void pow_lanes(const float* a, const float* b, float* d, int n, int nv, Scalar&& scalar) {
+  Patches p;
+  for (int i = 0; i < n; ++i)
+    if (!(log_regular(a[i]) & finite(b[i]))) p.value[p.count] = scalar(a[i], b[i]), p.lane[p.count++] = i;
+  for (int i = 0; i < nv; ++i) d[i] = pow_f(a[i], b[i]);
+  p.apply(d);
+}
+
+// HyperFun's b^e (kernels::power) where it is e^(e ln b): b >= EPS (so no error) and e not
+// within EPS above an integer (so no repeated multiplication); false, and nothing written,
+// when a point is not such (the caller then runs kernels::power on the batch).
+HFX_VM bool hyperfun_pow_lanes(const float* a, const float* b, float* d, int n, int nv, double eps) {
+  int other = 0;
+  for (int i = 0; i < n; ++i) {
+    const float frac = b[i] - __builtin_floorf(b[i]);  // exact
+    other += !((static_cast<double>(a[i]) >= eps) & log_regular(a[i]) & finite(b[i]) & (static_cast<double>(frac) >= eps));
+  }
+  if (other != 0) return false;
+  for (int i = 0; i < nv; ++i) d[i] = pow_f(a[i], b[i]);
+  return true;
+}
+
+// d[i] = atan2(a[i], b[i]), and `scalar(a[i], b[i])` (atan2f) for zeros, infinities, NaNs.
+template <class Scalar>
+HFX_VM void atan2_lanes(const float* a, const float* b, float* d, int n, int nv, Scalar&& scalar) {
+  Patches p;
+  for (int i = 0; i < n; ++i)
+    if (!atan2_regular(a[i], b[i])) p.value[p.count] = scalar(a[i], b[i]), p.lane[p.count++] = i;
+  for (int i = 0; i < nv; ++i) d[i] = atan2_f(a[i], b[i]);
+  p.apply(d);
+}
+
+#undef HFX_VM
+
+}  // namespace hfx::HFX_BATCH_NS::vm
