@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstring>
 #include <functional>
+#include <iterator>
 #include <iostream>
 #include <limits>
 #include <random>
@@ -228,4 +229,42 @@ TEST(VecMath, FloatBatchOpsAgreeWithScalar) {
     }
   }
   EXPECT_GT(checked, 4000);
+}
+
+// Every SIMD level gives the portable level's bits for the vectorised ops, special points
+// included (tests/simd_test.cpp does the same for the corpus models).
+TEST(VecMath, EveryLevelGivesTheSameBits) {
+  const SimdLevel saved = batch_simd_level();
+  const char* bodies[] = {"sin(x[1]) + cos(x[2])", "exp(x[1]) - log(x[2]) + logd(x[3])", "atan(x[1]) * atan2(x[2], x[3])",
+                          "sinh(x[1]) + cosh(x[2]) * tanh(x[3])", "x[1] ^ x[2] + x[3] ^ 1.5"};
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(-12, 12);
+  const float edge[] = {0.0f, -0.0f, 1e-40f, 1e30f, -1e30f, 3e7f, 88.8f, -104.0f, kInf, -kInf, kNaN};
+  const size_t n = 777;
+  std::vector<std::vector<float>> xs(3, std::vector<float>(n));
+  for (size_t p = 0; p < n; ++p)
+    for (int k = 0; k < 3; ++k) xs[k][p] = p % 5 == 0 ? edge[(p / 5 + k) % std::size(edge)] : u(rng);
+  const float* xp[3] = {xs[0].data(), xs[1].data(), xs[2].data()};
+  int compared = 0;
+  for (const char* body : bodies) {
+    Compiled c = compile_text(std::string("my_model(x[3], a[1]) { my_model = ") + body + "; }");
+    ASSERT_TRUE(c.tape) << c.messages;
+    auto run_at = [&](SimdLevel level, std::vector<float>& f, std::vector<int32_t>& errors) {
+      set_batch_simd_level(level);
+      BatchEvaluator<float> batch(c.tape);
+      batch.eval(n, xp, nullptr, f.data(), nullptr, errors.data());
+    };
+    std::vector<float> f0(n), f1(n);
+    std::vector<int32_t> e0(n), e1(n);
+    run_at(SimdLevel::Portable, f0, e0);
+    for (SimdLevel level : {SimdLevel::Avx2, SimdLevel::Avx512}) {
+      if (!simd_level_supported(level)) continue;
+      run_at(level, f1, e1);
+      EXPECT_EQ(std::memcmp(f0.data(), f1.data(), n * sizeof(float)), 0) << body << " at " << simd_level_name(level);
+      EXPECT_EQ(e0, e1) << body << " at " << simd_level_name(level);
+      ++compared;
+    }
+  }
+  set_batch_simd_level(saved);
+  if (compared == 0) GTEST_SKIP() << "this CPU has only the portable level";
 }
