@@ -299,12 +299,23 @@ struct Patches {
   }
 };
 
+// How many of the lanes i < n are not `regular(i)`: a vectorised count that spares the
+// branchy pass over the lanes when (as usual) there are none.
+template <class Regular>
+HFX_VM int count_irregular(int n, Regular&& regular) {
+  int count = 0;
+  for (int i = 0; i < n; ++i) count += !regular(i);
+  return count;
+}
+
 // d[i] = ln a[i] (log10 when `decimal`), and `scalar(a[i])` where a[i] is not log_regular.
 template <class Scalar>
 HFX_VM void log_lanes(const float* a, float* d, int n, int nv, bool decimal, Scalar&& scalar) {
   Patches p;
-  for (int i = 0; i < n; ++i)
-    if (!log_regular(a[i])) p.value[p.count] = scalar(a[i]), p.lane[p.count++] = i;
+  auto regular = [&](int i) { return log_regular(a[i]); };
+  if (count_irregular(n, regular) != 0)
+    for (int i = 0; i < n; ++i)
+      if (!regular(i)) p.value[p.count] = scalar(a[i]), p.lane[p.count++] = i;
   if (decimal) {
     for (int i = 0; i < nv; ++i) d[i] = log_f(a[i], true);
   } else {
@@ -318,8 +329,10 @@ HFX_VM void log_lanes(const float* a, float* d, int n, int nv, bool decimal, Sca
 template <class Scalar>
 HFX_VM void pow_lanes(const float* a, const float* b, float* d, int n, int nv, Scalar&& scalar) {
   Patches p;
-  for (int i = 0; i < n; ++i)
-    if (!(log_regular(a[i]) & finite(b[i]))) p.value[p.count] = scalar(a[i], b[i]), p.lane[p.count++] = i;
+  auto regular = [&](int i) { return log_regular(a[i]) & finite(b[i]); };
+  if (count_irregular(n, regular) != 0)
+    for (int i = 0; i < n; ++i)
+      if (!regular(i)) p.value[p.count] = scalar(a[i], b[i]), p.lane[p.count++] = i;
   for (int i = 0; i < nv; ++i) d[i] = pow_f(a[i], b[i]);
   p.apply(d);
 }
@@ -342,8 +355,10 @@ HFX_VM bool hyperfun_pow_lanes(const float* a, const float* b, float* d, int n, 
 template <class Scalar>
 HFX_VM void atan2_lanes(const float* a, const float* b, float* d, int n, int nv, Scalar&& scalar) {
   Patches p;
-  for (int i = 0; i < n; ++i)
-    if (!atan2_regular(a[i], b[i])) p.value[p.count] = scalar(a[i], b[i]), p.lane[p.count++] = i;
+  auto regular = [&](int i) { return atan2_regular(a[i], b[i]); };
+  if (count_irregular(n, regular) != 0)
+    for (int i = 0; i < n; ++i)
+      if (!regular(i)) p.value[p.count] = scalar(a[i], b[i]), p.lane[p.count++] = i;
   for (int i = 0; i < nv; ++i) d[i] = atan2_f(a[i], b[i]);
   p.apply(d);
 }
