@@ -138,6 +138,9 @@ TEST(VecMath, PowAndAtan2WithinAnUlpOfLibm) {
       ASSERT_FALSE(std::isnan(got)) << "pow(" << x << ", " << y << ")";
       pmax = std::max(pmax, u), pin += u != 0, ++pn;
       EXPECT_LE(u, 1) << "pow(" << x << ", " << y << ") = " << got << ", libm " << want;
+      if (std::fabs(y) <= vm::kPowSmallY) {  // the unclamped variant gives the same bits
+        EXPECT_EQ(ulps(vm::pow_small_f(x, y), got), 0) << "pow_small(" << x << ", " << y << ")";
+      }
     }
     const float y = xs[i], x = ys[i];
     if (!vm::atan2_regular(y, x)) continue;
@@ -163,6 +166,15 @@ TEST(VecMath, LanesFallBackToLibmAndAllowInPlace) {
   for (int i = 0; i < n; ++i) {
     const float want = std::pow(a[i], b[i]);
     EXPECT_TRUE(ulps(x[i], want) <= 1) << "pow(" << a[i] << ", " << b[i] << ") = " << x[i] << ", powf " << want;
+  }
+  // exponents within kPowSmallY: the loop without the clamp
+  std::vector<float> small(nv);
+  for (int i = 0; i < nv; ++i) small[i] = std::isfinite(b[i]) ? 0.25f * (i - 24) : b[i];
+  x = a;
+  vm::pow_lanes(x.data(), small.data(), x.data(), n, nv, [](float p, float q) { return std::pow(p, q); });
+  for (int i = 0; i < n; ++i) {
+    const float want = std::pow(a[i], small[i]);
+    EXPECT_TRUE(ulps(x[i], want) <= 1) << "pow(" << a[i] << ", " << small[i] << ") = " << x[i] << ", powf " << want;
   }
   x = b;
   vm::atan2_lanes(a.data(), x.data(), x.data(), n, nv, [](float p, float q) { return std::atan2(p, q); });

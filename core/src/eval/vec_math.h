@@ -116,19 +116,17 @@ HFX_VM double exp_d(double x) {
   const double n = k - kRound;
   double r = x - n * kLn2a;  // exact
   r = r - n * kLn2b;
-  r = r - n * kLn2c;  // |r| <= ln2/2: Taylor to r^11, below 2^-46
-  double p = 1.0 / 39916800.0;
-  p = p * r + 1.0 / 3628800.0;
-  p = p * r + 1.0 / 362880.0;
-  p = p * r + 1.0 / 40320.0;
-  p = p * r + 1.0 / 5040.0;
-  p = p * r + 1.0 / 720.0;
-  p = p * r + 1.0 / 120.0;
-  p = p * r + 1.0 / 24.0;
-  p = p * r + 1.0 / 6.0;
-  p = p * r + 0.5;
-  p = p * r + 1.0;
-  p = p * r + 1.0;
+  r = r - n * kLn2c;  // |r| <= ln2/2: a Chebyshev fit of degree 9 (mpmath chebyfit), below 2^-46
+  double p = 0x1.72e12251fbba7p-19;
+  p = p * r + 0x1.a17e155a6e44ap-16;
+  p = p * r + 0x1.a01994b1f8691p-13;
+  p = p * r + 0x1.6c162b9926943p-10;
+  p = p * r + 0x1.11111123c4d3fp-7;
+  p = p * r + 0x1.55555588c80e5p-5;
+  p = p * r + 0x1.5555555550d6ap-3;
+  p = p * r + 0x1.ffffffffe744fp-2;
+  p = p * r + 0x1.0000000000006p+0;
+  p = p * r + 0x1.000000000003dp+0;
   const double scale = as_double((bits(k) + 1023) << 52);  // 2^n, |n| <= 1010
   return p * scale;
 }
@@ -149,18 +147,16 @@ HFX_VM double log_d(double x) {
   const uint64_t eb = (u - kOff + (1ull << 62)) >> 52;  // e + 1024
   const double m = as_double(u - ((eb - 1024) << 52));
   const double e = as_double(0x4330000000000000ull | eb) - 0x1p52 - 1024.0;
-  // ln m = 2 atanh(s), s = (m - 1) / (m + 1), |s| <= 0.172: the series to s^19, below 2^-52
+  // ln m = 2 atanh(s), s = (m - 1) / (m + 1), |s| <= 0.172; atanh(s)/s as a Chebyshev fit
+  // in z = s^2 (mpmath chebyfit, 6 terms), below 2^-45
   const double f = m - 1.0, s = f / (2.0 + f), z = s * s;
-  double p = 1.0 / 19.0;
-  p = p * z + 1.0 / 17.0;
-  p = p * z + 1.0 / 15.0;
-  p = p * z + 1.0 / 13.0;
-  p = p * z + 1.0 / 11.0;
-  p = p * z + 1.0 / 9.0;
-  p = p * z + 1.0 / 7.0;
-  p = p * z + 1.0 / 5.0;
-  p = p * z + 1.0 / 3.0;
-  const double lnm = 2.0 * s + 2.0 * s * (z * p);
+  double p = 0x1.9194763aed89dp-4;
+  p = p * z + 0x1.c620d3d63aee4p-4;
+  p = p * z + 0x1.2494386cc53a1p-3;
+  p = p * z + 0x1.9999962b4ed07p-3;
+  p = p * z + 0x1.5555555671929p-2;
+  p = p * z + 0x1.fffffffffff12p-1;
+  const double lnm = 2.0 * s * p;
   return e * kLn2a + (lnm + e * (kLn2b + kLn2c));
 }
 
@@ -173,7 +169,16 @@ HFX_VM float log_f(float x, bool decimal) {
   return to_float(decimal ? v * kInvLn10 : v);
 }
 
-// x^y for log_regular x and finite y: e^(y ln x), the exponent clamped to +-200.
+// x^y for log_regular x and finite |y| <= kPowSmallY: e^(y ln x) without the clamp
+// (|y ln x| <= 6.5 * 103.3 < 700 for every positive float x).
+constexpr float kPowSmallY = 6.5f;
+HFX_VM float pow_small_f(float x, float y) {
+  const bool regular = log_regular(x) & finite(y);
+  return to_float(exp_d(static_cast<double>(sel(regular, y, 0.0f)) * log_d(sel(regular, x, 1.0f))));
+}
+
+// x^y for log_regular x and finite y: e^(y ln x), the exponent clamped to +-200 (the float
+// decisions and conversions of the clamp cost about a third of the time).
 HFX_VM float pow_f(float x, float y) {
   const bool regular = log_regular(x) & finite(y);
   const double v = static_cast<double>(sel(regular, y, 0.0f)) * log_d(sel(regular, x, 1.0f));
@@ -333,7 +338,11 @@ HFX_VM void pow_lanes(const float* a, const float* b, float* d, int n, int nv, S
   if (count_irregular(n, regular) != 0)
     for (int i = 0; i < n; ++i)
       if (!regular(i)) p.value[p.count] = scalar(a[i], b[i]), p.lane[p.count++] = i;
-  for (int i = 0; i < nv; ++i) d[i] = pow_f(a[i], b[i]);
+  if (count_beyond(b, n, kPowSmallY) == 0) {  // the usual exponents: no clamp needed
+    for (int i = 0; i < nv; ++i) d[i] = pow_small_f(a[i], b[i]);
+  } else {
+    for (int i = 0; i < nv; ++i) d[i] = pow_f(a[i], b[i]);
+  }
   p.apply(d);
 }
 
@@ -347,7 +356,11 @@ HFX_VM bool hyperfun_pow_lanes(const float* a, const float* b, float* d, int n, 
     other += !((static_cast<double>(a[i]) >= eps) & log_regular(a[i]) & finite(b[i]) & (static_cast<double>(frac) >= eps));
   }
   if (other != 0) return false;
-  for (int i = 0; i < nv; ++i) d[i] = pow_f(a[i], b[i]);
+  if (count_beyond(b, n, kPowSmallY) == 0) {
+    for (int i = 0; i < nv; ++i) d[i] = pow_small_f(a[i], b[i]);
+  } else {
+    for (int i = 0; i < nv; ++i) d[i] = pow_f(a[i], b[i]);
+  }
   return true;
 }
 
