@@ -245,3 +245,71 @@ TEST(BoxSampler, DenseMatchesBlocks) {
   EXPECT_EQ(g.stats.inside, c.result.stats.inside);
   EXPECT_EQ(g.stats.leaves, c.result.stats.leaves);
 }
+
+// Narrow bands: with a margin, a culled block keeps F's sign `margin` points around it; with
+// an apron, evaluated blocks carry F beyond their faces too (also outside the grid), equal
+// to the unpruned batch there; the stats count each grid point once, as without them.
+TEST(BoxSampler, MarginAndApronForNarrowBands) {
+  auto tape = tape_of(
+      "my_model(x[3], a[1]) { sp = 1 - x[1]^2 - x[2]^2 - x[3]^2;"
+      " my_model = (sp & (0.7 - x[3])) | (0.04 - (x[1] - 1)^2 - x[2]^2 - x[3]^2) + 0.001 * log(x[2] + 0.91); }");
+  ASSERT_TRUE(tape);
+  BoxRequest plain = BoxRequest::cube(-1.25, 1.25, 61);
+  plain.threads = 2;
+  BoxRequest r = plain;
+  r.margin = 3;
+  r.apron = 1;
+  BatchEvaluator<float> batch(tape);
+  auto batch_at = [&](int i, int j, int k, float* f, int32_t* err) {
+    float x[3] = {float(r.x0 + i * r.h), float(r.y0 + j * r.h), float(r.z0 + k * r.h)};
+    const float* xs[3] = {&x[0], &x[1], &x[2]};
+    batch.eval(1, xs, nullptr, f, nullptr, err);
+  };
+  std::mutex m;
+  long apron_points = 0, margin_points = 0;
+  BoxResult res = sample_box(tape, r, [&](const BoxBlock& b) {
+    std::lock_guard<std::mutex> lock(m);
+    const int lo[3] = {b.i0, b.j0, b.k0}, size[3] = {b.ni, b.nj, b.nk};
+    if (b.kind != BoxBlockKind::Evaluated) {
+      // One sign (and no error) on the block grown by the margin.
+      for (int k = b.k0 - r.margin; k < b.k0 + b.nk + r.margin; ++k)
+        for (int j = b.j0 - r.margin; j < b.j0 + b.nj + r.margin; ++j)
+          for (int i = b.i0 - r.margin; i < b.i0 + b.ni + r.margin; ++i) {
+            float f;
+            int32_t err;
+            batch_at(i, j, k, &f, &err);
+            ASSERT_EQ(err, kBatchOk) << i << "," << j << "," << k;
+            if (std::abs(f) > 1e-5) {  // float rounding aside
+              ASSERT_EQ(f > 0, b.kind == BoxBlockKind::Full) << i << "," << j << "," << k << " F " << f;
+            }
+            ++margin_points;
+          }
+      return;
+    }
+    ASSERT_EQ(b.apron, 1);
+    const int pi = b.ni + 2, pj = b.nj + 2;
+    for (int c = -1; c <= b.nk; ++c)
+      for (int bj = -1; bj <= b.nj; ++bj)
+        for (int a = -1; a <= b.ni; ++a) {
+          const size_t p = (size_t(c + 1) * pj + bj + 1) * pi + a + 1;
+          float f;
+          int32_t err;
+          batch_at(lo[0] + a, lo[1] + bj, lo[2] + c, &f, &err);
+          ASSERT_EQ(err != kBatchOk, b.error[p] != 0) << a << "," << bj << "," << c;
+          if (err == kBatchOk) {
+            ASSERT_NEAR(b.f[p], f, 1e-5 * std::max(1.0f, std::abs(f)));
+          }
+          const bool outside_block = a < 0 || bj < 0 || c < 0 || a >= size[0] || bj >= size[1] || c >= size[2];
+          apron_points += outside_block;
+        }
+  });
+  EXPECT_GT(apron_points, 0);
+  EXPECT_GT(margin_points, 0);
+  BoxResult base = sample_box(tape, plain, [](const BoxBlock&) {});
+  EXPECT_EQ(res.stats.errors, base.stats.errors);
+  EXPECT_NEAR(res.stats.inside, base.stats.inside, base.stats.inside / 10000 + 2);
+  EXPECT_GE(res.stats.leaves, base.stats.leaves);  // culling is more cautious with a margin
+  BoxRequest bad = r;
+  bad.apron = 4;
+  EXPECT_THROW(sample_box(tape, bad, [](const BoxBlock&) {}), std::invalid_argument);
+}

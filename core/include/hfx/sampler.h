@@ -58,6 +58,12 @@ struct BoxRequest {
   std::vector<double> s_in;       // initial s[] (empty: zeros)
   bool attributes = false;        // compute s[] at inside points (no culling of full blocks)
   int threads = 0;                // 0: all cores
+  // Narrow bands (hfx vdb's level set). margin: a node's interval (and its pruned tape) covers
+  // `margin` points beyond every face, so a culled block has F of one sign at least that far
+  // around it. apron (0..margin): evaluated blocks carry F also on `apron` points beyond
+  // every face (points outside the grid included), for gradients without neighbour lookups.
+  int margin = 0;
+  int apron = 0;
 
   // n points per axis with the corners of the grid at lo and hi (h = (hi - lo) / (n - 1)).
   static BoxRequest cube(double lo, double hi, int n);
@@ -67,6 +73,7 @@ struct BoxRequest {
 // (blocks of kBoxLeaf^3 points match OpenVDB leaves); blocks at the far faces of the grid
 // are clipped. Culled blocks may be larger than a leaf and carry no per-point arrays.
 inline constexpr int kBoxLeaf = 8;
+inline constexpr int kMaxApron = 4;  // BoxRequest::apron's limit
 enum class BoxBlockKind { Evaluated, Empty, Full };
 struct BoxBlock {
   int i0 = 0, j0 = 0, k0 = 0;  // first point of the block
@@ -75,7 +82,10 @@ struct BoxBlock {
   // Empty/Full: the interval proves F < 0 (resp. F > 0) at every point without any possible
   // runtime error; `value` is the bound nearest zero (F.hi resp. F.lo), clamped to +-1e30.
   float value = 0;
-  // Evaluated only (nullptr otherwise); point (i0+a, j0+b, k0+c) is at p = (c*nj + b)*ni + a.
+  // Evaluated only (nullptr otherwise); point (i0+a, j0+b, k0+c) is at p = (c*nj + b)*ni + a,
+  // or with an apron at p = ((c+apron)*(nj+2*apron) + b+apron)*(ni+2*apron) + a+apron for
+  // a in [-apron, ni+apron) and so on (the apron's points are not counted in the stats).
+  int apron = 0;
   const float* f = nullptr;          // F, 0 at errors
   const float* s = nullptr;          // s[p*s_dim + m]; nullptr unless attributes and s_dim > 0
   const uint8_t* error = nullptr;    // 1 where a runtime error stopped the point

@@ -8,6 +8,8 @@
 #include <chrono>
 #include <climits>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "hfx/batch.h"
 #include "hfx/eval.h"
@@ -41,6 +43,7 @@ struct Job {
   const BoxRequest& req;
   const BoxCallback& callback;
   int n[3];
+  int margin, apron;
 
   double fixed(int c) const { return sample::value_or_zero(req.at, c); }
   double s0(int m) const { return sample::value_or_zero(req.s_in, m); }
@@ -53,7 +56,7 @@ struct Job {
     for (int a = 0; a < 3; ++a) hi[a] = std::min(lo[a] + size, n[a]);
     w.box.resize(root.x_dim);
     for (int c = 0; c < root.x_dim; ++c) w.box[c] = {fixed(c), fixed(c)};
-    for (int a = 0; a < 3; ++a) w.box[req.axis[a]] = {coord(a, lo[a]), coord(a, hi[a] - 1)};
+    for (int a = 0; a < 3; ++a) w.box[req.axis[a]] = {coord(a, lo[a] - margin), coord(a, hi[a] - 1 + margin)};
     w.s_box.resize(root.s_dim);
     for (int m = 0; m < root.s_dim; ++m) w.s_box[m] = {s0(m), s0(m)};
     w.interval.retarget(t);
@@ -99,8 +102,10 @@ struct Job {
 
   void leaf(Worker& w, const Tape& t, const int lo[3], const int hi[3]) const {
     const Tape& root = *tape;
+    const int ap = apron;
     const int ni = hi[0] - lo[0], nj = hi[1] - lo[1], nk = hi[2] - lo[2];
-    const size_t np = size_t(ni) * nj * nk;
+    const int pi = ni + 2 * ap, pj = nj + 2 * ap, pk = nk + 2 * ap;  // with the apron
+    const size_t np = size_t(pi) * pj * pk;
     // Fixed coordinates never change, so their arrays are refilled only when the size does.
     if (w.x.size() != size_t(root.x_dim) || w.x[0].size() != np) {
       w.x.resize(root.x_dim);
@@ -108,15 +113,16 @@ struct Job {
       w.xs.clear();
       for (auto& c : w.x) w.xs.push_back(c.data());
     }
-    float ci[kBoxLeaf], cj[kBoxLeaf], ck[kBoxLeaf];
-    for (int a = 0; a < ni; ++a) ci[a] = static_cast<float>(coord(0, lo[0] + a));
-    for (int a = 0; a < nj; ++a) cj[a] = static_cast<float>(coord(1, lo[1] + a));
-    for (int a = 0; a < nk; ++a) ck[a] = static_cast<float>(coord(2, lo[2] + a));
+    constexpr int kMaxSide = kBoxLeaf + 2 * kMaxApron;
+    float ci[kMaxSide], cj[kMaxSide], ck[kMaxSide];
+    for (int a = 0; a < pi; ++a) ci[a] = static_cast<float>(coord(0, lo[0] - ap + a));
+    for (int a = 0; a < pj; ++a) cj[a] = static_cast<float>(coord(1, lo[1] - ap + a));
+    for (int a = 0; a < pk; ++a) ck[a] = static_cast<float>(coord(2, lo[2] - ap + a));
     float *xi = w.x[req.axis[0]].data(), *xj = w.x[req.axis[1]].data(), *xk = w.x[req.axis[2]].data();
     size_t p = 0;
-    for (int c = 0; c < nk; ++c)
-      for (int b = 0; b < nj; ++b)
-        for (int a = 0; a < ni; ++a, ++p) {
+    for (int c = 0; c < pk; ++c)
+      for (int b = 0; b < pj; ++b)
+        for (int a = 0; a < pi; ++a, ++p) {
           xi[p] = ci[a];
           xj[p] = cj[b];
           xk[p] = ck[c];
@@ -147,25 +153,40 @@ struct Job {
     long inside = 0;
     bool any_error = false;
     const int32_t* err = w.err.data();
-    const float* f = w.f.data();
+    float* f = w.f.data();
     uint8_t* error = w.error.data();  // local pointers: uint8_t stores may alias the vectors
-    for (size_t q = 0; q < np; ++q) {
-      bool bad = err[q] != kBatchOk;
-      error[q] = bad;
-      any_error |= bad;
-      inside += !bad && f[q] > 0;
+    if (ap == 0) {
+      for (size_t q = 0; q < np; ++q) {
+        bool bad = err[q] != kBatchOk;
+        error[q] = bad;
+        any_error |= bad;
+        inside += !bad && f[q] > 0;
+      }
+    } else {
+      for (size_t q = 0; q < np; ++q) {
+        bool bad = err[q] != kBatchOk;
+        error[q] = bad;
+        any_error |= bad;
+        if (bad) f[q] = 0;  // the apron's errors are not counted below
+      }
+      for (int c = ap; c < nk + ap; ++c)
+        for (int b = ap; b < nj + ap; ++b) {
+          const size_t row = (size_t(c) * pj + b) * pi;
+          for (int a = ap; a < ni + ap; ++a) inside += !error[row + a] && f[row + a] > 0;
+        }
     }
     w.inside += inside;
     if (any_error) {
-      p = 0;
       for (int k = lo[2]; k < hi[2]; ++k)
-        for (int j = lo[1]; j < hi[1]; ++j)
+        for (int j = lo[1]; j < hi[1]; ++j) {
+          p = (size_t(k - lo[2] + ap) * pj + (j - lo[1] + ap)) * pi + ap;
           for (int i = lo[0]; i < hi[0]; ++i, ++p)
             if (w.error[p]) {
               ++w.errors;
               w.first_error = std::min(w.first_error, (static_cast<long long>(k) * n[1] + j) * n[0] + i);
               w.f[p] = 0;
             }
+        }
     }
     if (want_s) {
       w.s_out.resize(np * root.s_dim);
@@ -175,6 +196,7 @@ struct Job {
     BoxBlock b;
     b.i0 = lo[0], b.j0 = lo[1], b.k0 = lo[2];
     b.ni = ni, b.nj = nj, b.nk = nk;
+    b.apron = ap;
     b.f = w.f.data();
     b.s = want_s ? w.s_out.data() : nullptr;
     b.error = w.error.data();
@@ -199,7 +221,11 @@ BoxResult sample_box(const std::shared_ptr<const Tape>& tape, const BoxRequest& 
   int threads = req.threads > 0 ? req.threads : tbb::this_task_arena::max_concurrency();
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(tape); });
-  Job job{workers, tape, req, callback, {std::max(req.nx, 1), std::max(req.ny, 1), std::max(req.nz, 1)}};
+  if (req.apron < 0 || req.apron > kMaxApron || req.margin < req.apron)
+    throw std::invalid_argument("sample_box: the apron must be 0.." + std::to_string(kMaxApron) +
+                                " and at most the margin");
+  Job job{workers, tape, req, callback, {std::max(req.nx, 1), std::max(req.ny, 1), std::max(req.nz, 1)},
+          req.margin, req.apron};
   // One root cube (a power of two times the leaf size): leaves then align with multiples of
   // kBoxLeaf, and every node inherits its parent's pruning.
   int size = kBoxLeaf;
@@ -231,7 +257,9 @@ BoxResult sample_box(const std::shared_ptr<const Tape>& tape, const BoxRequest& 
   return out;
 }
 
-BoxGrid sample_box_dense(const std::shared_ptr<const Tape>& tape, const BoxRequest& req) {
+BoxGrid sample_box_dense(const std::shared_ptr<const Tape>& tape, const BoxRequest& request) {
+  BoxRequest req = request;
+  req.apron = 0;  // the copy below reads the blocks' own points
   BoxGrid g;
   g.nx = std::max(req.nx, 1);
   g.ny = std::max(req.ny, 1);

@@ -5,14 +5,14 @@
 //   openvdb::FloatGrid::Ptr surface = hfx::vdb::bake_level_set(tape, box);
 //   // surface->getGridClass() == GRID_LEVEL_SET, negative inside, background 3 voxels
 //
-// How: sample_box culls the octree by intervals and batch-evaluates the 8^3 blocks that may
-// hold the surface; each evaluated block becomes one OpenVDB leaf holding -F (per-thread
-// trees, merged at the end; a block's origin is a multiple of 8, so blocks are leaves).
-// Culled full blocks become inside tiles; culled leaves that border a sign change are
-// evaluated after all (the crossings are interpolated between neighbouring values);
-// then every voxel gets its distance from -F and its gradient (|F|/|grad F|, capped next to
-// a sign change by the nearest axis crossing; F need not be a distance), the culled leaves
-// the band reaches into are evaluated too, and the band is trimmed to the half width.
+// How: sample_box culls the octree by intervals grown by the band's half width (a culled node
+// has no surface within the band of any of its voxels) and batch-evaluates the 8^3 blocks
+// that may hold band voxels, each with a one-point apron. Each block becomes one finished
+// OpenVDB leaf on the sampler's thread: every voxel gets its distance from -F and its
+// gradient inside the padded block (|F|/|grad F|, capped next to a sign change by the nearest
+// axis crossing; F need not be a distance), active where inside the half width. Culled full
+// blocks (and evaluated ones wholly inside, with no voxel in the band) become inside tiles;
+// the leaves go into one tree, pruned. No voxel is looked up across leaves.
 // Runtime-error points count as outside; the object is closed at the box's faces.
 #pragma once
 #include <openvdb/openvdb.h>
@@ -29,9 +29,9 @@ namespace hfx::vdb {
 struct LevelSetStats {
   BoxResult sample;             // the sampler's figures and first runtime error
   long active_voxels = 0;       // of the finished level set
-  long border_leaves = 0;        // culled leaves evaluated after all (at a sign change or in the band)
-  double fill_ms = 0;           // sampling and filling the leaves (sample.stats.eval_ms is inside)
-  double rebuild_ms = 0;        // border leaves and distances
+  long band_leaves = 0;         // leaves of the band built (before pruning)
+  double fill_ms = 0;           // sampling and the leaves' distances (sample.stats.eval_ms is inside)
+  double rebuild_ms = 0;        // the tree from the leaves, pruning (and fast sweeping with Eikonal)
 };
 
 // How the band's distances are made: FirstOrder, |F|/|grad F| per voxel (fast; near CSG
