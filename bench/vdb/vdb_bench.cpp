@@ -38,6 +38,8 @@ void SphereLevelSet(benchmark::State& state) {
   set_counters(state, double(st.active_voxels));
   state.counters["fill_ms"] = st.fill_ms;
   state.counters["rebuild_ms"] = st.rebuild_ms;
+  state.counters["evaluated_leaves"] = double(st.sample.stats.leaves);
+  state.counters["band_leaves"] = double(st.band_leaves);
 }
 BENCHMARK(SphereLevelSet)->Arg(128)->Arg(256)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -11,6 +11,9 @@ target_include_directories(hfx_vdb PUBLIC include)
 target_include_directories(hfx_vdb PRIVATE src)
 target_link_libraries(hfx_vdb PUBLIC hfx_core PRIVATE hfx_color OpenVDB::openvdb)
 target_compile_options(hfx_vdb PRIVATE ${HFX_WARNINGS})
+# The band's distance kernel takes square roots of sums of squares (never negative): without
+# errno the compiler vectorises it.
+set_source_files_properties(src/band_distance.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 
 if(HFX_BUILD_TESTS)
   add_subdirectory(tests)

@@ -1,6 +1,8 @@
 // The geometry phase: sampled blocks -> leaves of -F -> a redistanced narrow-band level set.
 #include "level_set.h"
 
+#include "band_distance.h"
+
 #include <openvdb/tools/ChangeBackground.h>
 #include <openvdb/tools/FastSweeping.h>
 #include <openvdb/tools/Prune.h>
@@ -35,157 +37,49 @@ void check_box(const BoxRequest& box) {
     throw std::invalid_argument("the box's corner must be finite");
 }
 
-
-
 using Leaf = openvdb::FloatTree::LeafNodeType;
 constexpr int kLeafDim = int(Leaf::DIM);
-constexpr int kPad = kLeafDim + 2;  // a block with its one-point apron
+static_assert(kBandLeaf == kLeafDim && kBandVoxels == int(Leaf::SIZE), "band leaves must be OpenVDB leaves");
 
-// One sampled block (with its apron) as one leaf of the band. -F on the padded block (points
-// outside the grid, runtime errors and non-finite values count as outside, so no NaN gets in
-// and the object is closed at the box's faces); then at every voxel |F| / |grad F| (central
-// differences where both neighbours are in the grid, else one-sided), next to a sign change
-// capped by the distance to the nearest crossing along an axis (the surface can only be
-// closer; the cap keeps CSG creases right, where the gradient estimate fails), clamped to the
-// half width. A first-order redistancing at O(1) per voxel, as createLevelSetSphere costs for
-// its sphere. Active where nearer than `width`, else inactive +-width. With seeds_only, only
-// the voxels next to a sign change get a distance (the seeds of fast sweeping).
+// One sampled block (with its apron) as one leaf of the band: the distances of
+// band_distances, active where nearer than `width`, else inactive +-width.
 struct BandLeafBuilder {
   int n[3];
-  float outside;    // -F where it is unknown or outside the grid
-  float width;      // the half width in model units (= outside)
+  float width;  // the half width in model units
   float h;
   bool seeds_only;
 
   struct Built {
     std::unique_ptr<Leaf> leaf;  // null when no voxel is in the band
-    bool all_inside = false;     // no voxel in the band and every voxel inside
+    bool all_inside = false;     // then: every voxel inside
   };
 
-  // The padded block in the leaf's order (x slowest, z fastest): voxel (x, y, z) of the leaf
-  // at ((x+1)*kPad + y+1)*kPad + z+1.
-  static constexpr int kSx = kPad * kPad, kSy = kPad, kSz = 1;
-
   Built build(const BoxBlock& b) const {
-    alignas(64) float P[kPad * kPad * kPad];
-    alignas(64) uint8_t in_grid[kPad * kPad * kPad];
-    const int pi = b.ni + 2, pj = b.nj + 2, pk = b.nk + 2;
-    bool all_in = b.ni == kLeafDim && b.nj == kLeafDim && b.nk == kLeafDim;
-    for (int c = 0; c < pk; ++c) {
-      const int k = b.k0 - 1 + c;
-      for (int bj = 0; bj < pj; ++bj) {
-        const int j = b.j0 - 1 + bj;
-        const bool row_in = k >= 0 && k < n[2] && j >= 0 && j < n[1];
-        const size_t src = (size_t(c) * pj + bj) * pi;
-        for (int a = 0; a < pi; ++a) {
-          const int i = b.i0 - 1 + a;
-          const bool in = row_in && i >= 0 && i < n[0];
-          const float f = b.f[src + a];
-          const bool bad = b.error[src + a] || !std::isfinite(f);
-          const int dst = a * kSx + bj * kSy + c;
-          P[dst] = !in || bad ? outside : -std::clamp(f, -1e30f, 1e30f);
-          in_grid[dst] = in;
-          all_in &= in;
-        }
-      }
-    }
-    alignas(64) float D[Leaf::SIZE];
-    uint64_t on[Leaf::SIZE / 64];
-    long active = 0, inside = 0;
-    if (all_in && !seeds_only) interior(P, D, on, active, inside);
-    else general(b, P, in_grid, D, on, active, inside);
+    alignas(64) float D[kBandVoxels];
+    alignas(64) uint8_t act[kBandVoxels];
+    const long inside = band_distances(b, n, width, h, seeds_only, D, act);
+    long active = 0;
+    for (int q = 0; q < kBandVoxels; ++q) active += act[q];
     Built out;
     if (active > 0 || (inside > 0 && inside < long(b.ni) * b.nj * b.nk)) {
+      // Into the leaf's order (z fastest), the active voxels as its value mask.
       out.leaf = std::make_unique<Leaf>(openvdb::Coord(b.i0, b.j0, b.k0), width, false);
-      std::copy(D, D + Leaf::SIZE, out.leaf->buffer().data());
-      for (openvdb::Index w = 0; w < Leaf::SIZE / 64; ++w) out.leaf->getValueMask().getWord<uint64_t>(w) = on[w];
+      float* values = out.leaf->buffer().data();
+      Leaf::NodeMaskType& mask = out.leaf->getValueMask();
+      for (int x = 0; x < kLeafDim; ++x) {
+        uint64_t word = 0;
+        for (int y = 0; y < kLeafDim; ++y)
+          for (int z = 0; z < kLeafDim; ++z) {
+            const int q = (z * kLeafDim + y) * kLeafDim + x;
+            values[(x * kLeafDim + y) * kLeafDim + z] = D[q];
+            word |= uint64_t(act[q]) << (y * kLeafDim + z);
+          }
+        mask.getWord<uint64_t>(x) = word;
+      }
     } else {
       out.all_inside = inside > 0;
     }
     return out;
-  }
-
-  // A whole leaf whose apron is in the grid: no one-sided cases, a loop the compiler
-  // vectorises along z.
-  void interior(const float* P, float* D, uint64_t* on, long& active, long& inside) const {
-    const float cap = width / h, inf = std::numeric_limits<float>::infinity();
-    for (int x = 0; x < kLeafDim; ++x) {
-      uint64_t word = 0;
-      for (int y = 0; y < kLeafDim; ++y) {
-        const float* c = P + (x + 1) * kSx + (y + 1) * kSy + 1;
-        float* d_out = D + x * kLeafDim * kLeafDim + y * kLeafDim;
-        uint8_t act[kLeafDim], ins[kLeafDim];
-        for (int z = 0; z < kLeafDim; ++z) {
-          const float v = c[z];
-          const bool neg = v < 0;
-          const float xm = c[z - kSx], xp = c[z + kSx], ym = c[z - kSy], yp = c[z + kSy], zm = c[z - kSz],
-                      zp = c[z + kSz];
-          const float gx = 0.5f * (xp - xm), gy = 0.5f * (yp - ym), gz = 0.5f * (zp - zm);
-          const float g2 = gx * gx + gy * gy + gz * gz;
-          float t = inf;
-          t = (xm < 0) != neg ? std::min(t, v / (v - xm)) : t;
-          t = (xp < 0) != neg ? std::min(t, v / (v - xp)) : t;
-          t = (ym < 0) != neg ? std::min(t, v / (v - ym)) : t;
-          t = (yp < 0) != neg ? std::min(t, v / (v - yp)) : t;
-          t = (zm < 0) != neg ? std::min(t, v / (v - zm)) : t;
-          t = (zp < 0) != neg ? std::min(t, v / (v - zp)) : t;
-          float dist = g2 > 0 ? std::fabs(v) / std::sqrt(g2) : cap;
-          dist = std::min(std::min(dist, t), cap) * h;
-          const bool a = dist < width;
-          const float m = a ? dist : width;
-          d_out[z] = neg ? -m : m;
-          act[z] = a;
-          ins[z] = neg;
-        }
-        for (int z = 0; z < kLeafDim; ++z) {
-          word |= uint64_t(act[z]) << (y * kLeafDim + z);
-          active += act[z];
-          inside += ins[z];
-        }
-      }
-      on[x] = word;
-    }
-  }
-
-  // Any block: clipped at the grid's far faces, an apron outside the grid (one-sided
-  // differences there; the outside beyond closes the object), or seeds only.
-  void general(const BoxBlock& b, const float* P, const uint8_t* in_grid, float* D, uint64_t* on, long& active,
-               long& inside) const {
-    const float cap = width / h;
-    const int stride[3] = {kSx, kSy, kSz};
-    std::fill(D, D + Leaf::SIZE, width);  // voxels beyond the grid: outside
-    std::fill(on, on + Leaf::SIZE / 64, uint64_t(0));
-    for (int x = 0; x < b.ni; ++x)
-      for (int y = 0; y < b.nj; ++y)
-        for (int z = 0; z < b.nk; ++z) {
-          const int q = (x + 1) * kSx + (y + 1) * kSy + (z + 1) * kSz;
-          const float v = P[q];
-          const bool neg = v < 0;
-          inside += neg;
-          float g2 = 0, t = std::numeric_limits<float>::infinity();
-          for (int s : stride) {
-            const float vm = P[q - s], vp = P[q + s];
-            const bool rm = in_grid[q - s], rp = in_grid[q + s];
-            if ((vm < 0) != neg) t = std::min(t, v / (v - vm));
-            if ((vp < 0) != neg) t = std::min(t, v / (v - vp));
-            const float g = rm && rp ? 0.5f * (vp - vm) : rp ? vp - v : rm ? v - vm : 0.0f;
-            g2 += g * g;
-          }
-          float dist = cap;
-          if (!seeds_only || std::isfinite(t)) {
-            dist = g2 > 0 ? std::fabs(v) / std::sqrt(g2) : cap;
-            dist = std::min({dist, t, cap});
-          }
-          dist *= h;
-          const int pos = x * kLeafDim * kLeafDim + y * kLeafDim + z;
-          if (dist < width) {
-            D[pos] = neg ? -dist : dist;
-            on[x] |= uint64_t(1) << (pos & 63);
-            ++active;
-          } else {
-            D[pos] = neg ? -width : width;
-          }
-        }
   }
 };
 
@@ -277,7 +171,7 @@ openvdb::FloatGrid::Ptr bake_level_set(const std::shared_ptr<const Tape>& tape, 
     std::vector<openvdb::CoordBBox> inside;
   };
   tbb::enumerable_thread_specific<Found> found;
-  const BandLeafBuilder builder{{box.nx, box.ny, box.nz}, width, width, static_cast<float>(box.h),
+  const BandLeafBuilder builder{{box.nx, box.ny, box.nz}, width, static_cast<float>(box.h),
                                 redistance == Redistance::Eikonal};
   const double total_points = double(box.nx) * box.ny * box.nz;
   std::atomic<long long> done_points{0};
