@@ -16,8 +16,7 @@ constexpr int kSx = 1, kSy = kPad, kSz = kPad * kPad;
 constexpr float kBig = 1e30f;  // |-F| is clamped to this
 
 // A whole leaf whose padded block lies in the grid: no one-sided cases, straight-line code
-// the compiler vectorises along x (every quotient is computed and the ones across no sign
-// change are dropped by selects).
+// the compiler vectorises along x (selects, no branches).
 long interior(const BoxBlock& b, float width, float h, float* distance, uint8_t* active) {
   alignas(64) float P[kPadded];
   const float outside = width;
@@ -27,7 +26,7 @@ long interior(const BoxBlock& b, float width, float h, float* distance, uint8_t*
     const float c = v < -kBig ? -kBig : v > kBig ? kBig : v;
     P[q] = ok ? -c : outside;
   }
-  const float cap = width / h, inf = std::numeric_limits<float>::infinity();
+  const float cap = width / h;
   alignas(64) int32_t on[kBandVoxels];  // 32-bit like the floats, so that one vector width fits all
   for (int z = 0; z < kLeaf; ++z)
     for (int y = 0; y < kLeaf; ++y) {
@@ -41,18 +40,20 @@ long interior(const BoxBlock& b, float width, float h, float* distance, uint8_t*
                     zp = c[x + kSz];
         const float gx = 0.5f * (xp - xm), gy = 0.5f * (yp - ym), gz = 0.5f * (zp - zm);
         const float g2 = gx * gx + gy * gy + gz * gz;
-        const float txm = v / (v - xm), txp = v / (v - xp), tym = v / (v - ym), typ = v / (v - yp),
-                    tzm = v / (v - zm), tzp = v / (v - zp);
-        float t = inf;
-        t = ((xm < 0) != neg) & (txm < t) ? txm : t;
-        t = ((xp < 0) != neg) & (txp < t) ? txp : t;
-        t = ((ym < 0) != neg) & (tym < t) ? tym : t;
-        t = ((yp < 0) != neg) & (typ < t) ? typ : t;
-        t = ((zm < 0) != neg) & (tzm < t) ? tzm : t;
-        t = ((zp < 0) != neg) & (tzp < t) ? tzp : t;
-        const float q = std::fabs(v) / std::sqrt(g2);  // inf or NaN where the gradient is 0: cap
+        // The nearest crossing along an axis: v / (v - n) is smallest for the neighbour n of
+        // the other sign with the largest |n|, so one quotient does (none: no crossing).
+        const float av = std::fabs(v);
+        // |n| of each neighbour across a sign change, -1 for the others.
+        const float cxm = (xm < 0) != neg ? std::fabs(xm) : -1.0f, cxp = (xp < 0) != neg ? std::fabs(xp) : -1.0f;
+        const float cym = (ym < 0) != neg ? std::fabs(ym) : -1.0f, cyp = (yp < 0) != neg ? std::fabs(yp) : -1.0f;
+        const float czm = (zm < 0) != neg ? std::fabs(zm) : -1.0f, czp = (zp < 0) != neg ? std::fabs(zp) : -1.0f;
+        const float far = std::max(std::max(std::max(cxm, cxp), std::max(cym, cyp)), std::max(czm, czp));
+        const float t = av / (av + far);  // av + far > 0 across a sign change, else unused
+        const float q = av / std::sqrt(g2);  // inf or NaN where the gradient is 0: cap
         float dist = (g2 > 0) & (q < cap) ? q : cap;
-        dist = (t < dist ? t : dist) * h;
+        // (Both quotients appear in the conditions, so the compiler computes them in every
+        // lane rather than branch around a division.)
+        dist = ((far >= 0) & (t < dist) ? t : dist) * h;
         const bool a = dist < width;
         const float m = a ? dist : width;
         d_out[x] = neg ? -m : m;
