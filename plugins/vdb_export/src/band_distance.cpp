@@ -16,8 +16,14 @@ constexpr int kSx = 1, kSy = kPad, kSz = kPad * kPad;
 constexpr float kBig = 1e30f;  // |-F| is clamped to this
 
 // A whole leaf whose padded block lies in the grid: no one-sided cases, straight-line code
-// the compiler vectorises along x (selects, no branches).
-long interior(const BoxBlock& b, float width, float h, float* distance, uint8_t* active) {
+// the compiler vectorises along x (selects, no branches); an AVX2 copy takes a row of 8 at once
+// where the CPU has it (chosen at load time, same results: no fused multiply-adds).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define HFX_BAND_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define HFX_BAND_CLONES
+#endif
+HFX_BAND_CLONES long interior(const BoxBlock& b, float width, float h, float* distance, uint8_t* active) {
   alignas(64) float P[kPadded];
   const float outside = width;
   for (int q = 0; q < kPadded; ++q) {
