@@ -162,7 +162,10 @@ openvdb::FloatGrid::Ptr bake_level_set(const std::shared_ptr<const Tape>& tape, 
   box.apron = 1;
   static_assert(kBoxLeaf == Leaf::DIM, "sampler blocks must be OpenVDB leaves");
   auto t0 = Clock::now();
-  const float width = static_cast<float>(half_width_voxels * box.h);
+  // The half width in model units, rounded up to a float so that background / voxel size is
+  // at least the half width (CheckLevelSet's test, in double).
+  float width = static_cast<float>(half_width_voxels * box.h);
+  if (double(width) / box.h < half_width_voxels) width = std::nextafter(width, std::numeric_limits<float>::max());
 
   // Sampling and the leaves, on the sampler's threads: each evaluated block becomes one
   // finished leaf of the band, or an inside tile, or nothing.

@@ -84,6 +84,18 @@ TEST(LevelSet, SphereIsAValidNarrowBandWithTheRightVolume) {
   EXPECT_NEAR(corner.z(), -1.25, 1e-12);
 }
 
+// A finer grid: many whole interior leaves (the vectorised path), the same checks.
+TEST(LevelSet, FinerSphereIsValidWithTheRightVolume) {
+  auto tape = tape_of(kSphere);
+  LevelSetStats stats;
+  openvdb::FloatGrid::Ptr grid = bake_level_set(tape, BoxRequest::cube(-1.2, 1.2, 257), 3.0f, &stats);
+  EXPECT_GT(stats.band_leaves, 1000);
+  openvdb::tools::CheckLevelSet<openvdb::FloatGrid> check(*grid);
+  EXPECT_EQ(check.check(), "") << bad_gradients(*grid);
+  EXPECT_NEAR(openvdb::tools::levelSetVolume(*grid) / (4.0 / 3.0 * std::numbers::pi), 1.0, 0.01);
+  for (auto it = grid->cbeginValueAll(); it; ++it) ASSERT_TRUE(std::isfinite(*it));
+}
+
 // Voxels where the discrete gradient (Godunov, first order, as CheckLevelSet's) is outside
 // [0.5, 1.5]: at sharp CSG edges even an exact distance field has such voxels (at a box's
 // corner one-sided differences give sqrt 3), so CSG models are held to a share of them.
