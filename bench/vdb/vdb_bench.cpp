@@ -2,7 +2,9 @@
 // openvdb::tools::createLevelSetSphere on the same box and voxel size, its growth from 128^3
 // to 1024^3 points, and the corpus models at 256^3 (level set alone, and a whole bake with
 // density and a file). Its own binary, so that hfx_bench never compiles OpenVDB.
-// Run: build/bench/vdb/hfx_vdb_bench --benchmark_filter=Sphere
+// Run: build/bench/vdb/hfx_vdb_bench --benchmark_filter=Sphere --benchmark_repetitions=5
+//        --benchmark_enable_random_interleaving=true      (under taskset -c 1 for one thread)
+// Interleaved at random, hfx and OpenVDB see the same load on a shared machine.
 #include <benchmark/benchmark.h>
 #include <openvdb/tools/LevelSetSphere.h>
 

@@ -1,4 +1,4 @@
-// The geometry phase: sampled blocks -> leaves of -F -> a redistanced narrow-band level set.
+// The geometry phase: sampled blocks (with an apron) -> finished leaves of the band -> one tree.
 #include "level_set.h"
 
 #include "band_distance.h"
@@ -18,16 +18,15 @@
 #include <stdexcept>
 #include <vector>
 
-
 namespace hfx::vdb {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
-// The share of the progress bar the sampling phase takes (redistancing gets the rest).
-constexpr double kSampleShare = 0.6;
-
+// The share of the progress bar the sampling phase takes (with the leaves' distances, nearly
+// all of a first-order bake; fast sweeping gets the rest).
+double sample_share(Redistance redistance) { return redistance == Redistance::Eikonal ? 0.3 : 0.95; }
 
 void check_box(const BoxRequest& box) {
   if (!(box.h > 0) || !std::isfinite(box.h))
@@ -180,8 +179,10 @@ openvdb::FloatGrid::Ptr bake_level_set(const std::shared_ptr<const Tape>& tape, 
   std::atomic<long long> done_points{0};
   LevelSetStats local;
   local.sample = sample_box(tape, box, [&](const BoxBlock& b) {
-    if (progress)
-      progress(kSampleShare * double(done_points += static_cast<long long>(b.ni) * b.nj * b.nk) / total_points);
+    if (progress) {
+      const long long done = done_points += static_cast<long long>(b.ni) * b.nj * b.nk;
+      progress(sample_share(redistance) * double(done) / total_points);
+    }
     if (b.kind == BoxBlockKind::Empty) return;  // the background is outside
     const openvdb::CoordBBox bb(openvdb::Coord(b.i0, b.j0, b.k0),
                                 openvdb::Coord(b.i0 + b.ni - 1, b.j0 + b.nj - 1, b.k0 + b.nk - 1));
@@ -213,7 +214,7 @@ openvdb::FloatGrid::Ptr bake_level_set(const std::shared_ptr<const Tape>& tape, 
     for (const openvdb::CoordBBox& bb : f.inside) tree.fill(bb, -width, /*active=*/false);
   if (redistance == Redistance::Eikonal && tree.activeVoxelCount() > 0) {
     // The seeds next to the surface, then fast sweeping (the Eikonal equation) over the band.
-    if (progress) progress(kSampleShare + 0.3 * (1 - kSampleShare));
+    if (progress) progress(sample_share(redistance));
     surface = openvdb::tools::dilateSdf(*surface, static_cast<int>(std::ceil(half_width_voxels)),
                                         openvdb::tools::NN_FACE_EDGE_VERTEX, 1);
     to_band(*surface, width);
