@@ -1,5 +1,6 @@
 // The FRep and texturing library: one table of names, parameter kinds and kernels.
 #pragma once
+#include <cstdint>
 #include <span>
 #include <string_view>
 
@@ -36,6 +37,28 @@ struct IntervalArg {
 // kernel's own or the table's NaN guard); leaves it alone otherwise.
 using IntervalKernel = Interval (*)(IntervalArg* args, bool& may_fail);
 
+// One call over n lanes (points) at once, for the batch evaluator. The 'r' values and the
+// elements of the 'a' arrays, in the order of the parameters, have n values each:
+// in[k][lane]. The elements of the 'w' arrays, in order, have n values each in
+// out[k][lane], holding the input values on entry (a kernel that leaves an array as it is
+// leaves them). result[lane] gets the value; error[lane] a static message where the scalar
+// kernel (with the table's NaN guard) would have set one, then result 0; nullptr elsewhere.
+// A batched kernel gives exactly the values, outputs and errors of the scalar kernel
+// (tests/lanes_kernels_test.cpp compares them over random points).
+struct LaneCall {
+  int n = 0;
+  const char* params = nullptr;       // the function's parameter kinds (Function::params)
+  const double* const* in = nullptr;
+  const uint8_t* uniform = nullptr;   // per in[k]: 1 when every lane holds the same value
+  double* const* out = nullptr;
+  const int* sizes = nullptr;         // per parameter: the array's element count (0 for 'r', 's')
+  const char* const* text = nullptr;  // per parameter: the 's' text (nullptr otherwise)
+  double* scratch = nullptr;          // room for one lane's array elements (all arrays)
+  double* result = nullptr;
+  const char** error = nullptr;
+};
+using LanesKernel = void (*)(const LaneCall& call);
+
 struct Function {
   const char* name;       // canonical spelling, e.g. "hfSphere" (matched case-insensitively)
   const char* params;     // one char per parameter: 'r' real, 'a' array, 'w' array it modifies, 's' string
@@ -48,6 +71,9 @@ struct Function {
   // The interval form (core/src/library/interval_*.cpp); nullptr: the evaluator assumes
   // any value and a possible error (docs/architecture.md lists those functions).
   IntervalKernel interval = nullptr;
+  // The batched kernel (core/src/library/lanes_*.cpp); nullptr: the batch evaluator runs
+  // `kernel` lane by lane.
+  LanesKernel lanes = nullptr;
 };
 
 std::span<const Function> functions();

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 #include "hfx/library.h"
 #include "batch_lanes.h"
@@ -35,6 +36,15 @@ struct BatchCallPlan {
   std::vector<Slot> varying;
   std::vector<Slot> outputs;  // 'w' results: scratch element -> register
   lib::Arg proto[kMaxCallArgs], work[kMaxCallArgs];
+  // The batched kernels' operands (run_lanes_kernel).
+  std::vector<const double*> in;
+  std::vector<uint8_t> uniform;
+  std::vector<double*> out;
+  std::vector<double> in_values, out_values;  // kLanes per operand
+  std::vector<double> result;
+  std::vector<const char*> error;
+  int sizes[kMaxCallArgs] = {};
+  const char* text[kMaxCallArgs] = {};
 };
 
 template <class T>
@@ -109,8 +119,118 @@ void run_scalar_op_lanes(const Tape& t, const Instr& in, int pc, int n, BatchLan
   }
 }
 
+// A Call whose function has a batched kernel: its operands handed over as lane arrays
+// (double registers directly, float ones converted), one kernel call for the batch.
+template <class T>
+void run_lanes_kernel(const Tape& t, const Instr& in, const lib::Function& fn, int pc, int n, BatchLanes<T>& s) {
+  constexpr int kLanes = BatchLanes<T>::kLanes;
+  BatchCallPlan& plan = *s.call;
+  T* R = s.regs;
+  // Operand counts first, so that the buffers do not move while pointers are taken.
+  size_t nin = 0, nout = 0;
+  {
+    int p = in.b;
+    for (const char* k = fn.params; *k; ++k) {
+      if (*k == 'r') ++nin, ++p;
+      else if (*k == 's') ++p;
+      else {
+        const int m = t.extra[p++];
+        (*k == 'w' ? nout : nin) += m;
+        p += *k == 'w' ? 2 * m : m;
+      }
+    }
+  }
+  if constexpr (!std::is_same_v<T, double>)
+    if (plan.in_values.size() < nin * kLanes) plan.in_values.resize(nin * kLanes);
+  if (plan.out_values.size() < nout * kLanes) plan.out_values.resize(nout * kLanes);
+  plan.result.resize(kLanes);
+  plan.error.resize(kLanes);
+  plan.in.clear();
+  plan.uniform.clear();
+  plan.out.clear();
+  const int nconst = static_cast<int>(t.constants().size());
+  auto input = [&](int reg) {
+    const T* r = R + reg * kLanes;
+    plan.uniform.push_back(reg < nconst);
+    if constexpr (std::is_same_v<T, double>) {
+      plan.in.push_back(r);
+    } else {
+      double* v = plan.in_values.data() + plan.in.size() * kLanes;
+      for (int i = 0; i < n; ++i) v[i] = double(r[i]);
+      plan.in.push_back(v);
+    }
+  };
+  int p = in.b, a = 0;
+  for (const char* k = fn.params; *k && a < kMaxCallArgs; ++k, ++a) {
+    plan.sizes[a] = 0;
+    plan.text[a] = nullptr;
+    if (*k == 'r') {
+      input(t.extra[p++]);
+    } else if (*k == 's') {
+      plan.text[a] = t.strings[t.extra[p++]].c_str();
+    } else {
+      const int m = t.extra[p++];
+      plan.sizes[a] = m;
+      for (int e = 0; e < m; ++e) {
+        const int reg = t.extra[p++];
+        if (*k == 'w') {
+          double* v = plan.out_values.data() + plan.out.size() * kLanes;
+          const T* r = R + reg * kLanes;
+          for (int i = 0; i < n; ++i) v[i] = double(r[i]);
+          plan.out.push_back(v);
+        } else {
+          input(reg);
+        }
+      }
+      if (*k == 'w') p += m;  // the output registers, read below
+    }
+  }
+  lib::LaneCall call;
+  call.n = n;
+  call.params = fn.params;
+  call.in = plan.in.data();
+  call.uniform = plan.uniform.data();
+  call.out = plan.out.data();
+  call.sizes = plan.sizes;
+  call.text = plan.text;
+  call.scratch = plan.scratch.data();
+  call.result = plan.result.data();
+  call.error = plan.error.data();
+  fn.lanes(call);
+
+  T* d = R + in.dst * kLanes;
+  const T* g = in.guard >= 0 ? R + in.guard * kLanes : nullptr;
+  for (int i = 0; i < n; ++i) {
+    d[i] = static_cast<T>(plan.result[i]);
+    if (plan.error[i] && s.err[i] == kBatchOk && s.mask[i] && (!g || g[i] != 0) && in.guard != kGuardNever)
+      s.err[i] = pc, s.msg[i] = plan.error[i];
+  }
+  // The 'w' outputs, after everything was read (an output register may be an input's).
+  size_t o = 0;
+  p = in.b;
+  for (const char* k = fn.params; *k; ++k) {
+    if (*k == 'r' || *k == 's') {
+      ++p;
+      continue;
+    }
+    const int m = t.extra[p++];
+    p += m;
+    if (*k != 'w') continue;
+    for (int e = 0; e < m; ++e) {
+      T* r = R + t.extra[p++] * kLanes;
+      const double* v = plan.out[o++];
+      for (int i = 0; i < n; ++i) r[i] = static_cast<T>(v[i]);
+    }
+  }
+}
+
 template <class T>
 void run_call_lanes(const Tape& t, const Instr& in, int pc, int n, BatchLanes<T>& s) {
+  const lib::Function& fn = lib::functions()[in.a];
+  if (fn.lanes) {
+    run_lanes_kernel(t, in, fn, pc, n, s);
+    return;
+  }
   constexpr int kLanes = BatchLanes<T>::kLanes;
   BatchCallPlan& plan = *s.call;
   T* R = s.regs;
@@ -126,7 +246,7 @@ void run_call_lanes(const Tape& t, const Instr& in, int pc, int n, BatchLanes<T>
   });
   std::memcpy(plan.proto, plan.work, sizeof(lib::Arg) * nargs);
 
-  const lib::Kernel kernel = lib::functions()[in.a].kernel;
+  const lib::Kernel kernel = fn.kernel;
   T* d = R + in.dst * kLanes;
   const T* g = in.guard >= 0 ? R + in.guard * kLanes : nullptr;
   for (int i = 0; i < n; ++i) {

@@ -8,6 +8,7 @@
 #include "hfx/library.h"
 #include "interval_forms.h"
 #include "kernels.h"
+#include "lanes.h"
 #include "texture.h"
 
 namespace hfx::lib {
@@ -20,7 +21,7 @@ double guarded(Arg* args, Status& status) {
   const double v = K(args, status);
   if (status.error) return 0;
   if (std::isnan(v)) {
-    status.error = "library function: the result is not a number for these arguments";
+    status.error = kLibraryNaN;
     return 0;
   }
   return v;
@@ -125,6 +126,9 @@ std::span<const Function> functions() {
       for (const IntervalForm& form : forms)
         for (Function& f : v)
           if (form.name == f.name) f.interval = form.kernel;
+    for (const LanesForm& form : lanes_forms())
+      for (Function& f : v)
+        if (form.name == f.name) f.lanes = form.kernel;
     return v;
   }();
   return all;

@@ -71,6 +71,41 @@ double smooth_step(Arg* a, Status& s);        // hfA_SmoothStep(s, smin, smax, f
 double modulo(Arg* a, Status& s);             // hfA_Modulo(a, b)
 double floor_trunc(Arg* a, Status& s);        // hfA_Floor(a)
 
+// ---- the batched forms of the kernels above (lanes.h, lanes_table.cpp)
+void union_attr_lanes(const LaneCall& c);
+void lerp_lanes(const LaneCall& c);
+void cerp_lanes(const LaneCall& c);
+void spline_lanes(const LaneCall& c);
+void look_up_table_lanes(const LaneCall& c);
+void smooth_look_up_table_lanes(const LaneCall& c);
+void gradient_lanes(const LaneCall& c);
+void wave_lanes(const LaneCall& c);
+void checker_board_lanes(const LaneCall& c);
+void circles_lanes(const LaneCall& c);
+void crackles_lanes(const LaneCall& c);
+void wall_lanes(const LaneCall& c);
+void noise_g_lanes(const LaneCall& c);
+void noise_p_lanes(const LaneCall& c);
+void turbulence_lanes(const LaneCall& c);
+void set_color_lanes(const LaneCall& c);
+void set_attributes_lanes(const LaneCall& c);
+void rgb_to_hsv_lanes(const LaneCall& c);
+void hsv_to_rgb_lanes(const LaneCall& c);
+void rgb_to_hls_lanes(const LaneCall& c);
+void hls_to_rgb_lanes(const LaneCall& c);
+void rgb_to_lab_lanes(const LaneCall& c);
+void lab_to_rgb_lanes(const LaneCall& c);
+void rgb_to_oklab_lanes(const LaneCall& c);
+void oklab_to_rgb_lanes(const LaneCall& c);
+void mix_lanes(const LaneCall& c);
+void blend_union_lanes(const LaneCall& c);
+void clamp_lanes(const LaneCall& c);
+void step_lanes(const LaneCall& c);
+void pulse_lanes(const LaneCall& c);
+void smooth_step_lanes(const LaneCall& c);
+void modulo_lanes(const LaneCall& c);
+void floor_trunc_lanes(const LaneCall& c);
+
 // Shared helpers.
 inline int min_size(const Arg& a, const Arg& b) { return a.size < b.size ? a.size : b.size; }
 inline int min_size(const Arg& a, const Arg& b, const Arg& c) {

@@ -2,6 +2,7 @@
 // SmoothLookUpTable and Gradient.
 #include <cmath>
 
+#include "lanes.h"
 #include "texture.h"
 
 namespace hfx::lib::tex {
@@ -184,5 +185,14 @@ double gradient(Arg* a, Status&) {
   if (t > 1) t = 1;
   return c1 + (c2 - c1) * t;
 }
+
+// The batched forms (lanes.h): the kernels above inlined into a loop over the lanes.
+HFX_LANES_KERNEL(union_attr, Guard::Texture)
+HFX_LANES_KERNEL(lerp, Guard::Texture)
+HFX_LANES_KERNEL(cerp, Guard::Texture)
+HFX_LANES_KERNEL(spline, Guard::Texture)
+HFX_LANES_KERNEL(look_up_table, Guard::Texture)
+HFX_LANES_KERNEL(smooth_look_up_table, Guard::Texture)
+HFX_LANES_KERNEL(gradient, Guard::Texture)
 
 }  // namespace hfx::lib::tex

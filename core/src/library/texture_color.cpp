@@ -3,6 +3,7 @@
 // colours in gamut; out-of-gamut input goes through the same formulas (no clamping).
 #include <cmath>
 
+#include "lanes.h"
 #include "texture.h"
 
 namespace hfx::lib::tex {
@@ -133,5 +134,13 @@ double hls_to_rgb(Arg* a, Status&) {
   emit(out, hls_channel(m1, m2, h + 120), hls_channel(m1, m2, h), hls_channel(m1, m2, h - 120));
   return 1;
 }
+
+// The batched forms (lanes.h): the kernels above inlined into a loop over the lanes.
+HFX_LANES_KERNEL(set_color, Guard::Texture)
+HFX_LANES_KERNEL(set_attributes, Guard::Texture)
+HFX_LANES_KERNEL(rgb_to_hsv, Guard::Texture)
+HFX_LANES_KERNEL(hsv_to_rgb, Guard::Texture)
+HFX_LANES_KERNEL(rgb_to_hls, Guard::Texture)
+HFX_LANES_KERNEL(hls_to_rgb, Guard::Texture)
 
 }  // namespace hfx::lib::tex

@@ -6,6 +6,7 @@
 #include <strings.h>
 
 #include "kernels.h"
+#include "lanes.h"
 #include "texture.h"
 
 namespace hfx::lib::tex {
@@ -227,5 +228,13 @@ double blend_union(Arg* a, Status& s) {
              "hfA_BlendUnion: unknown colour space (valid: RGB, HLS, Lab, OkLab)", s);
   return v;
 }
+
+// The batched forms (lanes.h): the kernels above inlined into a loop over the lanes.
+HFX_LANES_KERNEL(rgb_to_lab, Guard::Texture)
+HFX_LANES_KERNEL(lab_to_rgb, Guard::Texture)
+HFX_LANES_KERNEL(rgb_to_oklab, Guard::Texture)
+HFX_LANES_KERNEL(oklab_to_rgb, Guard::Texture)
+HFX_LANES_KERNEL(mix, Guard::Texture)
+HFX_LANES_KERNEL(blend_union, Guard::Texture)
 
 }  // namespace hfx::lib::tex

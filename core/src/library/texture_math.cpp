@@ -1,6 +1,7 @@
 // Scalar helpers of the texturing library: clamp, step, pulse, smoothstep, modulo, floor.
 #include <cmath>
 
+#include "lanes.h"
 #include "texture.h"
 
 namespace hfx::lib::tex {
@@ -45,5 +46,13 @@ double modulo(Arg* a, Status&) {
 double floor_trunc(Arg* a, Status&) {
   return std::trunc(a[0].value);
 }
+
+// The batched forms (lanes.h): the kernels above inlined into a loop over the lanes.
+HFX_LANES_KERNEL(clamp, Guard::Texture)
+HFX_LANES_KERNEL(step, Guard::Texture)
+HFX_LANES_KERNEL(pulse, Guard::Texture)
+HFX_LANES_KERNEL(smooth_step, Guard::Texture)
+HFX_LANES_KERNEL(modulo, Guard::Texture)
+HFX_LANES_KERNEL(floor_trunc, Guard::Texture)
 
 }  // namespace hfx::lib::tex

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "kernels.h"
+#include "lanes.h"
 #include "texture.h"
 
 namespace hfx::lib::tex {
@@ -100,5 +101,10 @@ double turbulence(Arg* a, Status&) {
   for (; freq >= 1; freq *= 0.5) sum += std::fabs(2 * perlin01(freq * x[0], freq * x[1], freq * x[2]) - 1) / freq;
   return sum;
 }
+
+// The batched forms (lanes.h): the kernels above inlined into a loop over the lanes.
+HFX_LANES_KERNEL(noise_g, Guard::Texture)
+HFX_LANES_KERNEL(noise_p, Guard::Texture)
+HFX_LANES_KERNEL(turbulence, Guard::Texture)
 
 }  // namespace hfx::lib::tex

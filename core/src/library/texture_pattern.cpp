@@ -1,6 +1,7 @@
 // Procedural patterns: hfA_Wave, CheckerBoard, Circles, Crackles and Wall.
 #include <cmath>
 
+#include "lanes.h"
 #include "texture.h"
 
 namespace hfx::lib::tex {
@@ -112,5 +113,12 @@ double wall(Arg* a, Status&) {
   copy_into(out, brick ? cb : cs);
   return brick ? 1 : 0;
 }
+
+// The batched forms (lanes.h): the kernels above inlined into a loop over the lanes.
+HFX_LANES_KERNEL(wave, Guard::Texture)
+HFX_LANES_KERNEL(checker_board, Guard::Texture)
+HFX_LANES_KERNEL(circles, Guard::Texture)
+HFX_LANES_KERNEL(crackles, Guard::Texture)
+HFX_LANES_KERNEL(wall, Guard::Texture)
 
 }  // namespace hfx::lib::tex

@@ -5,6 +5,7 @@
 // paper (docs/texturing.md).
 #include <cmath>
 
+#include "lanes.h"
 #include "texture.h"
 
 namespace hfx::lib {
@@ -22,7 +23,7 @@ double guarded(Arg* args, Status& status) {
     for (int k = 0; k < args[i].size && !nan; ++k) nan = std::isnan(args[i].data[k]);
   }
   if (nan) {
-    status.error = "texturing function: the result is not a number for these arguments";
+    status.error = kTextureNaN;
     return 0;
   }
   return v;

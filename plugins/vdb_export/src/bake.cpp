@@ -26,6 +26,7 @@
 
 #include "attributes.h"
 #include "hfx/color.h"
+#include "hfx/compile.h"
 #include "hfx/version.h"
 #include "level_set.h"
 
@@ -259,7 +260,9 @@ BakeStats bake_vdb(const std::shared_ptr<const Tape>& tape, const BakeRequest& r
   LevelSetStats ls;
   openvdb::FloatGrid::Ptr surface;
   try {
-    surface = bake_level_set(tape, req.box, req.half_width, &ls, report(0, kGeometryShare),
+    // The level set reads F alone: the attribute code (often most of a textured model's
+    // tape) runs only in the attribute pass, on the band's voxels.
+    surface = bake_level_set(geometry_tape(tape), req.box, req.half_width, &ls, report(0, kGeometryShare),
                              req.eikonal ? Redistance::Eikonal : Redistance::FirstOrder);
   } catch (const std::invalid_argument& e) {
     throw BakeError(e.what());
