@@ -27,8 +27,9 @@ std::shared_ptr<const Tape> compile(const Program& program, int object, const Co
 // The tape of F alone, for passes that read only F (level sets, meshes): the code that
 // only computes attributes is dropped and s[] leaves as it came in (s_in, or 0). The
 // result shares the tape's registers and constants; a tape without s[] is returned as is.
-// Error checks stay (a point where the attribute code divides by zero is still an error
-// point, as for the whole tape); only the errors of the library calls dropped are lost.
+// Error checks stay, with what they read (a point where the attribute code divides by zero
+// is still an error point, as for the whole tape); only the errors of the library calls
+// dropped are lost.
 std::shared_ptr<const Tape> geometry_tape(const std::shared_ptr<const Tape>& tape);
 
 }  // namespace hfx
