@@ -89,26 +89,6 @@ struct AttributeGrids {
   long points = 0, errors = 0;
 };
 
-// The colour grid's active values converted by OCIO in place, many leaves to one processor
-// call (a call per leaf of at most 512 voxels cost a third more, in per-call setup).
-void convert_colours(openvdb::Vec3SGrid& grid, const hfx::color::Converter& to_target) {
-  openvdb::tree::LeafManager<openvdb::Vec3STree> leaves(grid.tree());
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves.leafCount(), 64), [&](const tbb::blocked_range<size_t>& range) {
-    std::vector<float> rgb;
-    for (size_t li = range.begin(); li != range.end(); ++li)
-      for (auto it = leaves.leaf(li).cbeginValueOn(); it; ++it) rgb.insert(rgb.end(), {(*it)[0], (*it)[1], (*it)[2]});
-    to_target.apply(rgb.data(), rgb.size() / 3);
-    const float* c = rgb.data();
-    for (size_t li = range.begin(); li != range.end(); ++li)
-      for (auto it = leaves.leaf(li).beginValueOn(); it; ++it, c += 3) {
-        openvdb::Vec3s v(c[0], c[1], c[2]);
-        for (int a = 0; a < 3; ++a)
-          if (!std::isfinite(v[a])) v[a] = 0;  // a conversion can overflow: still no NaN
-        it.setValue(v);
-      }
-  });
-}
-
 AttributeGrids bake_attributes(const std::shared_ptr<const Tape>& tape, const BakeRequest& req,
                                const openvdb::FloatGrid& surface, const hfx::color::Converter* to_target,
                                const std::function<void(double)>& progress) {
@@ -197,9 +177,14 @@ AttributeGrids bake_attributes(const std::shared_ptr<const Tape>& tape, const Ba
             w.rgb[q * 3 + 1] = w.values[q * k + c1];
             w.rgb[q * 3 + 2] = w.values[q * k + c2];
           }
+          if (is_color(m, req) && to_target && !to_target->is_noop()) to_target->apply(w.rgb.data(), n);
           auto* dst = out.vectors[mi]->tree().probeLeaf(leaf.origin());
-          for (size_t q = 0; q < n; ++q)
-            dst->setValueOnly(w.offsets[q], openvdb::Vec3s(w.rgb[q * 3], w.rgb[q * 3 + 1], w.rgb[q * 3 + 2]));
+          for (size_t q = 0; q < n; ++q) {
+            openvdb::Vec3s v(w.rgb[q * 3], w.rgb[q * 3 + 1], w.rgb[q * 3 + 2]);
+            for (int a = 0; a < 3; ++a)
+              if (!std::isfinite(v[a])) v[a] = 0;  // a conversion can overflow: still no NaN
+            dst->setValueOnly(w.offsets[q], v);
+          }
         }
       }
       if (progress) progress(double(++leaves_done) / double(leaf_count));
@@ -207,9 +192,6 @@ AttributeGrids bake_attributes(const std::shared_ptr<const Tape>& tape, const Ba
   });
   out.points = points;
   out.errors = errors;
-  if (to_target && !to_target->is_noop())
-    for (size_t mi = 0; mi < req.maps.size(); ++mi)
-      if (out.vectors[mi] && is_color(req.maps[mi], req)) convert_colours(*out.vectors[mi], *to_target);
   return out;
 }
 
