@@ -56,7 +56,8 @@ struct BoxRequest {
   int axis[3] = {0, 1, 2};        // 0-based coordinates along i, j, k
   std::vector<double> at;         // every coordinate's value (the axis entries are ignored)
   std::vector<double> s_in;       // initial s[] (empty: zeros)
-  bool attributes = false;        // compute s[] at inside points (no culling of full blocks)
+  bool attributes = false;        // compute s[] at inside points (no culling of full blocks);
+                                  // without, only F: the geometry tape (compile.h) is sampled
   int threads = 0;                // 0: all cores
   // Narrow bands (hfx vdb's level set). margin: a node's interval (and its pruned tape) covers
   // `margin` points beyond every face, so a culled block has F of one sign at least that far

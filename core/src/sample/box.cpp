@@ -12,6 +12,7 @@
 #include <string>
 
 #include "hfx/batch.h"
+#include "hfx/compile.h"
 #include "hfx/eval.h"
 #include "hfx/interval.h"
 #include "hfx/sampler.h"
@@ -215,7 +216,9 @@ BoxRequest BoxRequest::cube(double lo, double hi, int n) {
   return r;
 }
 
-BoxResult sample_box(const std::shared_ptr<const Tape>& tape, const BoxRequest& req, const BoxCallback& callback) {
+BoxResult sample_box(const std::shared_ptr<const Tape>& model_tape, const BoxRequest& req, const BoxCallback& callback) {
+  // Without attributes only F is wanted: the code that computes only s[] is dropped.
+  const std::shared_ptr<const Tape> tape = req.attributes ? model_tape : geometry_tape(model_tape);
   BoxResult out;
   auto t0 = std::chrono::steady_clock::now();
   int threads = req.threads > 0 ? req.threads : tbb::this_task_arena::max_concurrency();
