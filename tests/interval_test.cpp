@@ -1,5 +1,6 @@
 // Interval results contain every point value; pruned tapes agree with the full tape
 // inside their box; the sampler matches brute force.
+#include <cstring>
 #include <filesystem>
 #include <random>
 
@@ -104,6 +105,58 @@ TEST(Interval, CorpusModels) {
     ASSERT_TRUE(tape);
     check_tape(tape, -8, 8, 3, e.path().filename().string(), 20, 20);
   }
+}
+
+namespace {
+
+// eval4() over four boxes gives bit for bit what eval() gives for each, and prune4(k)
+// the same tape as prune() (boxes from tiny to overflowing, where inf - inf appears).
+void check_four_wide(const std::shared_ptr<const Tape>& tape, double lo, double hi, unsigned seed, const std::string& what) {
+  ASSERT_TRUE(IntervalEvaluator::four_wide(*tape)) << what;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(lo, hi);
+  IntervalEvaluator one(tape), four(tape);
+  for (int round = 0; round < 40; ++round) {
+    std::vector<std::vector<Interval>> boxes(4, std::vector<Interval>(tape->x_dim));
+    const Interval* x[4];
+    for (int k = 0; k < 4; ++k) {
+      double size = std::pow(10.0, std::uniform_real_distribution<double>(-4, round % 8 == 7 ? 300 : 0.5)(rng));
+      for (Interval& iv : boxes[k]) {
+        double c = u(rng);
+        iv = {c - size, c + size * std::uniform_real_distribution<double>(0, 2)(rng)};
+      }
+      if (round % 5 == 4) boxes[k][0] = {boxes[k][0].lo, boxes[k][0].lo};  // a point in one axis
+      x[k] = boxes[k].data();
+    }
+    Interval F4[4];
+    four.eval4(x, nullptr, F4);
+    for (int k = 0; k < 4; ++k) {
+      bool may_fail = true;
+      Interval F = one.eval(x[k], nullptr, &may_fail);
+      EXPECT_FALSE(may_fail) << what;
+      EXPECT_EQ(std::memcmp(&F, &F4[k], sizeof F), 0)
+          << what << " box " << k << ": [" << F.lo << ", " << F.hi << "] vs [" << F4[k].lo << ", " << F4[k].hi << "]";
+      EXPECT_EQ(disassemble(*one.prune()), disassemble(*four.prune4(k))) << what << " box " << k;
+    }
+  }
+}
+
+}  // namespace
+
+TEST(Interval, FourBoxesAtOnceAsOneByOne) {
+  const char* models[] = {
+      "my_model(x[3], a[1]) { my_model = max(min(x[1] * x[2] - x[3], x[1] * x[1] + 1), -abs(x[2]) + x[3] * x[3]); }",
+      "my_model(x[3], a[1]) { my_model = min(max(x[1], x[2] * 1e300), min(x[3] - x[1] * 1e300, x[2] + x[1] * 1e300)); }",
+  };
+  for (const char* m : models) {
+    Compiled c = compile_text(m);
+    ASSERT_TRUE(c.tape) << c.messages;
+    check_four_wide(c.tape, -3, 3, 7, m);
+  }
+  EXPECT_FALSE(IntervalEvaluator::four_wide(*compile_text("my_model(x[3], a[1]) { my_model = x[1] / x[2]; }").tape));
+  auto tape = prospero_tape();
+  if (!tape) GTEST_SKIP() << "../shared/bench/prospero.vm is absent";
+  check_four_wide(tape, -1, 1, 3, "prospero");
 }
 
 TEST(Sampler, ProsperoMatchesBruteForce) {

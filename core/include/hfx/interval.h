@@ -35,8 +35,20 @@ class IntervalEvaluator {
 
   const std::shared_ptr<const Tape>& tape() const { return tape_; }
 
+  // Four boxes in one pass over the tape (the quarters of a tile: one instruction
+  // dispatch for four ranges). Only for tapes that four_wide() accepts: straight-line,
+  // single assignment and made of ops that raise no errors (add, sub, mul, square, neg,
+  // sqrt_raw, min, max, mov, abs); F[k] is exactly what eval() gives for box k.
+  static bool four_wide(const Tape& tape);
+  void eval4(const Interval* const x[4], const Interval* s_in, Interval F[4]);
+  // After eval4(): prune() for box k.
+  std::shared_ptr<const Tape> prune4(int k) const;
+
  private:
-  std::shared_ptr<const Tape> prune_single_assignment() const;
+  struct alignas(64) Ranges4 {
+    double lo[4], hi[4];
+  };
+  std::shared_ptr<const Tape> prune_single_assignment(const uint8_t* choice, size_t stride) const;
 
   std::shared_ptr<const Tape> tape_;
   std::vector<Interval> regs_;
@@ -49,6 +61,12 @@ class IntervalEvaluator {
   mutable std::vector<Instr> code_;     // prune() scratch
   mutable std::vector<uint8_t> keep_;   // prune() scratch
   mutable std::vector<int32_t> renamed_;  // prune() scratch
+  std::vector<Ranges4> regs4_;      // eval4() registers, constants filled per family
+  uint64_t regs4_family_ = 0;
+  bool regs4_ready_ = false;
+  std::vector<uint8_t> choice4_;    // eval4(): choice of box k for instruction pc at [4 pc + k]
+  long decided4_[4] = {};
+  bool evaluated4_ = false;
   long decided_ = 0;  // after eval(): choices made and checks disarmed (0: prune() has nothing to do)
   bool evaluated_ = false;
   bool unbounded_ = false;

@@ -90,6 +90,7 @@ void IntervalEvaluator::retarget(std::shared_ptr<const Tape> tape) {
   choice_.resize(tape_->code.size());
   can_fail_.resize(tape_->code.size());
   evaluated_ = false;
+  evaluated4_ = false;
 }
 
 Interval IntervalEvaluator::attribute(int i) const { return unbounded_ ? kAll : regs_[tape_->s_out_regs[i]]; }
@@ -97,6 +98,7 @@ Interval IntervalEvaluator::attribute(int i) const { return unbounded_ ? kAll : 
 Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* may_fail) {
   const Tape& t = *tape_;
   evaluated_ = true;
+  evaluated4_ = false;
   unbounded_ = !t.straight_line();
   if (unbounded_) {
     if (may_fail) *may_fail = true;
@@ -376,7 +378,7 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune() const {
   if (!evaluated_ || unbounded_) return tape_;
   // No branch decided and no check disarmed: the tape (already free of dead code) stays.
   if (decided_ == 0) return tape_;
-  if (t.single_assignment) return prune_single_assignment();
+  if (t.single_assignment) return prune_single_assignment(choice_.data(), 1);
   auto out = std::make_shared<Tape>(t.without_code());
   // Written by index into scratch sized once (push_back costs more than the work here).
   std::vector<Instr>& code = code_;
@@ -491,7 +493,7 @@ constexpr auto kSimpleArity = [] {
 // is single assignment too, with its registers renumbered densely after the constants
 // (which stay where they are, shared by the family): the evaluators of a small region then
 // touch a few kilobytes of registers, not ones spread over the whole tape's register file.
-std::shared_ptr<const Tape> IntervalEvaluator::prune_single_assignment() const {
+std::shared_ptr<const Tape> IntervalEvaluator::prune_single_assignment(const uint8_t* choice, size_t stride) const {
   const Tape& t = *tape_;
   const size_t n = t.code.size();
   std::vector<int32_t>& alias = alias_;
@@ -512,7 +514,6 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune_single_assignment() const {
   uint8_t* live = live_v.data();
   int32_t* al = alias.data();
   const Instr* code = t.code.data();
-  const uint8_t* choice = choice_.data();
   live[t.f_reg] = 1;
   for (int32_t r : t.s_out_regs) live[r] = 1;
   size_t kept = 0;
@@ -521,7 +522,7 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune_single_assignment() const {
     const uint8_t arity = kSimpleArity[static_cast<int>(in.op)];
     if (arity != kComplex) {
       if (!live[in.dst]) continue;
-      if (uint8_t ch = choice[pc]) {
+      if (uint8_t ch = choice[pc * stride]) {
         live[ch == 1 ? in.a : ch == 2 ? in.b : in.c] = 1;
         keep[pc] = kAlias;
         continue;
@@ -570,7 +571,7 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune_single_assignment() const {
     if (what == kDrop) continue;
     Instr in = code[pc];
     if (what == kAlias) {
-      const uint8_t ch = choice[pc];
+      const uint8_t ch = choice[pc * stride];
       const int32_t src = ch == 1 ? in.a : ch == 2 ? in.b : in.c;
       live[src] = 0;
       al[in.dst] = al[src];
@@ -598,6 +599,167 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune_single_assignment() const {
   for (int32_t& r : out->s_out_regs) r = al[r];
   for (size_t i = 0; i < nren; ++i) al[ren[i]] = ren[i];
   return out;
+}
+
+// --- Four boxes at once ----------------------------------------------------------------
+// The quarters of a tile are evaluated over their parent's tape in one pass: one
+// instruction dispatch and one operand lookup serve four ranges, and the lane loops below
+// vectorise. Each lane computes exactly what eval() computes for its box (same
+// expressions, same order), so choices, pruned tapes and culling are the same.
+
+bool IntervalEvaluator::four_wide(const Tape& t) {
+  if (!t.straight_line() || !t.single_assignment) return false;
+  for (const Instr& in : t.code) {
+    switch (in.op) {
+      case Op::Add: case Op::Sub: case Op::Mul: case Op::Square: case Op::Neg: case Op::SqrtRaw:
+      case Op::Max: case Op::Min: case Op::Mov: case Op::Abs:
+        break;
+      default:
+        return false;
+    }
+  }
+  return true;
+}
+
+namespace {
+inline double nan_to(double v, double whole) { return std::isnan(v) ? whole : v; }
+}  // namespace
+
+void IntervalEvaluator::eval4(const Interval* const x[4], const Interval* s_in, Interval F[4]) {
+  const Tape& t = *tape_;
+  evaluated_ = false;
+  evaluated4_ = true;
+  unbounded_ = false;
+  if (!regs4_ready_ || regs4_family_ != t.family || regs4_.size() < static_cast<size_t>(t.num_regs)) {
+    if (regs4_.size() < static_cast<size_t>(t.num_regs)) regs4_.resize(t.num_regs);
+    for (size_t i = 0; i < t.constants().size(); ++i)
+      for (int k = 0; k < 4; ++k) regs4_[i].lo[k] = regs4_[i].hi[k] = t.constants()[i];
+    regs4_family_ = t.family;
+    regs4_ready_ = true;
+  }
+  Ranges4* R = regs4_.data();
+  for (int i = 0; i < t.x_dim; ++i)
+    for (int k = 0; k < 4; ++k) R[t.x_regs[i]].lo[k] = x[k][i].lo, R[t.x_regs[i]].hi[k] = x[k][i].hi;
+  for (int i = 0; i < t.s_dim; ++i)
+    for (int k = 0; k < 4; ++k) {
+      Interval v = s_in ? s_in[i] : point(0);
+      R[t.s_in_regs[i]].lo[k] = v.lo, R[t.s_in_regs[i]].hi[k] = v.hi;
+    }
+  const size_t n = t.code.size();
+  choice4_.resize(4 * n);
+  uint8_t* choice = choice4_.data();
+  long decided[4] = {0, 0, 0, 0};
+  for (size_t pc = 0; pc < n; ++pc) {
+    const Instr& in = t.code[pc];
+    Ranges4& d = R[in.dst];
+    const Ranges4& a = R[in.a];
+    uint8_t* ch = choice + 4 * pc;
+    switch (in.op) {
+      case Op::Add: {
+        const Ranges4& b = R[in.b];
+        for (int k = 0; k < 4; ++k) {
+          d.lo[k] = nan_to(a.lo[k] + b.lo[k], -kInf);
+          d.hi[k] = nan_to(a.hi[k] + b.hi[k], kInf);
+        }
+        break;
+      }
+      case Op::Sub: {
+        const Ranges4& b = R[in.b];
+        for (int k = 0; k < 4; ++k) {
+          const double lo = a.lo[k] - b.hi[k], hi = a.hi[k] - b.lo[k];
+          d.lo[k] = nan_to(lo, -kInf);
+          d.hi[k] = nan_to(hi, kInf);
+        }
+        break;
+      }
+      case Op::Mul:
+        if (in.a != in.b) {
+          const Ranges4& b = R[in.b];
+          double lo[4], hi[4];
+          for (int k = 0; k < 4; ++k) {
+            // mul(): the products' minimum and maximum, first one kept on ties (as min_element).
+            const double p0 = mul0(a.lo[k], b.lo[k]), p1 = mul0(a.lo[k], b.hi[k]);
+            const double p2 = mul0(a.hi[k], b.lo[k]), p3 = mul0(a.hi[k], b.hi[k]);
+            double m = p0, M = p0;
+            m = p1 < m ? p1 : m, M = M < p1 ? p1 : M;
+            m = p2 < m ? p2 : m, M = M < p2 ? p2 : M;
+            m = p3 < m ? p3 : m, M = M < p3 ? p3 : M;
+            lo[k] = m, hi[k] = M;
+          }
+          for (int k = 0; k < 4; ++k) d.lo[k] = nan_to(lo[k], -kInf), d.hi[k] = nan_to(hi[k], kInf);
+          break;
+        }
+        [[fallthrough]];
+      case Op::Square:
+        for (int k = 0; k < 4; ++k) {
+          // square(), without branches.
+          const double l = a.lo[k], h = a.hi[k], l2 = l * l, h2 = h * h;
+          const double lo = l >= 0 ? l2 : (h <= 0 ? h2 : 0.0);
+          const double hi = l >= 0 ? h2 : (h <= 0 ? l2 : std::max(l2, h2));
+          d.lo[k] = nan_to(lo, -kInf);
+          d.hi[k] = nan_to(hi, kInf);
+        }
+        break;
+      case Op::Neg:
+        for (int k = 0; k < 4; ++k) {
+          const double lo = -a.hi[k], hi = -a.lo[k];
+          d.lo[k] = lo, d.hi[k] = hi;
+        }
+        break;
+      case Op::SqrtRaw:
+        for (int k = 0; k < 4; ++k) {
+          d.lo[k] = std::sqrt(std::max(a.lo[k], 0.0));
+          d.hi[k] = std::sqrt(std::max(a.hi[k], 0.0));
+        }
+        break;
+      case Op::Mov:
+        d = a;
+        break;
+      case Op::Abs:
+        for (int k = 0; k < 4; ++k) {
+          const Interval r = abs(Interval{a.lo[k], a.hi[k]});
+          d.lo[k] = r.lo, d.hi[k] = r.hi;
+        }
+        break;
+      case Op::Max: {
+        const Ranges4& b = R[in.b];
+        for (int k = 0; k < 4; ++k) {
+          const uint8_t c = a.lo[k] >= b.hi[k] ? 1 : b.lo[k] >= a.hi[k] ? 2 : 0;
+          const double lo = std::max(a.lo[k], b.lo[k]), hi = std::max(a.hi[k], b.hi[k]);
+          d.lo[k] = lo, d.hi[k] = hi;
+          ch[k] = c;
+          decided[k] += c != 0;
+        }
+        continue;
+      }
+      case Op::Min: {
+        const Ranges4& b = R[in.b];
+        for (int k = 0; k < 4; ++k) {
+          const uint8_t c = a.hi[k] <= b.lo[k] ? 1 : b.hi[k] <= a.lo[k] ? 2 : 0;
+          const double lo = std::min(a.lo[k], b.lo[k]), hi = std::min(a.hi[k], b.hi[k]);
+          d.lo[k] = lo, d.hi[k] = hi;
+          ch[k] = c;
+          decided[k] += c != 0;
+        }
+        continue;
+      }
+      default:
+        // four_wide() admits no other op.
+        for (int k = 0; k < 4; ++k) d.lo[k] = -kInf, d.hi[k] = kInf;
+        break;
+    }
+    ch[0] = ch[1] = ch[2] = ch[3] = 0;
+  }
+  for (int k = 0; k < 4; ++k) {
+    F[k] = {R[t.f_reg].lo[k], R[t.f_reg].hi[k]};
+    decided4_[k] = decided[k];
+  }
+}
+
+std::shared_ptr<const Tape> IntervalEvaluator::prune4(int k) const {
+  if (!evaluated4_ || decided4_[k] == 0) return tape_;
+  // four_wide() tapes hold no op that can fail, so can_fail_ is not consulted.
+  return prune_single_assignment(choice4_.data() + k, 4);
 }
 
 }  // namespace hfx

@@ -28,6 +28,7 @@ struct Worker {
   std::vector<const float*> xp, sip;  // leaf() scratch: pointers into x and s_in
   std::vector<float*> sp;
   std::vector<Interval> box, s_box;   // tile() scratch
+  std::vector<Interval> box4;         // quarters() scratch: the four boxes
   std::vector<float> f;
   std::vector<int32_t> err;
   long tiles = 0, culled = 0, leaves = 0, tape_total = 0, inside = 0;
@@ -39,57 +40,100 @@ struct Job {
   const SliceRequest& req;
   Slice& out;
   double du, dv;
+  bool four_wide;  // the tape's quarters can be interval-evaluated four at a time
   double u(int i) const { return req.u0 + (i + 0.5) * du; }
   double v(int j) const { return req.v1 - (j + 0.5) * dv; }
 
-  void tile(Worker& w, const std::shared_ptr<const Tape>& t, int i0, int j0, int i1, int j1) const {
-    const Tape& root = *tape;
-    // Worker scratch: not used once the tile recurses.
-    std::vector<Interval>& box = w.box;
-    box.resize(root.x_dim);
-    for (int k = 0; k < root.x_dim; ++k) {
+  // The box of the tile [i0, i1) x [j0, j1) into x[0 .. x_dim).
+  void tile_box(Interval* x, int i0, int j0, int i1, int j1) const {
+    for (int k = 0; k < tape->x_dim; ++k) {
       double a = sample::value_or_zero(req.at, k);
-      box[k] = {a, a};
+      x[k] = {a, a};
     }
-    box[req.axis_u] = {u(i0), u(i1 - 1)};
-    box[req.axis_v] = {v(j1 - 1), v(j0)};
-    std::vector<Interval>& s_in = w.s_box;
-    s_in.resize(root.s_dim);
-    for (int k = 0; k < root.s_dim; ++k) {
+    x[req.axis_u] = {u(i0), u(i1 - 1)};
+    x[req.axis_v] = {v(j1 - 1), v(j0)};
+  }
+  void fill_s_box(Worker& w) const {
+    w.s_box.resize(tape->s_dim);
+    for (int k = 0; k < tape->s_dim; ++k) {
       double a = sample::value_or_zero(req.s_in, k);
-      s_in[k] = {a, a};
+      w.s_box[k] = {a, a};
     }
-    w.interval.retarget(t);
-    bool may_fail = false;
-    Interval F = w.interval.eval(box.data(), s_in.data(), &may_fail);
+  }
+
+  // Counts the tile and fills it when its range F decides it; true then.
+  bool settle(Worker& w, Interval F, bool may_fail, int i0, int j0, int i1, int j1) const {
     ++w.tiles;
     bool empty = !may_fail && F.hi < 0;
-    bool full = !may_fail && F.lo > 0 && !(req.attributes && root.s_dim > 0);
-    if (empty || full) {
-      ++w.culled;
-      float value = static_cast<float>(empty ? std::max(F.hi, -1e30) : std::min(F.lo, 1e30));
-      for (int j = j0; j < j1; ++j) std::fill(&out.f[size_t(j) * out.width + i0], &out.f[size_t(j) * out.width + i1], value);
-      if (full) w.inside += long(i1 - i0) * (j1 - j0);
-      return;
-    }
-    std::shared_ptr<const Tape> pruned = w.interval.prune();
+    bool full = !may_fail && F.lo > 0 && !(req.attributes && tape->s_dim > 0);
+    if (!empty && !full) return false;
+    ++w.culled;
+    float value = static_cast<float>(empty ? std::max(F.hi, -1e30) : std::min(F.lo, 1e30));
+    for (int j = j0; j < j1; ++j) std::fill(&out.f[size_t(j) * out.width + i0], &out.f[size_t(j) * out.width + i1], value);
+    if (full) w.inside += long(i1 - i0) * (j1 - j0);
+    return true;
+  }
+
+  // Interval-evaluates one tile with its parent's tape `t`, then fills, samples or splits it.
+  void tile(Worker& w, const std::shared_ptr<const Tape>& t, int i0, int j0, int i1, int j1) const {
+    // Worker scratch: not used once the tile recurses.
+    w.box.resize(tape->x_dim);
+    tile_box(w.box.data(), i0, j0, i1, j1);
+    fill_s_box(w);
+    w.interval.retarget(t);
+    bool may_fail = false;
+    Interval F = w.interval.eval(w.box.data(), w.s_box.data(), &may_fail);
+    if (settle(w, F, may_fail, i0, j0, i1, j1)) return;
+    descend(w, w.interval.prune(), i0, j0, i1, j1);
+  }
+
+  // A tile that intervals did not decide, with its pruned tape: a leaf, or four quarters.
+  void descend(Worker& w, const std::shared_ptr<const Tape>& pruned, int i0, int j0, int i1, int j1) const {
     if (i1 - i0 <= kLeafTile && j1 - j0 <= kLeafTile) {
       leaf(w, *pruned, i0, j0, i1, j1);
       return;
     }
     // Quarter the tile (only along sides longer than a leaf). Large tiles hand their
-    // quarters to other threads; `w` is not used after this point, so a thread that runs
+    // quarters to other threads; `w` is not used after that point, so a thread that runs
     // another tile while it waits may reuse it.
     int im = i1 - i0 > kLeafTile ? (i0 + i1) / 2 : i1, jm = j1 - j0 > kLeafTile ? (j0 + j1) / 2 : j1;
     std::array<std::array<int, 4>, 4> quarters = {{{i0, j0, im, jm}, {im, j0, i1, jm}, {i0, jm, im, j1}, {im, jm, i1, j1}}};
-    auto run = [&](const std::array<int, 4>& q) {
-      if (q[0] < q[2] && q[1] < q[3]) tile(workers.local(), pruned, q[0], q[1], q[2], q[3]);
-    };
-    if (i1 - i0 >= kParallelTile || j1 - j0 >= kParallelTile) {
-      tbb::parallel_for(0, 4, [&](int k) { run(quarters[k]); });
-    } else {
-      for (const auto& q : quarters) run(q);
+    auto valid = [](const std::array<int, 4>& q) { return q[0] < q[2] && q[1] < q[3]; };
+    const bool parallel = i1 - i0 >= kParallelTile || j1 - j0 >= kParallelTile;
+    if (!four_wide) {
+      auto run = [&](const std::array<int, 4>& q) {
+        if (valid(q)) tile(workers.local(), pruned, q[0], q[1], q[2], q[3]);
+      };
+      if (parallel) tbb::parallel_for(0, 4, [&](int k) { run(quarters[k]); });
+      else for (const auto& q : quarters) run(q);
+      return;
     }
+    // The four quarters in one interval pass over this tile's tape (an empty quarter, at
+    // the edge of an odd-sized image, gets the first one's box and is skipped).
+    const int xd = tape->x_dim;
+    w.box4.resize(4 * size_t(xd));
+    const Interval* boxes[4];
+    for (int k = 0; k < 4; ++k) {
+      const auto& q = valid(quarters[k]) ? quarters[k] : quarters[0];
+      tile_box(&w.box4[size_t(k) * xd], q[0], q[1], q[2], q[3]);
+      boxes[k] = &w.box4[size_t(k) * xd];
+    }
+    fill_s_box(w);
+    w.interval.retarget(pruned);
+    Interval F[4];
+    w.interval.eval4(boxes, w.s_box.data(), F);
+    std::array<std::shared_ptr<const Tape>, 4> next;
+    for (int k = 0; k < 4; ++k) {
+      const auto& q = quarters[k];
+      if (!valid(q) || settle(w, F[k], false, q[0], q[1], q[2], q[3])) continue;
+      next[k] = w.interval.prune4(k);
+    }
+    auto run = [&](int k) {
+      const auto& q = quarters[k];
+      if (next[k]) descend(workers.local(), next[k], q[0], q[1], q[2], q[3]);
+    };
+    if (parallel) tbb::parallel_for(0, 4, run);
+    else for (int k = 0; k < 4; ++k) run(k);
   }
 
   void leaf(Worker& w, const Tape& t, int i0, int j0, int i1, int j1) const {
@@ -167,7 +211,8 @@ Slice sample_slice(const std::shared_ptr<const Tape>& tape, const SliceRequest& 
   int threads = req.threads > 0 ? req.threads : tbb::this_task_arena::max_concurrency();
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(tape); });
-  Job job{workers, tape, req, out, (req.u1 - req.u0) / out.width, (req.v1 - req.v0) / out.height};
+  Job job{workers, tape, req, out, (req.u1 - req.u0) / out.width, (req.v1 - req.v0) / out.height,
+          IntervalEvaluator::four_wide(*tape)};
   // One root: the whole tape is evaluated once, and every quarter inherits its pruning.
   job.tile(workers.local(), tape, 0, 0, out.width, out.height);
   long tape_total = 0;
