@@ -60,6 +60,7 @@ class IntervalEvaluator {
   mutable std::vector<uint8_t> live_;   // prune() scratch, all 0 between calls
   mutable std::vector<Instr> code_;     // prune() scratch
   mutable std::vector<uint8_t> keep_;   // prune() scratch
+  mutable std::vector<int32_t> order_;  // prune() scratch
   mutable std::vector<int32_t> renamed_;  // prune() scratch
   std::vector<Ranges4> regs4_;      // eval4() registers, constants filled per family
   uint64_t regs4_family_ = 0;

@@ -508,9 +508,11 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune_single_assignment(const uin
   auto disarmed = [&](const Instr& in, size_t pc) {
     return (op_info(in.op).flags & kOpErr) && in.op != Op::Call && !can_fail_[pc];
   };
-  enum : uint8_t { kDrop = 0, kKeep = 1, kAlias = 2 };
-  keep_.assign(n, kDrop);
-  uint8_t* keep = keep_.data();
+  // The backward pass lists the instructions it keeps (pc) and the decided choices it
+  // renames away (~pc), last first; the forward pass walks that list only.
+  if (order_.size() < n) order_.resize(n);
+  int32_t* order = order_.data();
+  size_t listed = 0;
   uint8_t* live = live_v.data();
   int32_t* al = alias.data();
   const Instr* code = t.code.data();
@@ -524,10 +526,10 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune_single_assignment(const uin
       if (!live[in.dst]) continue;
       if (uint8_t ch = choice[pc * stride]) {
         live[ch == 1 ? in.a : ch == 2 ? in.b : in.c] = 1;
-        keep[pc] = kAlias;
+        order[listed++] = ~static_cast<int32_t>(pc);
         continue;
       }
-      keep[pc] = kKeep, ++kept;
+      order[listed++] = static_cast<int32_t>(pc), ++kept;
       if (arity >= 1) live[in.a] = 1;
       if (arity >= 2) live[in.b] = 1;
       if (arity >= 3) live[in.c] = 1;
@@ -543,7 +545,7 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune_single_assignment(const uin
     bool needed = armed;
     for_each_reg(t, copy, [](int) {}, [&](int r) { if (r >= 0 && live[r]) needed = true; });
     if (!needed) continue;
-    keep[pc] = kKeep, ++kept;
+    order[listed++] = static_cast<int32_t>(pc), ++kept;
     for_each_reg(t, copy, [&](int r) { if (r >= 0) live[r] = 1; }, [](int) {});
   }
   auto out = std::make_shared<Tape>(t.without_code());
@@ -566,11 +568,11 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune_single_assignment(const uin
   for (int32_t& r : out->x_regs) fresh(r);
   for (int32_t& r : out->s_in_regs) fresh(r);
   size_t k = 0;
-  for (size_t pc = 0; pc < n; ++pc) {
-    const uint8_t what = keep[pc];
-    if (what == kDrop) continue;
+  for (size_t i = listed; i-- > 0;) {
+    const bool alias_only = order[i] < 0;
+    const size_t pc = static_cast<size_t>(alias_only ? ~order[i] : order[i]);
     Instr in = code[pc];
-    if (what == kAlias) {
+    if (alias_only) {
       const uint8_t ch = choice[pc * stride];
       const int32_t src = ch == 1 ? in.a : ch == 2 ? in.b : in.c;
       live[src] = 0;
