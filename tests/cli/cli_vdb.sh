@@ -70,7 +70,7 @@ expect 1 "a box that misses the object"
 expect_fail "a box that misses the object"
 err_has "no point inside the box" "a box that misses the object"
 [ "$(cat "$T/keep.vdb")" = "old contents" ] || fail "the old file was changed by a failed bake"
-ls -A "$T" | grep -q '\.tmp-' && fail "a temporary file was left behind"
+ls -A "$T" | grep -q '\.tmp\.' && fail "a temporary file was left behind"
 
 # Frame sequences: x[4] is time; out.vdb -> out.0001.vdb ...; # runs in the name.
 cat >"$T/grow.hf" <<'HF'

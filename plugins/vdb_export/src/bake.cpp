@@ -2,10 +2,6 @@
 // metadata, and the atomic write.
 #include "hfx/vdb/bake.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <openvdb/io/File.h>
 #include <openvdb/tools/LevelSetUtil.h>
 #include <openvdb/tree/LeafManager.h>
@@ -16,15 +12,14 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <optional>
 #include <set>
 
 #include "attributes.h"
+#include "hfx/atomic_file.h"
 #include "hfx/color.h"
 #include "hfx/compile.h"
 #include "hfx/version.h"
@@ -195,35 +190,6 @@ AttributeGrids bake_attributes(const std::shared_ptr<const Tape>& tape, const Ba
   return out;
 }
 
-// A temporary file beside `path`, renamed over it once complete; removed on failure.
-class AtomicFile {
- public:
-  explicit AtomicFile(const std::string& path) : path_(path) {
-    std::filesystem::path p(path);
-    std::string dir = p.parent_path().empty() ? "." : p.parent_path().string();
-    std::string tmpl = dir + "/." + p.filename().string() + ".tmp-XXXXXX";
-    std::vector<char> buf(tmpl.begin(), tmpl.end());
-    buf.push_back('\0');
-    int fd = mkstemp(buf.data());
-    if (fd < 0) throw BakeError("cannot write in '" + dir + "': " + std::strerror(errno));
-    fchmod(fd, 0644);  // mkstemp makes 0600; a bake is an ordinary file
-    close(fd);
-    tmp_ = buf.data();
-  }
-  ~AtomicFile() {
-    if (!tmp_.empty()) std::remove(tmp_.c_str());
-  }
-  const std::string& temp_path() const { return tmp_; }
-  void commit() {
-    if (std::rename(tmp_.c_str(), path_.c_str()) != 0)
-      throw BakeError("cannot rename the finished file to '" + path_ + "': " + std::strerror(errno));
-    tmp_.clear();
-  }
-
- private:
-  std::string path_, tmp_;
-};
-
 template <class GridT>
 void describe(GridT& grid, const BakeRequest& req) {
   for (const auto& [key, value] : req.metadata) grid.insertMeta(key, openvdb::StringMetadata(value));
@@ -336,17 +302,19 @@ BakeStats bake_vdb(const std::shared_ptr<const Tape>& tape, const BakeRequest& r
   for (const auto& [key, value] : req.metadata) file_meta.insertMeta(key, openvdb::StringMetadata(value));
   file_meta.insertMeta("hfx_version", openvdb::StringMetadata(HFX_VERSION_STRING));
   for (auto& g : grids) g->insertMeta("hfx_version", openvdb::StringMetadata(HFX_VERSION_STRING));
-  AtomicFile out(path);
   try {
-    openvdb::io::File file(out.temp_path());
-    file.write(grids, file_meta);
-    file.close();
-  } catch (const openvdb::Exception& e) {
-    throw BakeError("cannot write '" + path + "': " + e.what());
-  } catch (const std::exception& e) {
-    throw BakeError("cannot write '" + path + "': " + e.what());
+    AtomicFile out(path);
+    try {
+      openvdb::io::File file(out.temp_path());
+      file.write(grids, file_meta);
+      file.close();
+    } catch (const openvdb::Exception& e) {
+      throw BakeError("cannot write '" + path + "': " + e.what());
+    }
+    out.commit();
+  } catch (const FileError& e) {
+    throw BakeError(e.what());
   }
-  out.commit();
   stats.write_ms = ms_since(t_write);
   if (req.progress) req.progress(1.0);
   stats.total_ms = ms_since(t0);
