@@ -2,12 +2,15 @@
 """The corpus table of docs/PERFORMANCE.md: every corpus case in points per second against
 the original interpreter, from one run of hfx_bench.
 
-Usage: python3 bench/corpus_table.py build/bench/hfx_bench [min_time]
+Usage: python3 bench/corpus_table.py build/bench/hfx_bench [min_time] [repetitions]
 
 It runs hfx_bench's ScalarPoints, BatchDouble, BatchFloat, GridShape and GridTexture
 benchmarks (1 thread) and prints a Markdown table: random points (scalar, batch double, batch float) and
 grid points (the octree sampler on a 128-point grid over the case's box, F only and F with
-s[]), each best figure divided by the original interpreter's points per second.
+s[]), each best figure divided by the original interpreter's points per second. Each
+benchmark runs `repetitions` times (default 3) in random order and the median is reported:
+the shared machine's speed drifts by up to 2x over minutes, which a single pass over the
+cases turns into noise between rows.
 
 The original's figure: ../shared/bench/README.md gives four models (sphere/CSG 3-10 M, the
 upper end used; gyroid 2.3 M; superellipsoid + torus + soft 0.42 M; gear 0.17 M). For the
@@ -43,13 +46,19 @@ def main():
     if len(sys.argv) < 2:
         sys.exit(__doc__)
     min_time = sys.argv[2] if len(sys.argv) > 2 else "0.1"
+    repetitions = sys.argv[3] if len(sys.argv) > 3 else "3"
     rows = {}
     # Two runs: the CSV reporter wants the same counters in every row of one run.
     for pattern in ("^(ScalarPoints|BatchDouble|BatchFloat)/", "^(GridShape|GridTexture)/"):
         out = subprocess.run([sys.argv[1], f"--benchmark_filter={pattern}", f"--benchmark_min_time={min_time}",
-                              "--benchmark_format=csv"], check=True, capture_output=True, text=True).stdout
+                              f"--benchmark_repetitions={repetitions}", "--benchmark_enable_random_interleaving=true",
+                              "--benchmark_report_aggregates_only=true", "--benchmark_format=csv"],
+                             check=True, capture_output=True, text=True).stdout
         for r in csv.DictReader(io.StringIO(out[out.index("name,"):])):
-            kind, case = r["name"].strip('"').split("/", 1)
+            name = r["name"].strip('"')
+            if not name.endswith("_median"):
+                continue
+            kind, case = name[: -len("_median")].split("/", 1)
             rows.setdefault(case, {})[kind] = r
     print("| case | ops | native calls | scalar | batch double | batch float | grid, F | grid, F and s[] "
           "| original (points/s) | random points / original | grid / original |")
