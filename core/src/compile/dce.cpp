@@ -7,41 +7,39 @@
 
 namespace hfx {
 
-void finalize_tape(Emitter& em, bool dce) {
-  Tape& t = em.tape();
+std::vector<uint8_t> live_code(const Tape& t, const std::vector<int>& outputs) {
   const size_t n = t.code.size();
-  std::vector<uint8_t> live(n, dce ? 0 : 1);
-  std::vector<uint8_t> live_reg(t.num_regs, 0);
-  if (dce) {
-    // Roots: the outputs, and every instruction with an effect (errors, control flow).
-    std::vector<std::vector<int>> defs(t.num_regs);
-    for (size_t i = 0; i < n; ++i)
-      for_each_reg(static_cast<const Tape&>(t), t.code[i], [](int) {}, [&](int r) { if (r >= 0) defs[r].push_back(static_cast<int>(i)); });
-    std::vector<int> work;
-    auto mark_reg = [&](int r) {
-      if (r >= 0 && !live_reg[r]) {
-        live_reg[r] = 1;
-        for (int d : defs[r]) work.push_back(d);
-      }
-    };
-    mark_reg(t.f_reg);
-    for (int r : t.s_out_regs) mark_reg(r);
-    for (size_t i = 0; i < n; ++i) {
-      const Instr& in = t.code[i];
-      unsigned flags = op_info(in.op).flags;
-      bool effect = (flags & kOpControl) || in.op == Op::LoopCheck ||
-                    ((flags & kOpErr) && in.op != Op::Call && in.guard != kGuardNever);
-      if (effect) work.push_back(static_cast<int>(i));
+  std::vector<std::vector<int>> defs(t.num_regs);
+  for (size_t i = 0; i < n; ++i)
+    for_each_reg(t, t.code[i], [](int) {}, [&](int r) { if (r >= 0) defs[r].push_back(static_cast<int>(i)); });
+  std::vector<uint8_t> live(n, 0), live_reg(t.num_regs, 0);
+  std::vector<int> work;
+  auto mark_reg = [&](int r) {
+    if (r >= 0 && !live_reg[r]) {
+      live_reg[r] = 1;
+      for (int d : defs[r]) work.push_back(d);
     }
-    while (!work.empty()) {
-      int i = work.back();
-      work.pop_back();
-      if (live[i]) continue;
-      live[i] = 1;
-      for_each_reg(static_cast<const Tape&>(t), t.code[i], mark_reg, mark_reg);
-    }
+  };
+  for (int r : outputs) mark_reg(r);
+  for (size_t i = 0; i < n; ++i) {
+    const Instr& in = t.code[i];
+    const unsigned flags = op_info(in.op).flags;
+    const bool effect = (flags & kOpControl) || in.op == Op::LoopCheck ||
+                        ((flags & kOpErr) && in.op != Op::Call && in.guard != kGuardNever);
+    if (effect) work.push_back(static_cast<int>(i));
   }
-  // Compact the code; jump targets move with it.
+  while (!work.empty()) {
+    const int i = work.back();
+    work.pop_back();
+    if (live[i]) continue;
+    live[i] = 1;
+    for_each_reg(t, t.code[i], mark_reg, mark_reg);
+  }
+  return live;
+}
+
+std::vector<Instr> compact_code(const Tape& t, const std::vector<uint8_t>& live) {
+  const size_t n = t.code.size();
   std::vector<int> new_index(n + 1, 0);
   std::vector<Instr> code;
   for (size_t i = 0; i < n; ++i) {
@@ -51,6 +49,16 @@ void finalize_tape(Emitter& em, bool dce) {
   new_index[n] = static_cast<int>(code.size());
   for (Instr& in : code)
     if (in.op == Op::Jump || in.op == Op::JumpIfNot) in.b = new_index[in.b];
+  return code;
+}
+
+void finalize_tape(Emitter& em, bool dce) {
+  Tape& t = em.tape();
+  const size_t n = t.code.size();
+  std::vector<int> outputs = t.s_out_regs;
+  outputs.push_back(t.f_reg);
+  const std::vector<uint8_t> live = dce ? live_code(t, outputs) : std::vector<uint8_t>(n, 1);
+  std::vector<Instr> code = compact_code(t, live);
 
   // Renumber: used constants first, then x, s_in, then the rest in order of definition.
   std::vector<int> map(t.num_regs, -1);

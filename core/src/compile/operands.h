@@ -1,6 +1,9 @@
 // The registers an instruction reads and writes, in one place, for every pass that
 // analyses or renames them (DCE, register allocation, pruning).
 #pragma once
+#include <cstdint>
+#include <vector>
+
 #include "hfx/library.h"
 #include "hfx/tape.h"
 
@@ -55,5 +58,13 @@ void for_each_reg(const Tape& t, const Instr& in, Read read, Write write) {
   Instr copy = in;
   for_each_reg(mt, copy, [&](int32_t& r) { read(static_cast<int>(r)); }, [&](int32_t& r) { write(static_cast<int>(r)); });
 }
+
+// Liveness for dead-code passes (the compiler's DCE, geometry_tape): an instruction is live
+// when it defines a register an output needs, or has an effect — an error check other than
+// a library Call's, control flow, a loop check — whatever it feeds. 1 per live instruction.
+std::vector<uint8_t> live_code(const Tape& t, const std::vector<int>& outputs);
+
+// The live instructions in order, jump targets moved with them.
+std::vector<Instr> compact_code(const Tape& t, const std::vector<uint8_t>& live);
 
 }  // namespace hfx
