@@ -164,8 +164,10 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
       default:
         break;
     }
-    Interval a = in.a >= 0 ? R[in.a] : Interval{}, b = in.b >= 0 ? R[in.b] : Interval{};
-    Interval c = in.c >= 0 ? R[in.c] : Interval{};
+    // Only the register operands (a Call's a, b, c are a function, an offset and a count).
+    const int arity = op_info(in.op).arity;
+    Interval a = arity >= 1 && in.a >= 0 ? R[in.a] : Interval{}, b = arity >= 2 && in.b >= 0 ? R[in.b] : Interval{};
+    Interval c = arity >= 3 && in.c >= 0 ? R[in.c] : Interval{};
     bool fail = false;
     uint8_t choice = 0;
     Interval out = kAll;
