@@ -4,6 +4,7 @@
 #include <cstring>
 #include <filesystem>
 #include <random>
+#include <string>
 
 #include "hfx/batch.h"
 #include "test_util.h"
@@ -70,7 +71,13 @@ int expect_levels_agree(const std::shared_ptr<const Tape>& tape, const std::vect
     EXPECT_TRUE(same_bits(ref.f, got.f)) << where << ": F differs";
     for (size_t i = 0; i < ref.s.size(); ++i) EXPECT_TRUE(same_bits(ref.s[i], got.s[i])) << where << ": s" << i + 1;
     EXPECT_EQ(ref.errors, got.errors) << where;
-    EXPECT_EQ(ref.messages, got.messages) << where;
+    // The texts, not the pointers: a literal may exist once per object file (ASan builds).
+    auto texts = [](const std::vector<const char*>& m) {
+      std::vector<std::string> t;
+      for (const char* p : m) t.push_back(p ? p : "(none)");
+      return t;
+    };
+    EXPECT_EQ(texts(ref.messages), texts(got.messages)) << where;
     ++compared;
   }
   return compared;
