@@ -12,10 +12,18 @@ benchmark runs `repetitions` times (default 3) in random order and the median is
 the shared machine's speed drifts by up to 2x over minutes, which a single pass over the
 cases turns into noise between rows.
 
-The original's figure: ../shared/bench/README.md gives four models (sphere/CSG 3-10 M, the
-upper end used; gyroid 2.3 M; superellipsoid + torus + soft 0.42 M; gear 0.17 M). For the
-other cases it is estimated from the fastest per-op rate among those (about 100 M ops/s):
-100 M / ops points/s, capped at 10 M. The estimate favours the original.
+The original's figure: ../shared/bench/README.md gives five models (sphere and CSG 3-10 M,
+the upper end used; gyroid 2.3 M; superellipsoid + torus + soft 0.42 M; gear 0.17 M). For
+the other cases it is estimated two ways, each calibrated on those five with the fastest
+rate among them (which favours the original), and capped at 10 M points/s:
+* by nodes: the syntax nodes a tree-walking interpreter evaluates per point
+  (Tape::interpreted_nodes: every array-literal element, unrolled iteration, if-test; a
+  library call counts as one node, i.e. as free): about 540 M nodes/s (the CSG at 10 M);
+* by ops: the ops of hfx's optimised tape, about 100 M ops/s (the superellipsoid model).
+The node estimate models the original, which recomputes everything per point (arrays,
+locals, every condition: ../shared/reference/hyperfun_language.md), without crediting it
+hfx's constant folding; the op estimate charges it for hfx's expansions of library calls
+that the original runs as compiled C. Both ratios are printed.
 """
 import csv
 import io
@@ -31,11 +39,17 @@ GIVEN = {
 }
 
 
-def original(case, ops):
+def calibrated_rate(rows, counter):
+    """The fastest per-unit rate (units/s) of the models with a given figure."""
+    rates = [GIVEN[c][0] * float(rows[c]["BatchFloat"][counter]) for c in GIVEN if c in rows]
+    return max(rates) if rates else 0.0
+
+
+def original(case, units, rate):
     if case in GIVEN:
         return GIVEN[case]
-    rate = min(10e6, 100e6 / ops) if ops > 0 else 10e6
-    return rate, f"{rate / 1e6:.3g} M (est.)"
+    est = min(10e6, rate / units) if units > 0 else 10e6
+    return est, f"{est / 1e6:.3g} M"
 
 
 def mega(v):
@@ -60,28 +74,41 @@ def main():
                 continue
             kind, case = name[: -len("_median")].split("/", 1)
             rows.setdefault(case, {})[kind] = r
-    print("| case | ops | native calls | scalar | batch double | batch float | grid, F | grid, F and s[] "
-          "| original (points/s) | random points / original | grid / original |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
-    point_hits = grid_hits = total = 0
+    node_rate = calibrated_rate(rows, "nodes")
+    op_rate = calibrated_rate(rows, "tape")
+    print(f"Calibrated rates: {node_rate / 1e6:.0f} M nodes/s, {op_rate / 1e6:.0f} M ops/s.")
+    print()
+    print("| case | ops | nodes | native calls | scalar | batch double | batch float | grid, F | grid, F and s[] "
+          "| original by nodes | by ops | random / original (nodes, ops) | grid / original (nodes, ops) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    hits = {"point_nodes": 0, "grid_nodes": 0, "point_ops": 0, "grid_ops": 0}
+    total = 0
     for case in sorted(rows):
         d = rows[case]
         rate = lambda k: float(d[k]["items_per_second"]) if k in d and d[k]["items_per_second"] else 0.0
         ops = float(d["BatchFloat"]["tape"])
+        nodes = float(d["BatchFloat"]["nodes"])
         calls = int(float(d["BatchFloat"]["calls"]))
-        orig, orig_text = original(case, ops)
+        by_nodes, nodes_text = original(case, nodes, node_rate)
+        by_ops, ops_text = original(case, ops, op_rate)
+        if case in GIVEN:
+            ops_text = "(given)"
         best_point = max(rate("ScalarPoints"), rate("BatchDouble"), rate("BatchFloat"))
         grid = min(rate("GridShape"), rate("GridTexture")) if "GridShape" in d else 0.0
         total += 1
-        point_hits += best_point >= 100 * orig
-        grid_hits += grid >= 100 * orig
+        hits["point_nodes"] += best_point >= 100 * by_nodes
+        hits["point_ops"] += best_point >= 100 * by_ops
+        hits["grid_nodes"] += grid >= 100 * by_nodes
+        hits["grid_ops"] += grid >= 100 * by_ops
         grid_cells = f"{mega(rate('GridShape'))} | {mega(rate('GridTexture'))}" if grid else "— | —"
-        grid_ratio = f"{grid / orig:.0f}×" if grid else "—"
-        print(f"| {case} | {ops:.0f} | {calls} | {mega(rate('ScalarPoints'))} | {mega(rate('BatchDouble'))} | "
-              f"{mega(rate('BatchFloat'))} | {grid_cells} | {orig_text} | {best_point / orig:.0f}× | {grid_ratio} |")
+        grid_ratio = f"{grid / by_nodes:.0f}×, {grid / by_ops:.0f}×" if grid else "—"
+        print(f"| {case} | {ops:.0f} | {nodes:.0f} | {calls} | {mega(rate('ScalarPoints'))} | "
+              f"{mega(rate('BatchDouble'))} | {mega(rate('BatchFloat'))} | {grid_cells} | {nodes_text} | {ops_text} | "
+              f"{best_point / by_nodes:.0f}×, {best_point / by_ops:.0f}× | {grid_ratio} |")
     print()
-    print(f"{point_hits} of {total} cases reach 100× the original on random points, "
-          f"{grid_hits} of {total} on grids (the smaller of the two grid figures).")
+    print(f"100× the original, of {total} cases: on random points {hits['point_nodes']} (node estimate) and "
+          f"{hits['point_ops']} (op estimate); on grids (the smaller of the two grid figures) "
+          f"{hits['grid_nodes']} and {hits['grid_ops']}.")
 
 
 if __name__ == "__main__":

@@ -2,7 +2,8 @@
 // and a[] values): the reference scalar evaluator and the batch evaluator (float and double,
 // 4096 random points per call inside the box of the case's expected points).
 // Run: build/bench/hfx_bench --benchmark_filter='Scalar|Batch' --benchmark_min_time=0.2
-// Counters: tape = ops on the tape, calls = native library Calls among them.
+// Counters: tape = ops on the tape, calls = native library Calls among them, nodes = the
+// syntax nodes a tree-walking interpreter evaluates per point (Tape::interpreted_nodes).
 // SimdFloat/LEVEL/CASE and SimdDouble/LEVEL/CASE: the batch evaluator with the lane loops
 // of each instruction-set level this CPU supports, one after the other per case, e.g.
 // build/bench/hfx_bench --benchmark_filter='Simd' --benchmark_min_time=0.1 --benchmark_repetitions=3
@@ -33,6 +34,7 @@ std::vector<std::vector<double>> random_points(const CorpusCase& c, size_t n) {
 void counters(benchmark::State& state, const CorpusCase& c) {
   state.counters["tape"] = static_cast<double>(c.tape->size());
   state.counters["calls"] = c.calls;
+  state.counters["nodes"] = static_cast<double>(c.tape->interpreted_nodes);
 }
 
 void ScalarPoints(benchmark::State& state, const CorpusCase& c) {

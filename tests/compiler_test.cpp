@@ -292,3 +292,27 @@ TEST(Program, DeclaredColorspace) {
   EXPECT_EQ(c.program->declared_colorspace(), "ACEScg");
   EXPECT_EQ(compile_text("my_model(x[3], a[1]) { my_model = 1; } -- colours in sRGB").program->declared_colorspace(), "");
 }
+
+// Tape::interpreted_nodes counts what a tree-walking interpreter evaluates per point,
+// whatever the compiler folds away (bench/corpus_table.py estimates the original from it).
+TEST(Compiler, InterpretedNodesCountWhatAnInterpreterEvaluates) {
+  auto nodes = [](const std::string& body) {
+    Compiled c = compile_text("my_model(x[3], a[1])\n{\n array c[4];\n" + body + "\n}\n");
+    EXPECT_TRUE(c.tape) << c.messages;
+    return c.tape ? static_cast<long>(c.tape->interpreted_nodes) : -1L;
+  };
+  // r = x[1] * 2: the statement, '*', x[1] and its index, 2; the result: r and its store.
+  EXPECT_EQ(nodes("r = x[1] * 2;\n my_model = r;"), 7);
+  // An array literal: the statement and a number and a store per element, even if unused.
+  EXPECT_EQ(nodes("c = [1, 2, 3, 4];\n r = x[1] * 2;\n my_model = r;"), 7 + 9);
+  // An unrolled loop: every iteration (condition i < n: 3 nodes, body i = i + 1: 4 nodes).
+  const long three = nodes("i = 1; while (i < 4) loop i = i + 1; endloop;\n my_model = x[1] + i;");
+  const long six = nodes("i = 1; while (i < 7) loop i = i + 1; endloop;\n my_model = x[1] + i;");
+  EXPECT_EQ(six - three, 3 * 7);
+  // A folded condition: only the branch taken; a data-dependent one: the cheaper branch.
+  const long taken = nodes("if (a[1] = 0) then r = x[1]; else r = x[1] * x[2] * x[3]; endif;\n my_model = r;");
+  const long other = nodes("if (a[1] = 1) then r = x[1]; else r = x[1] * x[2] * x[3]; endif;\n my_model = r;");
+  EXPECT_EQ(other - taken, 6);  // two '*' and two x[k] with their indices
+  const long dynamic = nodes("if (x[3] > 0) then r = x[1]; else r = x[1] * x[2] * x[3]; endif;\n my_model = r;");
+  EXPECT_EQ(dynamic, taken);  // x[3] > 0 and a[1] = 0 are four nodes each
+}

@@ -45,6 +45,14 @@ struct Tape {
 
   uint64_t loop_limit = 10'000'000;  // LoopCheck: iterations of one while loop per point
 
+  // The work of a tree-walking interpreter (the original's) for one point: the syntax
+  // nodes it evaluates (numbers, names, operators, calls, assignments, each element of an
+  // array literal), every unrolled loop iteration counted, only the branch taken where a
+  // condition folds, and a lower bound elsewhere (a data-dependent `if`: its condition
+  // and the cheaper branch; a loop that stays a loop: its condition and body once).
+  // For estimating the original's speed (bench/corpus_table.py); not used by evaluators.
+  uint64_t interpreted_nodes = 0;
+
   uint64_t family = 0;               // shared by a tape and every tape pruned from it
   bool single_assignment = false;    // no register is written twice (set by the compiler)
 

@@ -85,7 +85,9 @@ class Compiler {
     }
     statements(obj.body, env, obj);
     int f = value(*obj.result, env, obj);
+    ++nodes_;  // the assignment of the result
     tape.f_reg = f;
+    tape.interpreted_nodes = nodes_;
     for (const Slot& s : env.s) tape.s_out_regs.push_back(s.val);
     finalize_tape(em_, options_.dce);
     if (failed_) return nullptr;
@@ -143,6 +145,7 @@ class Compiler {
 
   // ---- expressions -------------------------------------------------------------------
   int value(const Expr& e, Env& env, const ast::Object& obj) {
+    ++nodes_;
     switch (e.kind) {
       case Expr::Kind::Number: return em_.constant(e.number);
       case Expr::Kind::String: return c0();  // only meaningful as a library argument
@@ -405,6 +408,7 @@ class Compiler {
   }
 
   void statement(const Stmt& s, Env& env, const ast::Object& obj) {
+    ++nodes_;
     switch (s.kind) {
       case Stmt::Kind::Assign: {
         int v = value(*s.value, env, obj);
@@ -415,6 +419,7 @@ class Compiler {
       case Stmt::Kind::AssignArray: {
         std::vector<Slot>& arr = array_of(env, s.ref, s.ref_index);
         for (size_t i = 0; i < arr.size() && i < s.literal.size(); ++i) arr[i] = {em_.constant(s.literal[i]), em_.true_reg()};
+        nodes_ += 2 * s.literal.size();  // a number and an element store each
         return;
       }
       case Stmt::Kind::If: if_statement(s, env, obj); return;
@@ -473,11 +478,15 @@ class Compiler {
     int saved_guard = guard_;
     Env else_env = env;
     guard_ = and_guard(c);
+    const uint64_t before_then = nodes_;
     statements(s.body, env, obj);
+    const uint64_t then_nodes = nodes_ - before_then;
     guard_ = saved_guard;
     int not_c = em_.op(Op::Not, c);
     guard_ = and_guard(not_c);
     statements(s.else_body, else_env, obj);
+    const uint64_t else_nodes = nodes_ - before_then - then_nodes;
+    nodes_ = before_then + std::min(then_nodes, else_nodes);  // an interpreter runs one branch
     guard_ = saved_guard;
     Env then_env = env;
     merge_all(c, env.scalars, then_env.scalars, else_env.scalars);
@@ -490,9 +499,13 @@ class Compiler {
   void while_statement(const Stmt& s, Env& env, const ast::Object& obj) {
     int unrolled = 0;
     for (;;) {
+      const uint64_t nodes_before = nodes_;
       int c = condition(*s.cond, env, obj);
       double v;
-      if (!em_.is_const(c, &v) || !options_.fold) break;
+      if (!em_.is_const(c, &v) || !options_.fold) {
+        nodes_ = nodes_before;  // dynamic_loop counts the condition
+        break;
+      }
       if (v == 0) return;
       if (unrolled >= options_.max_unrolled_iterations || em_.tape().code.size() > kMaxUnrolledCode) break;
       ++unrolled;
@@ -611,6 +624,7 @@ class Compiler {
   int guard_ = -1;  // register: 1 where the statements being compiled run (-1: everywhere)
   int inline_depth_ = 0;
   bool failed_ = false;
+  uint64_t nodes_ = 0;  // Tape::interpreted_nodes
 };
 
 }  // namespace
