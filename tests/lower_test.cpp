@@ -139,6 +139,15 @@ const Case kCases[] = {
     {"hfA_Lerp", "array o[3], c1[3], c2[2]; o = [9, 9, 9]; c1 = [1, 0.5, 0]; c2[1] = 0; c2[2] = x[3];\n t = hfA_Lerp(o, c1, c2, x[1], -1, 1);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
     {"hfA_Lerp", "array o[2], c1[3], c2[3]; o = [9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1, 2];\n t = hfA_Lerp(o, c1, c2, x[1], floor(x[2]), floor(x[3]));\n my_model = t + o[1] + 2 * o[2];"},
     {"hfA_Cerp", "array o[3], c1[3], c2[3]; o = [9, 9, 9]; c1 = [1, 0.5, 0]; c2[1] = 0; c2[2] = 1; c2[3] = x[2];\n t = hfA_Cerp(o, c1, c2, x[1], floor(x[3]), 1);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
+    // lower_texture.cpp: hfA_Union (constant modes; a mode per point stays native)
+    {"hfA_Union", "array o[3], c1[3], c2[3], ce[3]; o = [9, 8, 7]; c1 = [1, 0.5, 0]; c2[1] = 0; c2[2] = x[3]; c2[3] = 1; ce = [0, 0, 0];\n f1 = 1 - x[1] * x[1] - x[2] * x[2]; f2 = 0.5 - x[3] * x[3];\n t = hfA_Union(f1, f2, o, c1, c2, 0);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
+    {"hfA_Union", "array o[3], c1[3], c2[2]; o = [9, 8, 7]; c1 = [1, 0.5, 0]; c2[1] = x[2]; c2[2] = 0.25;\n f1 = 1 - x[1] * x[1]; f2 = x[2];\n t = hfA_Union(f1, f2, o, c1, c2, 1);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
+    {"hfA_Union", "array o[2], c1[3], c2[3]; o = [9, 8]; c1[1] = x[1]; c1[2] = 0.5; c1[3] = 2; c2 = [0, 1, 2];\n f1 = 0.8 - x[2] * x[2]; f2 = 0.8 - x[3] * x[3];\n t = hfA_Union(f1, f2, o, c1, c2, 2);\n my_model = t + o[1] + 2 * o[2];"},
+    {"hfA_Union", "array o[3], c1[3], c2[3]; o = [9, 8, 7]; c1[1] = x[1] * 0; c1[2] = x[2]; c1[3] = 0; c2[1] = -(x[2] * 0); c2[2] = x[3]; c2[3] = -(x[3] * 0);\n f1 = 2 - x[1] * x[1]; f2 = 2 - x[2] * x[2];\n t = hfA_Union(f1, f2, o, c1, c2, 3);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3] + atan2(o[1], -1) + atan2(o[3], -1);"},
+    {"hfA_Union", "array o[3], c1[3], c2[3]; o = [9, 8, 7]; c1[1] = x[1] * 0; c1[2] = x[2]; c1[3] = 0; c2[1] = -(x[2] * 0); c2[2] = x[3]; c2[3] = -(x[3] * 0);\n f1 = 2 - x[1] * x[1]; f2 = 2 - x[2] * x[2];\n t = hfA_Union(f1, f2, o, c1, c2, 4.2);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3] + atan2(o[1], -1) + atan2(o[3], -1);"},
+    {"hfA_Union", "array o[3], c1[2], c2[3]; o = [9, 8, 7]; c1 = [1, 2]; c2[1] = x[1]; c2[2] = 3; c2[3] = 4;\n f1 = x[1]; f2 = x[2] - x[3];\n t = hfA_Union(f1, f2, o, c1, c2, 5);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
+    {"hfA_Union", "array o[3], c1[3], c2[3]; o = [9, 8, 7]; c1 = [1, 2, 3]; c2 = [4, 5, 6];\n f1 = x[1]; f2 = x[2];\n t = hfA_Union(f1, f2, o, c1, c2, 2e7) + hfA_Union(f2, f1, o, c2, c1, 6);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
+    {"hfA_Union", "array o[3], c1[3], c2[3]; o = [9, 8, 7]; c1 = [1, 2, 3]; c2 = [4, 5, 6];\n f1 = x[1]; f2 = x[2];\n t = hfA_Union(f1, f2, o, c1, c2, floor(x[3]));\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];", 2.5, "my_model(x[3], a[1])", true},
     {"hfSpaceMapExp", "array y[3], s0[3], t0[3], r0[3]; y[1] = x[1]; y[2] = x[2]; y[3] = x[3]; s0 = [0, 0, 0]; t0[1] = 0.5; t0[2] = 0.2; t0[3] = x[3]; r0 = [1, 0.5, 1];\n t = hfSpaceMapExp(y, s0, t0, r0);\n my_model = 1 - y[1] * y[1] - 2 * y[2] * y[2] - 3 * y[3] * y[3];"},
 };
 

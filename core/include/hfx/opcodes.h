@@ -54,6 +54,7 @@ enum : unsigned {
   X(Union, "union", 2, 0)                   /* a + b + sqrt(a^2 + b^2)           */ \
   X(Inter, "inter", 2, 0)                   /* a + b - sqrt(a^2 + b^2)           */ \
   X(Diff, "diff", 2, 0)                     /* a - b - sqrt(a^2 + b^2)           */ \
+  X(Hypot, "hypot", 2, 0)                   /* std::hypot (library expansions)   */ \
   X(Lt, "lt", 2, 0)                         /* comparisons give 1 or 0           */ \
   X(Gt, "gt", 2, 0)                                                                 \
   X(Le, "le", 2, 0)                                                                 \
@@ -63,7 +64,7 @@ enum : unsigned {
   X(And, "and", 2, 0)                       /* truth(a) && truth(b)              */ \
   X(Or, "or", 2, 0)                                                                 \
   X(Select, "select", 3, 0)                 /* a != 0 ? b : c  (a is 0 or 1)     */ \
-  X(Assert, "assert", 1, kOpErr)            /* a == 0: error strings[b]          */ \
+  X(Assert, "assert", 1, kOpErr)            /* a == 0: error strings[b] (c: tape.h) */ \
   X(Call, "call", 0, kOpErr)                /* library fn a, operands extra[b..] */ \
   X(Load, "load", 1, kOpErr)                /* dst = reg extra[b + round(a) - 1] */ \
   X(LoopCheck, "loop_check", 0, kOpErr)     /* ++dst; error if > loop limit      */ \

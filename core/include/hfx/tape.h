@@ -12,6 +12,9 @@ namespace hfx {
 
 inline constexpr int32_t kGuardAlways = -1;
 inline constexpr int32_t kGuardNever = -2;
+// Instr::c of an Assert that checks attribute values only (a texturing function's "no NaN
+// colour"): geometry_tape drops it with the attribute code, as it drops native texture calls.
+inline constexpr int32_t kAttributeCheck = 1;
 
 // One instruction. Operands are register numbers unless the op says otherwise.
 struct Instr {

@@ -7,7 +7,7 @@
 
 namespace hfx {
 
-std::vector<uint8_t> live_code(const Tape& t, const std::vector<int>& outputs) {
+std::vector<uint8_t> live_code(const Tape& t, const std::vector<int>& outputs, bool attribute_checks) {
   const size_t n = t.code.size();
   std::vector<std::vector<int>> defs(t.num_regs);
   for (size_t i = 0; i < n; ++i)
@@ -25,7 +25,8 @@ std::vector<uint8_t> live_code(const Tape& t, const std::vector<int>& outputs) {
     const Instr& in = t.code[i];
     const unsigned flags = op_info(in.op).flags;
     const bool effect = (flags & kOpControl) || in.op == Op::LoopCheck ||
-                        ((flags & kOpErr) && in.op != Op::Call && in.guard != kGuardNever);
+                        ((flags & kOpErr) && in.op != Op::Call && in.guard != kGuardNever &&
+                         (attribute_checks || in.op != Op::Assert || in.c != kAttributeCheck));
     if (effect) work.push_back(static_cast<int>(i));
   }
   while (!work.empty()) {

@@ -155,17 +155,18 @@ int Emitter::op(Op o, int a, int b, int c, int guard, int loc) {
 
 void Emitter::mov(int dst, int src) { emit({Op::Mov, dst, src, -1, -1, -1, -1}); }
 
-void Emitter::assert_true(int cond, const std::string& message, int guard, int loc) {
+void Emitter::assert_true(int cond, const std::string& message, int guard, int loc, bool attribute_check) {
   if (is_const(cond) && value_[cond] != 0) return;
   if (guard >= 0 && is_const(guard)) {
     if (value_[guard] == 0) return;
     guard = -1;
   }
   int msg = add_string(message);
-  Key key{(uint64_t(uint8_t(Op::Assert)) << 56) ^ (uint64_t(uint32_t(cond)) << 24) ^ uint64_t(uint32_t(msg)),
+  Key key{(uint64_t(uint8_t(Op::Assert)) << 56) ^ (uint64_t(uint32_t(cond)) << 24) ^ uint64_t(uint32_t(msg)) ^
+              (uint64_t(attribute_check) << 55),
           uint32_t(guard)};
   if (lookup(key) >= 0) return;
-  emit({Op::Assert, -1, cond, msg, -1, guard, loc});
+  emit({Op::Assert, -1, cond, msg, attribute_check ? kAttributeCheck : -1, guard, loc});
   remember(key, 0);
 }
 

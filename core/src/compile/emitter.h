@@ -32,7 +32,7 @@ class Emitter {
   void mov(int dst, int src);
 
   // Raise strings[message] where `cond` is 0 and the guard holds.
-  void assert_true(int cond, const std::string& message, int guard, int loc);
+  void assert_true(int cond, const std::string& message, int guard, int loc, bool attribute_check = false);
 
   // A library call: fn, operand list (layout in compiler.cpp), result register, and the
   // registers the call defines besides its result (outputs of 'w' arrays).

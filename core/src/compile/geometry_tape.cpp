@@ -12,8 +12,9 @@ namespace hfx {
 std::shared_ptr<const Tape> geometry_tape(const std::shared_ptr<const Tape>& tape) {
   if (!tape || tape->s_dim == 0) return tape;
   const Tape& t = *tape;
-  // F is the only output; error checks stay with what they read (live_code, operands.h).
-  const std::vector<uint8_t> live = live_code(t, {t.f_reg});
+  // F is the only output; error checks stay with what they read (live_code, operands.h),
+  // except the attribute checks (kAttributeCheck), which go with the attribute code.
+  const std::vector<uint8_t> live = live_code(t, {t.f_reg}, false);
   // Same registers and constants (so it stays in the tape's family: the interval and
   // batch evaluators of the tape run it as they run a pruned one); s[] passes through.
   auto out = std::make_shared<Tape>(t.without_code());

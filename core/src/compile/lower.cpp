@@ -78,6 +78,7 @@ constexpr Entry kLowerings[] = {
     {"hfA_SetColor", lower_a_set_color},
     {"hfA_Lerp", lower_a_interpolate<false>},
     {"hfA_Cerp", lower_a_interpolate<true>},
+    {"hfA_Union", lower_a_union},
 };
 
 }  // namespace

@@ -56,10 +56,10 @@ struct Ops {
   int finite(int v) { return le(abs(v), c(std::numeric_limits<double>::max())); }
 
   // The kernel raises `message` where ok is 0. A certain failure is left to the native call.
-  void require(int ok, const char* message) {
+  void require(int ok, const char* message, bool attribute_check = false) {
     double v;
     if (em.is_const(ok, &v) && v == 0) failed = true;
-    if (!failed) em.assert_true(ok, message, guard, loc);
+    if (!failed) em.assert_true(ok, message, guard, loc, attribute_check);
   }
   // guarded<K> in library_table.cpp: a NaN result is an error.
   void result_not_nan(int v) { require(not_nan(v), "library function: the result is not a number for these arguments"); }
@@ -108,5 +108,6 @@ bool lower_a_smooth_step(Ops&, Args&, int&);
 bool lower_a_modulo(Ops&, Args&, int&);
 bool lower_a_set_color(Ops&, Args&, int&);
 template <bool Smooth> bool lower_a_interpolate(Ops&, Args&, int&);
+bool lower_a_union(Ops&, Args&, int&);
 
 }  // namespace hfx::lowering

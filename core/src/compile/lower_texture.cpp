@@ -1,16 +1,23 @@
 // Expansions of the simplest texturing kernels (texture_math.cpp, texture_color.cpp).
 // hfA_Clamp and hfA_Wave stay native: std::fmin/fmax treat NaN and -0 unlike Op::Min/Max.
+#include <cmath>
+
 #include "lower_internal.h"
 
 namespace hfx::lowering {
 namespace {
 
 // guarded<> in texture_table.cpp: neither the value nor any element of a 'w' array may be NaN.
+// The check of the 'w' elements is an attribute check (kAttributeCheck): geometry_tape drops
+// it with the code that computes them, as it drops a native call with its checks.
 bool tex_done(Ops& o, int value, const std::vector<int>* out, int& result) {
-  int ok = o.not_nan(value);
-  if (out)
-    for (int r : *out) ok = o.and_(ok, o.not_nan(r));
-  o.require(ok, "texturing function: the result is not a number for these arguments");
+  constexpr const char* kMessage = "texturing function: the result is not a number for these arguments";
+  o.require(o.not_nan(value), kMessage);
+  if (out && !out->empty()) {
+    int ok = o.not_nan((*out)[0]);
+    for (size_t i = 1; i < out->size(); ++i) ok = o.and_(ok, o.not_nan((*out)[i]));
+    o.require(ok, kMessage, true);
+  }
   result = value;
   return true;
 }
@@ -78,6 +85,38 @@ bool lower_a_interpolate(Ops& o, Args& a, int& result) {
 }
 template bool lower_a_interpolate<false>(Ops&, Args&, int&);
 template bool lower_a_interpolate<true>(Ops&, Args&, int&);
+
+// hfA_Union(f1, f2, out, c1, c2, mode) for a constant mode (union_attr in texture_blend.cpp):
+// u = f1 + f2 + hypot(f1, f2); where u > -EPS, out takes c1 where only f1 >= 0, c2 where only
+// f2 >= 0, elsewhere the mode's combination; each over the elements the arrays share.
+bool lower_a_union(Ops& o, Args& a, int& result) {
+  double m;
+  if (!o.em.is_const(a[5].value, &m)) return false;  // a mode per point stays native
+  const int f1 = a[0].value, f2 = a[1].value;
+  auto& out = a[2].elements;
+  const auto &c1 = a[3].elements, &c2 = a[4].elements;
+  const int zero = o.c(0);
+  const int u = o.add(o.add(f1, f2), o.op(Op::Hypot, f1, f2));
+  const int near = o.gt(u, o.c(-lib::kEps));
+  const int in1 = o.ge(f1, zero), in2 = o.ge(f2, zero);
+  const int only1 = o.and_(in1, o.not_(in2)), only2 = o.and_(in2, o.not_(in1));
+  const long mode = std::fabs(m) < 1e6 ? std::lround(m) : -1;  // -1: out unchanged
+  // tex::fmin_ab / fmax_ab (texture.h): equal operands give q, a NaN operand the other one.
+  auto fmin = [&](int p, int q) { return o.select(o.or_(o.lt(p, q), o.not_(o.not_nan(q))), p, q); };
+  auto fmax = [&](int p, int q) { return o.select(o.or_(o.gt(p, q), o.not_(o.not_nan(q))), p, q); };
+  for (size_t i = 0; i < out.size(); ++i) {
+    const int old = out[i];
+    const bool has1 = i < c1.size(), has2 = i < c2.size();
+    const int v1 = has1 ? c1[i] : old, v2 = has2 ? c2[i] : old;
+    int both = old;
+    if (mode == 0) both = v1;
+    else if (mode == 1) both = v2;
+    else if (mode >= 2 && mode <= 5 && has1 && has2)
+      both = mode == 2 ? o.add(v1, v2) : mode == 3 ? fmin(v1, v2) : mode == 4 ? fmax(v1, v2) : o.sub(v1, v2);
+    out[i] = o.select(near, o.select(only1, v1, o.select(only2, v2, both)), old);
+  }
+  return tex_done(o, u, &out, result);
+}
 
 // Where f >= 0: s[1..3] = r, g, b (as far as s goes).
 bool lower_a_set_color(Ops& o, Args& a, int& result) {

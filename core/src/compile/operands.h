@@ -62,7 +62,8 @@ void for_each_reg(const Tape& t, const Instr& in, Read read, Write write) {
 // Liveness for dead-code passes (the compiler's DCE, geometry_tape): an instruction is live
 // when it defines a register an output needs, or has an effect — an error check other than
 // a library Call's, control flow, a loop check — whatever it feeds. 1 per live instruction.
-std::vector<uint8_t> live_code(const Tape& t, const std::vector<int>& outputs);
+// With attribute_checks false, Asserts marked kAttributeCheck are not effects (geometry_tape).
+std::vector<uint8_t> live_code(const Tape& t, const std::vector<int>& outputs, bool attribute_checks = true);
 
 // The live instructions in order, jump targets moved with them.
 std::vector<Instr> compact_code(const Tape& t, const std::vector<uint8_t>& live);

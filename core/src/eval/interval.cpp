@@ -299,6 +299,11 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
         if (fail) out = hull(out, point(0));
         break;
       }
+      case Op::Hypot: {  // non-decreasing in |a| and |b|
+        const Interval x = abs(a), y = abs(b);
+        out = {std::hypot(x.lo, y.lo), std::hypot(x.hi, y.hi)};
+        break;
+      }
       // The R-functions are non-decreasing in each argument (Diff: non-increasing in b).
       case Op::Union:
       case Op::Inter:

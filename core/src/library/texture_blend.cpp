@@ -72,7 +72,7 @@ double union_attr(Arg* a, Status&) {
     const int n = min_size(out, c1, c2);
     for (int i = 0; i < n; ++i) {
       const double p = c1.data[i], q = c2.data[i];
-      out.data[i] = mode == 2 ? p + q : mode == 3 ? std::fmin(p, q) : mode == 4 ? std::fmax(p, q) : p - q;
+      out.data[i] = mode == 2 ? p + q : mode == 3 ? fmin_ab(p, q) : mode == 4 ? fmax_ab(p, q) : p - q;
     }
   }
   return u;
@@ -215,7 +215,7 @@ void union_attr_lanes(const LaneCall& c) {
         } else if (mode >= 2 && mode <= 5) {
           for (int k = 0; k < n_both; ++k) {
             const double p = c1[k][i], q = c2[k][i];
-            out[k][i] = mode == 2 ? p + q : mode == 3 ? std::fmin(p, q) : mode == 4 ? std::fmax(p, q) : p - q;
+            out[k][i] = mode == 2 ? p + q : mode == 3 ? fmin_ab(p, q) : mode == 4 ? fmax_ab(p, q) : p - q;
           }
         }
       }

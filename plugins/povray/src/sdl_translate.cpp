@@ -215,6 +215,9 @@ class Translator {
       case Op::Union:
         out = expr("@__union($0,$1)", {a, b});
         break;
+      case Op::Hypot:  // sqrt(a^2 + b^2): within an ulp of std::hypot short of overflow
+        out = expr("sqrt($0*$0+$1*$1)", {a, b}, true);
+        break;
       case Op::Inter:
         out = expr("@__inter($0,$1)", {a, b});
         break;
