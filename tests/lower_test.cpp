@@ -139,6 +139,27 @@ const Case kCases[] = {
     {"hfA_Lerp", "array o[3], c1[3], c2[2]; o = [9, 9, 9]; c1 = [1, 0.5, 0]; c2[1] = 0; c2[2] = x[3];\n t = hfA_Lerp(o, c1, c2, x[1], -1, 1);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
     {"hfA_Lerp", "array o[2], c1[3], c2[3]; o = [9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1, 2];\n t = hfA_Lerp(o, c1, c2, x[1], floor(x[2]), floor(x[3]));\n my_model = t + o[1] + 2 * o[2];"},
     {"hfA_Cerp", "array o[3], c1[3], c2[3]; o = [9, 9, 9]; c1 = [1, 0.5, 0]; c2[1] = 0; c2[2] = 1; c2[3] = x[2];\n t = hfA_Cerp(o, c1, c2, x[1], floor(x[3]), 1);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
+    // lower_tables.cpp
+    // the corpus's tables (attr_toolbox.hf: a[1] = 2, 3, 5), t below, between and above the entries
+    {"hfA_LookUpTable", "array o[3], cm[9], en[3]; o = [0, 0, 0]; cm = [1, 0, 0, 0, 1, 0, 0, 0, 1]; en = [-5, 0, 5];\n t = hfA_LookUpTable(3 * x[2], o, cm, en);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
+    {"hfA_SmoothLookUpTable", "array o[3], cm[9], en[3]; o = [0, 0, 0]; cm = [1, 0, 0, 0, 1, 0, 0, 0, 1]; en = [-5, 0, 5];\n t = hfA_SmoothLookUpTable(3 * x[2], o, cm, en);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
+    {"hfA_Spline", "array o[3], k[12]; o = [0, 0, 0]; k = [0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1];\n t = hfA_Spline(o, k, 3 * x[3], -5, 5);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
+    // entries and colours varying with x, unsorted, t exactly on entries (halves), fewer rows than entries
+    {"hfA_LookUpTable", "array o[3], cm[9], en[5]; o = [9, 9, 9]; cm = [1, 0, 0, 0, 1, 0, 0, 0, 1]; cm[5] = x[1]; cm[9] = x[3]; en[1] = -1; en[2] = floor(2 * x[1]) * 0.5; en[3] = 0.5; en[4] = -0.5; en[5] = 1.5;\n t = hfA_LookUpTable(floor(2 * x[2]) * 0.5, o, cm, en);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
+    {"hfA_SmoothLookUpTable", "array o[3], cm[9], en[5]; o = [9, 9, 9]; cm = [1, 0, 0, 0, 1, 0, 0, 0, 1]; cm[5] = x[1]; cm[9] = x[3]; en[1] = -1; en[2] = floor(2 * x[1]) * 0.5; en[3] = 0.5; en[4] = -0.5; en[5] = 1.5;\n t = hfA_SmoothLookUpTable(x[2], o, cm, en) + hfA_SmoothLookUpTable(floor(2 * x[3]) * 0.5, o, cm, en);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
+    // dim 1, more rows than entries; a single entry; t NaN where exp overflows (out left alone)
+    {"hfA_LookUpTable", "array o[1], cm[4], en[3], e1[1]; o = [7]; cm = [1, 2, 3, 4]; en = [-1, 0, 1];\n t = hfA_LookUpTable(x[1], o, cm, en) + hfA_LookUpTable(exp(900 * x[2]) - exp(900 * x[2]), o, cm, en);\n u = hfA_LookUpTable(x[3], o, cm, e1);\n my_model = t + u + o[1];"},
+    {"hfA_SmoothLookUpTable", "array o[1], cm[4], en[3], e1[1]; o = [7]; cm = [1, 2, 3, 4]; en = [-1, 0, 1]; e1[1] = x[2];\n t = hfA_SmoothLookUpTable(x[1], o, cm, en) + hfA_SmoothLookUpTable(exp(900 * x[2]) - exp(900 * x[2]), o, cm, en);\n u = hfA_SmoothLookUpTable(x[3], o, cm, e1);\n my_model = t + u + o[1];"},
+    // the sentinel: fewer colours than one row
+    {"hfA_LookUpTable", "array o[3], cm[2], en[2]; o = [1, 2, 3]; cm = [1, 0]; en = [0, 1];\n t = hfA_LookUpTable(x[1], o, cm, en);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
+    {"hfA_SmoothLookUpTable", "array o[3], cm[2], en[2]; o = [1, 2, 3]; cm = [1, 0]; en = [0, 1];\n t = hfA_SmoothLookUpTable(x[1], o, cm, en);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
+    // 6 knot rows of dim 1 varying with x; vmax <= vmin; xs = 1, 2, 3 exactly (span ends); v NaN where exp overflows (out left alone)
+    {"hfA_Spline", "array o[1], k[6]; o = [5]; k = [0, 1, -1, 2, 0.5, 3]; k[3] = x[1]; k[5] = x[2] * x[2];\n t = hfA_Spline(o, k, x[3], -2, 2);\n my_model = t + o[1];"},
+    {"hfA_Spline", "array o[1], p[1], k[6]; o = [5]; k = [0.1, 0.7, -0.3, 0.9, 0.35, 0.13];\n t = hfA_Spline(o, k, floor(4 * x[3]) * 0.25, floor(x[1]), floor(x[2]));\n p = [5]; u = hfA_Spline(p, k, floor(2 * x[2]), -3, 0);\n my_model = t + u + o[1] + 2 * p[1];"},
+    {"hfA_Spline", "array o[1], k[6]; o = [5]; k = [0, 1, -1, 2, 0.5, 3];\n t = hfA_Spline(o, k, exp(900 * x[3]) - exp(900 * x[3]), -2, 2) + hfA_Spline(o, k, x[2], -2, 2);\n my_model = t + o[1];"},
+    // 6 knot rows of dim 3; too few rows (3 of dim 3, 3 of dim 1): the sentinel
+    {"hfA_Spline", "array o[3], k[18]; o = [0, 0, 0]; k = [0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 0, 0, 1, 1]; k[7] = x[1];\n t = hfA_Spline(o, k, 2 * x[3], -4, 4);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
+    {"hfA_Spline", "array o[3], k[11], p[1], q[3]; o = [1, 2, 3]; k = [0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0]; p = [4]; q = [0, 1, 2];\n t = hfA_Spline(o, k, x[3], -1, 1) + hfA_Spline(p, q, x[1], -1, 1);\n my_model = t + p[1] + o[1] + 2 * o[2] + 3 * o[3];"},
     {"hfSpaceMapExp", "array y[3], s0[3], t0[3], r0[3]; y[1] = x[1]; y[2] = x[2]; y[3] = x[3]; s0 = [0, 0, 0]; t0[1] = 0.5; t0[2] = 0.2; t0[3] = x[3]; r0 = [1, 0.5, 1];\n t = hfSpaceMapExp(y, s0, t0, r0);\n my_model = 1 - y[1] * y[1] - 2 * y[2] * y[2] - 3 * y[3] * y[3];"},
 };
 

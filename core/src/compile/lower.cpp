@@ -17,7 +17,9 @@ struct Entry {
 
 // By canonical name (lib::Function::name). Absent: no expansion (iterative, table-driven
 // or too large: hfDEllipsoid, the SARDF quartics, hfBezierVolume, hfConvArc/Triangle/Mesh,
-// and the texturing functions built on std::hypot, fmin/fmax or tables).
+// and the texturing functions built on std::hypot, fmin/fmax, noise or pattern tables:
+// hfA_Union, Circles, Crackles, Wall, the colour conversions). The lookup tables and
+// hfA_Spline are expanded up to a size (lower_tables.cpp) and stay native beyond it.
 constexpr Entry kLowerings[] = {
     {"hfSphere", lower_sphere},
     {"hfEllipsoid", lower_ellipsoid},
@@ -78,6 +80,9 @@ constexpr Entry kLowerings[] = {
     {"hfA_SetColor", lower_a_set_color},
     {"hfA_Lerp", lower_a_interpolate<false>},
     {"hfA_Cerp", lower_a_interpolate<true>},
+    {"hfA_LookUpTable", lower_a_look_up_table},
+    {"hfA_SmoothLookUpTable", lower_a_smooth_look_up_table},
+    {"hfA_Spline", lower_a_spline},
 };
 
 }  // namespace

@@ -65,11 +65,22 @@ struct Ops {
   void result_not_nan(int v) { require(not_nan(v), "library function: the result is not a number for these arguments"); }
 };
 
+// guarded<> in texture_table.cpp: neither the value nor any element of a 'w' array may be NaN.
+// Sets result = value; true, for the expansion to return.
+inline bool tex_done(Ops& o, int value, const std::vector<int>* out, int& result) {
+  int ok = o.not_nan(value);
+  if (out)
+    for (int r : *out) ok = o.and_(ok, o.not_nan(r));
+  o.require(ok, "texturing function: the result is not a number for these arguments");
+  result = value;
+  return true;
+}
+
 using Args = std::vector<LoweredArg>;
 // One expansion: fills `result` (F) or the 'w' elements; false leaves the call native.
 using Lowering = bool (*)(Ops& o, Args& args, int& result);
 
-// The families (lower_primitives.cpp, lower_maps.cpp, lower_texture.cpp).
+// The families (lower_primitives.cpp, lower_maps.cpp, lower_texture.cpp, lower_tables.cpp).
 bool lower_sphere(Ops&, Args&, int&);
 bool lower_ellipsoid(Ops&, Args&, int&);
 template <int K> bool lower_cylinder(Ops&, Args&, int&);
@@ -108,5 +119,10 @@ bool lower_a_smooth_step(Ops&, Args&, int&);
 bool lower_a_modulo(Ops&, Args&, int&);
 bool lower_a_set_color(Ops&, Args&, int&);
 template <bool Smooth> bool lower_a_interpolate(Ops&, Args&, int&);
+
+// lower_tables.cpp
+bool lower_a_look_up_table(Ops&, Args&, int&);
+bool lower_a_smooth_look_up_table(Ops&, Args&, int&);
+bool lower_a_spline(Ops&, Args&, int&);
 
 }  // namespace hfx::lowering

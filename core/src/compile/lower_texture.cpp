@@ -5,16 +5,6 @@
 namespace hfx::lowering {
 namespace {
 
-// guarded<> in texture_table.cpp: neither the value nor any element of a 'w' array may be NaN.
-bool tex_done(Ops& o, int value, const std::vector<int>* out, int& result) {
-  int ok = o.not_nan(value);
-  if (out)
-    for (int r : *out) ok = o.and_(ok, o.not_nan(r));
-  o.require(ok, "texturing function: the result is not a number for these arguments");
-  result = value;
-  return true;
-}
-
 // tex::smooth01: 0 unless t > 0, 1 from t >= 1, else t^2 (3 - 2t).
 int smooth01(Ops& o, int t) {
   const int zero = o.c(0), one = o.c(1);
