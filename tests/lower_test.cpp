@@ -287,6 +287,45 @@ TEST(Lower, ConstantErrorsStayNative) {
   EXPECT_EQ(p.error.message, "hfConeX: R is zero");
 }
 
+// Lookup tables and splines are expanded up to a size (lower_tables.cpp); larger ones stay
+// native calls. A table of n entries has n - 1 intervals (at most 64); a spline of nk knot
+// rows nk - 3 spans (at most 64 elements: spans x size(out)).
+TEST(Lower, LargeTablesStayNative) {
+  auto table = [](const char* fn, int n) {
+    std::string en = "[", cm = "[";
+    for (int i = 0; i < n; ++i) {
+      en += (i ? ", " : "") + std::to_string(0.1 * i - 3);
+      cm += (i ? ", " : "") + std::to_string(0.01 * i);
+    }
+    return std::string("my_model(x[3], a[1])\n{\n array o[1], cm[") + std::to_string(n) + "], en[" +
+           std::to_string(n) + "]; o = [0];\n cm = " + cm + "];\n en = " + en + "];\n t = " + fn +
+           "(x[1], o, cm, en);\n my_model = t + o[1];\n}\n";
+  };
+  for (const char* fn : {"hfA_LookUpTable", "hfA_SmoothLookUpTable"}) {
+    Compiled at = compile_text(table(fn, 65)), over = compile_text(table(fn, 66));
+    ASSERT_TRUE(at.tape && over.tape) << at.messages << over.messages;
+    EXPECT_EQ(calls_of(*at.tape, lib::find(fn)), 0) << fn;
+    EXPECT_EQ(calls_of(*over.tape, lib::find(fn)), 1) << fn;
+    // Lowered or not, the values agree with the other path at a point in the table.
+    CompileOptions off;
+    off.lower = false;
+    Compiled native = compile_text(table(fn, 65), off);
+    EXPECT_EQ(eval_at(*at.tape, {0.37, 0, 0}).f, eval_at(*native.tape, {0.37, 0, 0}).f) << fn;
+  }
+  auto spline = [](int rows, int dim) {
+    std::string k = "[";
+    for (int i = 0; i < rows * dim; ++i) k += (i ? ", " : "") + std::to_string(0.03 * i);
+    return "my_model(x[3], a[1])\n{\n array o[" + std::to_string(dim) + "], k[" + std::to_string(rows * dim) +
+           "];\n k = " + k + "];\n t = hfA_Spline(o, k, x[1], -1, 1);\n my_model = t + o[1];\n}\n";
+  };
+  const int fn = lib::find("hfA_Spline");
+  Compiled at = compile_text(spline(67, 1)), over = compile_text(spline(68, 1)), wide = compile_text(spline(25, 3));
+  ASSERT_TRUE(at.tape && over.tape && wide.tape);
+  EXPECT_EQ(calls_of(*at.tape, fn), 0);
+  EXPECT_EQ(calls_of(*over.tape, fn), 1);
+  EXPECT_EQ(calls_of(*wide.tape, fn), 1);  // 22 spans of 3 elements
+}
+
 // hfSphere is a handful of ops, and an unlowered model keeps its Call.
 TEST(Lower, SphereIsShort) {
   const char* text = "my_model(x[3], a[1])\n{\n array c[3]; c = [1, 2, 3];\n my_model = hfSphere(x, c, 2);\n}\n";
