@@ -30,6 +30,8 @@ const std::set<std::string> kExpanded = {
     "hfTwistY", "hfTwistZ", "hfStretch3D", "hfTaperX", "hfTaperY", "hfTaperZ", "hfSpaceMapCubic", "hfSpaceMapExp",
     "hfBlendUni", "hfBlendInt", "hfA_Step", "hfA_Pulse", "hfA_Floor", "hfA_SmoothStep", "hfA_Modulo",
     "hfA_SetColor", "hfA_Lerp", "hfA_Cerp"};
+// hfA_LookUpTable, hfA_SmoothLookUpTable and hfA_Spline are expanded up to a size
+// (lower_tables.cpp); their cases below use larger tables, which stay native calls.
 // Native, without an interval form (all of the reals, may fail): none today.
 const std::set<std::string> kNoIntervalForm = {};
 
@@ -43,6 +45,13 @@ struct Case {
 
 std::string model(const Case& c) {
   return "my_model(x[" + std::to_string(c.dim) + "], a[1], s[4]) {\n" + c.body + "\n}";
+}
+
+// ", v0, v0 + step, ..." (n values): the tail of a table too large to be expanded.
+std::string more_values(int n, double v0, double step) {
+  std::string r;
+  for (int i = 0; i < n; ++i) r += ", " + std::to_string(v0 + step * i);
+  return r;
 }
 
 // clang-format off
@@ -71,17 +80,17 @@ const std::vector<Case> kCases = {
    " f = hfA_Union(x[1], x[2], o, c1, c2, 2); s[1] = o[1]; s[2] = o[2]; s[3] = o[3]; my_model = f;", 2, -3, 3,
    {{0, 0}, {0, 1}, {-1, 0}}},
   {"hfA_Spline",
-   "array o[2], k[12]; o = [0, 0]; k = [0, 1, 1, 0, 3, -2, 0.5, 0.5, -1, 4, 2, 2];"
+   "array o[2], k[72]; o = [0, 0]; k = [0, 1, 1, 0, 3, -2, 0.5, 0.5, -1, 4, 2, 2" + more_values(60, 0.5, -0.1) + "];"
    " e = hfA_Spline(o, k, x[1], -2, 2); s[1] = o[1]; s[2] = o[2]; my_model = e + o[1];", 1, -3, 3,
-   {{-2}, {2}, {0}, {-0.6666666666}}},
+   {{-2}, {2}, {0}, {-2 + 4.0 / 33}}},
   {"hfA_LookUpTable",
-   "array o[3], cm[9], en[3]; o = [0, 0, 0]; cm = [1, 0, 0, 0, 1, 0, 0, 0, 1]; en = [-1, 0, 1];"
-   " e = hfA_LookUpTable(x[1], o, cm, en); s[1] = o[1]; s[2] = o[2]; s[3] = o[3]; my_model = o[1] - o[2];", 1, -3, 3,
-   {{-1}, {0}, {1}}},
+   "array o[3], cm[9], en[66]; o = [0, 0, 0]; cm = [1, 0, 0, 0, 1, 0, 0, 0, 1]; en = [-1, 0, 1" +
+   more_values(63, 10, 1) + "]; e = hfA_LookUpTable(x[1], o, cm, en); s[1] = o[1]; s[2] = o[2]; s[3] = o[3];"
+   " my_model = o[1] - o[2];", 1, -3, 3, {{-1}, {0}, {1}}},
   {"hfA_SmoothLookUpTable",
-   "array o[3], cm[9], en[3]; o = [0, 0, 0]; cm = [1, 0, 0, 0, 1, 0, 0, 0, 1]; en = [-1, 0, 1];"
-   " e = hfA_SmoothLookUpTable(x[1], o, cm, en); s[1] = o[1]; s[2] = o[2]; s[3] = o[3]; my_model = o[1] - o[3];", 1,
-   -3, 3, {{-1}, {0}, {1}}},
+   "array o[3], cm[9], en[66]; o = [0, 0, 0]; cm = [1, 0, 0, 0, 1, 0, 0, 0, 1]; en = [-1, 0, 1" +
+   more_values(63, 10, 1) + "]; e = hfA_SmoothLookUpTable(x[1], o, cm, en); s[1] = o[1]; s[2] = o[2]; s[3] = o[3];"
+   " my_model = o[1] - o[3];", 1, -3, 3, {{-1}, {0}, {1}}},
   {"hfA_SetAttributes",
    "array o[3], v[3]; o = [0, 0, 0]; v = [0, 2, 3]; v[1] = x[1];"
    " e = hfA_SetAttributes(x[2], o, v); s[1] = o[1]; s[2] = o[2]; my_model = o[1] + e;", 2, -3, 3, {{0, 0}}},
@@ -225,18 +234,19 @@ TEST(IntervalCalls, PointValuesLieInTheIntervals) {
   }
 }
 
-// The corpus models whose tapes hold Calls: tiles are culled now, and the slice equals
-// brute force.
+// The corpus models whose tapes hold Calls (or did, before their expansion): tiles are
+// culled now, and the slice equals brute force.
 TEST(IntervalCalls, CorpusModelsWithCallsAreCulled) {
   const std::string dir = std::string(HFX_SHARED_DIR) + "/corpus/models/written_here/";
   if (!std::filesystem::exists(dir)) GTEST_SKIP() << "../shared/corpus is absent";
   struct Model {
     const char* file;
     double a;
+    bool expanded = false;  // its calls are expanded into ops now (the lookup tables, the spline)
   };
-  const Model models[] = {{"attr_hsv_noise.hf", 0}, {"attr_union_wave.hf", 0}, {"attr_toolbox.hf", 2},
-                          {"attr_toolbox.hf", 3},   {"attr_toolbox.hf", 4},    {"attr_toolbox.hf", 5},
-                          {"attr_toolbox.hf", 7},   {"attr_toolbox.hf", 9}};
+  const Model models[] = {{"attr_hsv_noise.hf", 0}, {"attr_union_wave.hf", 0}, {"attr_toolbox.hf", 2, true},
+                          {"attr_toolbox.hf", 3, true}, {"attr_toolbox.hf", 4}, {"attr_toolbox.hf", 5, true},
+                          {"attr_toolbox.hf", 7}, {"attr_toolbox.hf", 9}};
   for (const Model& m : models) {
     SCOPED_TRACE(std::string(m.file) + " a=" + std::to_string(m.a));
     std::vector<Diagnostic> diags;
@@ -248,7 +258,11 @@ TEST(IntervalCalls, CorpusModelsWithCallsAreCulled) {
     ASSERT_TRUE(tape);
     bool calls = false;
     for (const Instr& in : tape->code) calls |= in.op == Op::Call;
-    ASSERT_TRUE(calls) << "no native call left in this model: pick another";
+    if (m.expanded) {
+      EXPECT_FALSE(calls) << "the expansion went back to a native call";
+    } else {
+      ASSERT_TRUE(calls) << "no native call left in this model: pick another";
+    }
     SliceRequest r;
     r.width = 160;
     r.height = 120;
