@@ -65,11 +65,27 @@ struct Ops {
   void result_not_nan(int v) { require(not_nan(v), "library function: the result is not a number for these arguments"); }
 };
 
+// guarded<> in texture_table.cpp: neither the value nor any element of a 'w' array may be NaN.
+// Sets result = value; true, for the expansion to return. The check of the 'w' elements is
+// an attribute check (kAttributeCheck): geometry_tape drops it with the code that computes
+// them, as it drops a native call with its checks.
+inline bool tex_done(Ops& o, int value, const std::vector<int>* out, int& result) {
+  constexpr const char* kMessage = "texturing function: the result is not a number for these arguments";
+  o.require(o.not_nan(value), kMessage);
+  if (out && !out->empty()) {
+    int ok = o.not_nan((*out)[0]);
+    for (size_t i = 1; i < out->size(); ++i) ok = o.and_(ok, o.not_nan((*out)[i]));
+    o.require(ok, kMessage, true);
+  }
+  result = value;
+  return true;
+}
+
 using Args = std::vector<LoweredArg>;
 // One expansion: fills `result` (F) or the 'w' elements; false leaves the call native.
 using Lowering = bool (*)(Ops& o, Args& args, int& result);
 
-// The families (lower_primitives.cpp, lower_maps.cpp, lower_texture.cpp).
+// The families (lower_primitives.cpp, lower_maps.cpp, lower_texture.cpp, lower_tables.cpp).
 bool lower_sphere(Ops&, Args&, int&);
 bool lower_ellipsoid(Ops&, Args&, int&);
 template <int K> bool lower_cylinder(Ops&, Args&, int&);
@@ -109,5 +125,10 @@ bool lower_a_modulo(Ops&, Args&, int&);
 bool lower_a_set_color(Ops&, Args&, int&);
 template <bool Smooth> bool lower_a_interpolate(Ops&, Args&, int&);
 bool lower_a_union(Ops&, Args&, int&);
+
+// lower_tables.cpp
+bool lower_a_look_up_table(Ops&, Args&, int&);
+bool lower_a_smooth_look_up_table(Ops&, Args&, int&);
+bool lower_a_spline(Ops&, Args&, int&);
 
 }  // namespace hfx::lowering

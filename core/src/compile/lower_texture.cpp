@@ -7,21 +7,6 @@
 namespace hfx::lowering {
 namespace {
 
-// guarded<> in texture_table.cpp: neither the value nor any element of a 'w' array may be NaN.
-// The check of the 'w' elements is an attribute check (kAttributeCheck): geometry_tape drops
-// it with the code that computes them, as it drops a native call with its checks.
-bool tex_done(Ops& o, int value, const std::vector<int>* out, int& result) {
-  constexpr const char* kMessage = "texturing function: the result is not a number for these arguments";
-  o.require(o.not_nan(value), kMessage);
-  if (out && !out->empty()) {
-    int ok = o.not_nan((*out)[0]);
-    for (size_t i = 1; i < out->size(); ++i) ok = o.and_(ok, o.not_nan((*out)[i]));
-    o.require(ok, kMessage, true);
-  }
-  result = value;
-  return true;
-}
-
 // tex::smooth01: 0 unless t > 0, 1 from t >= 1, else t^2 (3 - 2t).
 int smooth01(Ops& o, int t) {
   const int zero = o.c(0), one = o.c(1);

@@ -216,7 +216,7 @@ class Translator {
         out = expr("@__union($0,$1)", {a, b});
         break;
       case Op::Hypot:  // sqrt(a^2 + b^2): within an ulp of std::hypot short of overflow
-        out = expr("sqrt($0*$0+$1*$1)", {a, b}, true);
+        out = expr("sqrt(@__sq($0)+@__sq($1))", {a, b}, true);
         break;
       case Op::Inter:
         out = expr("@__inter($0,$1)", {a, b});
