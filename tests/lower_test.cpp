@@ -139,6 +139,35 @@ const Case kCases[] = {
     {"hfA_Lerp", "array o[3], c1[3], c2[2]; o = [9, 9, 9]; c1 = [1, 0.5, 0]; c2[1] = 0; c2[2] = x[3];\n t = hfA_Lerp(o, c1, c2, x[1], -1, 1);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
     {"hfA_Lerp", "array o[2], c1[3], c2[3]; o = [9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1, 2];\n t = hfA_Lerp(o, c1, c2, x[1], floor(x[2]), floor(x[3]));\n my_model = t + o[1] + 2 * o[2];"},
     {"hfA_Cerp", "array o[3], c1[3], c2[3]; o = [9, 9, 9]; c1 = [1, 0.5, 0]; c2[1] = 0; c2[2] = 1; c2[3] = x[2];\n t = hfA_Cerp(o, c1, c2, x[1], floor(x[3]), 1);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
+    // lower_texture.cpp: Clamp, Wave, Gradient, NoiseG, CheckerBoard
+    {"hfA_Clamp", "my_model = hfA_Clamp(x[1], -1, 1) + 10 * hfA_Clamp(x[2], x[3], 0.5);"},
+    {"hfA_Clamp", "my_model = hfA_Clamp(x[1], x[2], x[3]);"},  // lo > hi: hi wins
+    {"hfA_Clamp", "my_model = hfA_Clamp(floor(x[1]), floor(x[2]), floor(x[3]));"},  // equal values
+    {"hfA_Clamp", "my_model = hfA_Clamp(x[1] * 0, x[2] * 0, x[3] * 0);"},  // +0 and -0: which one wins shows
+    {"hfA_Clamp", "my_model = hfA_Clamp(floor(x[1]) * 0, 0, floor(x[2]) * 0) + hfA_Clamp(x[3], 0, 0);"},
+    {"hfA_Wave", "my_model = hfA_Wave(x[2], 0.1, 0.9, 2) + hfA_Wave(x[1], 0, 360, 0.5);"},
+    {"hfA_Wave", "my_model = hfA_Wave(x[1], x[2], x[3], 3) + hfA_Wave(x[1], 0.9, 0.1, x[3]);"},  // c1 > c2
+    {"hfA_Wave", "my_model = hfA_Wave(x[1], x[2] * 0, x[3] * 0, 2);"},
+    {"hfA_Wave", "my_model = hfA_Wave(x[1], floor(x[2]) * 0, floor(x[3]), 0) + hfA_Wave(x[1], floor(x[2]), floor(x[3]), x[3]);"},
+    {"hfA_Gradient", "my_model = hfA_Gradient(x[1], 0.2, 0.8, -1, 1);"},
+    {"hfA_Gradient", "my_model = hfA_Gradient(x[1], x[2], x[3], floor(x[2]), floor(x[3]));"},  // vmin >= vmax
+    {"hfA_Gradient", "my_model = hfA_Gradient(x[1] * 0, x[2] * 0, x[3] * 0, 0, 1) + hfA_Gradient(x[1], 1, 0, 0.5, 0.5);"},
+    {"hfA_Gradient", "my_model = hfA_Gradient(floor(x[1]) * 0, x[2] * 0, floor(x[3]), 0, floor(x[3]));"},
+    {"hfA_NoiseG", "my_model = hfA_NoiseG(x, 0.7, 1.4) + hfA_NoiseG(x, 1.4, 0.7);"},
+    {"hfA_NoiseG", "my_model = hfA_NoiseG(x, 2 + x[1], 0.4 * x[2]);"},
+    {"hfA_NoiseG", "array y[4]; y[1] = x[1]; y[2] = x[2]; y[3] = x[3]; y[4] = 7;\n my_model = hfA_NoiseG(y, 3, 1);"},
+    {"hfA_NoiseG", "array y[2]; y[1] = x[1]; y[2] = x[2];\n my_model = hfA_NoiseG(y, 3, 1);"},
+    {"hfA_CheckerBoard", "array out[3], c1[3], c2[3], blk[3], gap[3]; out = [0, 0, 0]; c1 = [1, 0, 0]; c2 = [0, 0, 1]; blk = [1, 1, 1]; gap = [0.5, 0.5, 0.5];\n e = hfA_CheckerBoard(x, blk, gap, out, c1, c2);\n my_model = e + out[1] + 2 * out[2] + 3 * out[3];", 6},
+    {"hfA_CheckerBoard", "array out[2], c1[3], c2[3], blk[3], gap[3]; out = [9, 9]; c1[1] = x[3]; c1[2] = 0.5; c1[3] = 2; c2 = [0, 1, 2]; blk[1] = x[1]; blk[2] = 0.7; blk[3] = floor(x[3]); gap[1] = 0.5; gap[2] = x[2]; gap[3] = 0;\n e = hfA_CheckerBoard(x, blk, gap, out, c1, c2);\n my_model = e + out[1] + 2 * out[2];"},
+    {"hfA_CheckerBoard", "array out[4], c1[3], c2[3], blk[3], gap[4]; out = [9, 9, 9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1, 2]; blk = [0.3, 0.4, 0.5]; gap = [0.2, 0, 0.1, 5];\n e = hfA_CheckerBoard(x, blk, gap, out, c1, c2);\n my_model = e + out[1] + 2 * out[2] + 3 * out[3] + 4 * out[4];"},
+    {"hfA_CheckerBoard", "array out[3], c1[3], c2[2], blk[3], gap[3]; out = [9, 9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1]; blk = [1, 1, 1]; gap = [1, 1, 1];\n e = hfA_CheckerBoard(x, blk, gap, out, c1, c2);\n my_model = e + out[1] + 2 * out[2] + 3 * out[3];"},  // colour sizes differ: 1, out untouched
+    {"hfA_CheckerBoard", "array out[3], c1[3], c2[3], blk[2], gap[3]; out = [9, 9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1, 2]; blk = [1, 1]; gap = [1, 1, 1];\n e = hfA_CheckerBoard(x, blk, gap, out, c1, c2);\n my_model = e + out[1];"},  // sentinel
+    {"hfA_CheckerBoard", "array out[3], c1[3], c2[3], blk[3], gap[3]; out = [9, 9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1, 2]; blk = [1, -1, 1]; gap = [1, 1, 1];\n e = hfA_CheckerBoard(x, blk, gap, out, c1, c2);\n my_model = e + out[1];"},  // period 0: sentinel
+    {"hfA_Wall", "array out[3], c1[3], c2[3], br[3], sp[3]; out = [0, 0, 0]; c1 = [0.8, 0.3, 0.2]; c2 = [0.6, 0.6, 0.6]; br = [0.8, 0.3, 0.4]; sp = [0.05, 0.05, 0.05];\n e = hfA_Wall(x, br, sp, out, c1, c2);\n my_model = e + out[1] + 2 * out[2] + 3 * out[3];", 6},
+    {"hfA_Wall", "array out[3], c1[2], c2[4], br[4], sp[3]; out = [9, 9, 9]; c1 = [1, 0.5]; c2[1] = 0; c2[2] = 1; c2[3] = x[3]; c2[4] = 3; br[1] = 0.5 + x[1]; br[2] = 0.3; br[3] = floor(x[3]) * 0.5; br[4] = x[2]; sp[1] = x[2] * 0.1; sp[2] = -0.1; sp[3] = 0.05;\n e = hfA_Wall(x, br, sp, out, c1, c2);\n my_model = e + out[1] + 2 * out[2] + 3 * out[3];"},
+    {"hfA_Wall", "array out[2], c1[3], c2[3], br[4], sp[3]; out = [9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1, 2]; br = [0.25, 0.1, 0.2, 0]; sp = [0, 0.02, 0];\n e = hfA_Wall(x, br, sp, out, c1, c2);\n my_model = e + out[1] + 2 * out[2];", 40},
+    {"hfA_Wall", "array out[3], c1[3], c2[3], br[3], sp[2]; out = [9, 9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1, 2]; br = [1, 1, 1]; sp = [1, 1];\n e = hfA_Wall(x, br, sp, out, c1, c2);\n my_model = e + out[1];"},  // sentinel
+    {"hfA_Wall", "array out[3], c1[3], c2[3], br[3], sp[3]; out = [9, 9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1, 2]; br = [1, 0, 1]; sp = [1, -1, 1];\n e = hfA_Wall(x, br, sp, out, c1, c2);\n my_model = e + out[1];"},  // period 0: sentinel
     {"hfSpaceMapExp", "array y[3], s0[3], t0[3], r0[3]; y[1] = x[1]; y[2] = x[2]; y[3] = x[3]; s0 = [0, 0, 0]; t0[1] = 0.5; t0[2] = 0.2; t0[3] = x[3]; r0 = [1, 0.5, 1];\n t = hfSpaceMapExp(y, s0, t0, r0);\n my_model = 1 - y[1] * y[1] - 2 * y[2] * y[2] - 3 * y[3] * y[3];"},
 };
 
@@ -253,6 +282,43 @@ TEST(Lower, EveryExpansionAgreesWithItsKernel) {
   }
   EXPECT_GE(covered.size(), 55u);
   EXPECT_GT(errors, 500);  // the error paths were reached
+}
+
+// NaN and infinite arguments (n = inf - inf, q = +-inf for x[1] != 0), which the interval
+// check above cannot take: fmin/fmax give the other operand for one NaN, and a NaN result is
+// the texturing error, in both forms and in the batch evaluator.
+TEST(Lower, TextureFunctionsTakeNaNAsTheirKernels) {
+  const char* kBodies[][3] = {  // function, arrays, statements
+      {"hfA_Clamp", "", "my_model = hfA_Clamp(n, x[2], x[3]) + hfA_Clamp(x[1], n, x[3]) + hfA_Clamp(x[1], x[2], n);"},
+      {"hfA_Clamp", "", "my_model = hfA_Clamp(q, -q, x[3]) + hfA_Clamp(x[1], q, -q) + hfA_Clamp(n, n, x[3]);"},
+      {"hfA_Clamp", "", "my_model = hfA_Clamp(n, n, n);"},  // NaN: the error
+      {"hfA_Wave", "", "my_model = hfA_Wave(x[1], n, x[3], 2) + hfA_Wave(x[1], x[2], n, 2) + hfA_Wave(x[1], q, x[2], 2);"},
+      {"hfA_Wave", "", "my_model = hfA_Wave(q, 0.1, 0.9, 2);"},
+      {"hfA_Gradient", "", "my_model = hfA_Gradient(x[1], 0, 1, n, 1) + hfA_Gradient(q, x[2], x[3], -1, 1);"},
+      {"hfA_NoiseG", "array y[3];", "y[1] = x[1]; y[2] = q; y[3] = x[3];\n my_model = hfA_NoiseG(y, 1, 1) + hfA_NoiseG(x, 1, n);"},
+      {"hfA_CheckerBoard", "array out[3], c1[3], c2[3], blk[3], gap[3];", "out = [0, 0, 0]; c1 = [1, 0, 0]; c2[1] = n; c2[2] = 0; c2[3] = 1; blk = [1, 1, 1]; gap[1] = 0.5; gap[2] = q; gap[3] = 0.5;\n e = hfA_CheckerBoard(x, blk, gap, out, c1, c2);\n my_model = e + out[1];"},
+      {"hfA_Wall", "array out[3], c1[3], c2[3], br[3], sp[3], y[3];", "y[1] = x[1]; y[2] = q; y[3] = x[3]; out = [0, 0, 0]; c1 = [1, 0, 0]; c2 = [0, 0, 1]; br[1] = n; br[2] = 0.3; br[3] = 0.4; sp = [0.05, 0.05, 0.05];\n e = hfA_Wall(y, br, sp, out, c1, c2);\n my_model = e + out[1];"},
+  };
+  std::mt19937 rng(777);
+  std::uniform_real_distribution<double> u(-2.5, 2.5);
+  int errors = 0;
+  for (const auto& [fn, arrays, body] : kBodies) {
+    const std::string text =
+        std::string("my_model(x[3], a[1])\n{\n ") + arrays + "\n q = x[1] * 1e300 * 1e300; n = q - q;\n " + body + "\n}\n";
+    CompileOptions on, off;
+    off.lower = false;
+    Compiled lowered = compile_text(text, on), native = compile_text(text, off);
+    ASSERT_TRUE(lowered.tape && native.tape) << body << "\n" << lowered.messages << native.messages;
+    EXPECT_EQ(calls_of(*lowered.tape, lib::find(fn)), 0) << body;
+    std::vector<std::vector<double>> pts(50, std::vector<double>(3));
+    for (auto& p : pts)
+      for (double& v : p) v = u(rng);
+    pts.push_back({0, 0, 0});
+    pts.push_back({0, 1, -1});
+    compare_points(*native.tape, *lowered.tape, pts, body, errors);
+    compare_batch(lowered.tape, pts, body);
+  }
+  EXPECT_GT(errors, 50);  // the NaN results were reached
 }
 
 // A certain error (constant arguments) stays a native call, which reports it at runtime.

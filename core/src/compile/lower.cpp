@@ -17,7 +17,7 @@ struct Entry {
 
 // By canonical name (lib::Function::name). Absent: no expansion (iterative, table-driven
 // or too large: hfDEllipsoid, the SARDF quartics, hfBezierVolume, hfConvArc/Triangle/Mesh,
-// and the texturing functions built on std::hypot, fmin/fmax or tables).
+// and the texturing functions built on std::hypot, noise tables, colour spaces or lookup tables).
 constexpr Entry kLowerings[] = {
     {"hfSphere", lower_sphere},
     {"hfEllipsoid", lower_ellipsoid},
@@ -78,6 +78,12 @@ constexpr Entry kLowerings[] = {
     {"hfA_SetColor", lower_a_set_color},
     {"hfA_Lerp", lower_a_interpolate<false>},
     {"hfA_Cerp", lower_a_interpolate<true>},
+    {"hfA_Clamp", lower_a_clamp},
+    {"hfA_Wave", lower_a_wave},
+    {"hfA_Gradient", lower_a_gradient},
+    {"hfA_NoiseG", lower_a_noise_g},
+    {"hfA_CheckerBoard", lower_a_checker_board},
+    {"hfA_Wall", lower_a_wall},
 };
 
 }  // namespace

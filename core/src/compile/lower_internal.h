@@ -65,6 +65,10 @@ struct Ops {
   void result_not_nan(int v) { require(not_nan(v), "library function: the result is not a number for these arguments"); }
 };
 
+// kern::gardner_series (frep_noise.cpp) at the first three elements of x: the product of
+// hfNoiseG, which hfA_NoiseG rescales (lower_primitives.cpp).
+int gardner_series(Ops& o, const std::vector<int>& x, int a1, int freq, int phase);
+
 using Args = std::vector<LoweredArg>;
 // One expansion: fills `result` (F) or the 'w' elements; false leaves the call native.
 using Lowering = bool (*)(Ops& o, Args& args, int& result);
@@ -108,5 +112,11 @@ bool lower_a_smooth_step(Ops&, Args&, int&);
 bool lower_a_modulo(Ops&, Args&, int&);
 bool lower_a_set_color(Ops&, Args&, int&);
 template <bool Smooth> bool lower_a_interpolate(Ops&, Args&, int&);
+bool lower_a_clamp(Ops&, Args&, int&);
+bool lower_a_wave(Ops&, Args&, int&);
+bool lower_a_gradient(Ops&, Args&, int&);
+bool lower_a_noise_g(Ops&, Args&, int&);
+bool lower_a_checker_board(Ops&, Args&, int&);
+bool lower_a_wall(Ops&, Args&, int&);
 
 }  // namespace hfx::lowering

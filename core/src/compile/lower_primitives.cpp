@@ -214,17 +214,18 @@ bool lower_soft(Ops& o, Args& a, int& result) {
   return finish(o, -1, o.sub(sum, a[5].value), result);
 }
 
-bool lower_noise_g(Ops& o, Args& a, int& result) {
-  if (a[0].elements.size() != 3) return sentinel(o, result);
-  const auto& x = a[0].elements;
-  const int a1 = a[1].value, a2 = a[2].value, phase = a[3].value;
-  const int fx = o.mul(a2, x[0]), fy = o.mul(a2, x[1]), fz = o.mul(a2, x[2]);
+int gardner_series(Ops& o, const std::vector<int>& x, int a1, int freq, int phase) {
+  const int fx = o.mul(freq, x[0]), fy = o.mul(freq, x[1]), fz = o.mul(freq, x[2]);
   const int sx = o.op(Op::Sin, fx), sy = o.op(Op::Sin, fy), sz = o.op(Op::Sin, fz);
   const int a1d = o.div(a1, o.c(1.17));
   auto second = [&](int f, int s) { return o.mul(a1d, o.op(Op::Sin, o.add(o.div(f, o.c(1.35)), o.mul(phase, s)))); };
   const int sx2 = second(fx, sz), sy2 = second(fy, sx), sz2 = second(fz, sy);
-  const int v = o.mul(o.mul(o.add(o.mul(a1, sx), sx2), o.add(o.mul(a1, sy), sy2)), o.add(o.mul(a1, sz), sz2));
-  return finish(o, -1, v, result);
+  return o.mul(o.mul(o.add(o.mul(a1, sx), sx2), o.add(o.mul(a1, sy), sy2)), o.add(o.mul(a1, sz), sz2));
+}
+
+bool lower_noise_g(Ops& o, Args& a, int& result) {
+  if (a[0].elements.size() != 3) return sentinel(o, result);
+  return finish(o, -1, gardner_series(o, a[0].elements, a[1].value, a[2].value, a[3].value), result);
 }
 
 // hfSawtooth(t, n, a, f): unrolled when n is a compile-time constant of at most 64 terms.

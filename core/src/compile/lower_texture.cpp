@@ -1,9 +1,14 @@
-// Expansions of the simplest texturing kernels (texture_math.cpp, texture_color.cpp).
-// hfA_Clamp and hfA_Wave stay native: std::fmin/fmax treat NaN and -0 unlike Op::Min/Max.
+// Expansions of the texturing kernels made of arithmetic and comparisons (texture_math.cpp,
+// texture_color.cpp, texture_blend.cpp, texture_pattern.cpp, texture_noise.cpp). std::fmin
+// and std::fmax, which treat NaN and -0 unlike Op::Min/Max, are spelt out with selects.
+#include <cmath>
+
 #include "lower_internal.h"
 
 namespace hfx::lowering {
 namespace {
+
+using lib::kSentinel;
 
 // guarded<> in texture_table.cpp: neither the value nor any element of a 'w' array may be NaN.
 bool tex_done(Ops& o, int value, const std::vector<int>* out, int& result) {
@@ -21,7 +26,105 @@ int smooth01(Ops& o, int t) {
   return o.select(o.gt(t, zero), o.select(o.ge(t, one), one, o.mul(o.mul(t, t), o.sub(o.c(3), o.mul(o.c(2), t)))), zero);
 }
 
+int is_nan(Ops& o, int v) { return o.not_(o.not_nan(v)); }
+
+// std::fmin and std::fmax as glibc computes them (minsd/maxsd plus a NaN fix): a where a < b
+// (a > b) or b is NaN, else b, so equal values (also 0 and -0) give b and a NaN the other.
+int fmin(Ops& o, int a, int b) { return o.select(o.or_(o.lt(a, b), is_nan(o, b)), a, b); }
+int fmax(Ops& o, int a, int b) { return o.select(o.or_(o.gt(a, b), is_nan(o, b)), a, b); }
+
+// tex::cell_of (texture_pattern.cpp): the offset c - k p in the cell k = floor(c / p).
+int cell_offset(Ops& o, int c, int p, int* k = nullptr) {
+  const int cell = o.op(Op::Floor, o.div(c, p));
+  if (k) *k = cell;
+  return o.sub(c, o.mul(cell, p));
+}
+
+// 0 < v < hi
+int strictly_within(Ops& o, int v, int hi) { return o.and_(o.gt(v, o.c(0)), o.lt(v, hi)); }
+
 }  // namespace
+
+// fmin(fmax(f, a), b)
+bool lower_a_clamp(Ops& o, Args& a, int& result) {
+  return tex_done(o, fmin(o, fmax(o, a[0].value, a[1].value), a[2].value), nullptr, result);
+}
+
+// lo + t (hi - lo), t = (1 + sin(freq v)) / 2, lo = fmin(c1, c2), hi = fmax(c1, c2)
+bool lower_a_wave(Ops& o, Args& a, int& result) {
+  const int v = a[0].value, c1 = a[1].value, c2 = a[2].value, freq = a[3].value;
+  const int t = o.mul(o.c(0.5), o.add(o.c(1), o.op(Op::Sin, o.mul(freq, v))));
+  const int lo = fmin(o, c1, c2), hi = fmax(o, c1, c2);
+  return tex_done(o, o.add(lo, o.mul(t, o.sub(hi, lo))), nullptr, result);
+}
+
+// c1 + (c2 - c1) t, t = (v - vmin) / (vmax - vmin) clamped to [0, 1]; a step at vmin if vmin == vmax.
+bool lower_a_gradient(Ops& o, Args& a, int& result) {
+  const int v = a[0].value, c1 = a[1].value, c2 = a[2].value, vmin = a[3].value, vmax = a[4].value;
+  const int zero = o.c(0), one = o.c(1);
+  const int den = o.sub(vmax, vmin);
+  int t = o.select(o.exactly(den, zero), o.select(o.lt(v, vmin), zero, one), o.div(o.sub(v, vmin), den));
+  t = o.select(o.lt(t, zero), zero, t);
+  t = o.select(o.gt(t, one), one, t);
+  return tex_done(o, o.add(c1, o.mul(o.sub(c2, c1), t)), nullptr, result);
+}
+
+// (gardner_series(x, 1, freq, phase) + c) / (2c), c = (2.17/1.17)^3; the sentinel if x has
+// fewer than 3 elements.
+bool lower_a_noise_g(Ops& o, Args& a, int& result) {
+  if (a[0].elements.size() < 3) return tex_done(o, o.c(kSentinel), nullptr, result);
+  const double c = std::pow(2.17 / 1.17, 3);  // the very expression of tex::noise_g
+  const int series = gardner_series(o, a[0].elements, o.c(1), a[1].value, a[2].value);
+  return tex_done(o, o.div(o.add(series, o.c(c)), o.c(2 * c)), nullptr, result);
+}
+
+// hfA_CheckerBoard(x, blk, gap, out, cBlock, cGap): out = cBlock where the offset in the cell
+// of size blk[i] + gap[i] lies in (0, blk[i]) on every axis, else cGap (only when both colours
+// have the same size); the sentinel, out untouched, for short arrays or a period not > 0.
+bool lower_a_checker_board(Ops& o, Args& a, int& result) {
+  const auto &x = a[0].elements, &blk = a[1].elements, &gap = a[2].elements;
+  const auto &cb = a[4].elements, &cg = a[5].elements;
+  auto& out = a[3].elements;
+  if (x.size() < 3 || blk.size() < 3 || gap.size() < 3) return tex_done(o, o.c(kSentinel), &out, result);
+  if (cb.size() != cg.size()) return tex_done(o, o.c(1), &out, result);
+  int bad = o.c(0), inside = o.c(1);
+  for (int i = 0; i < 3; ++i) {
+    const int p = o.add(blk[i], gap[i]);
+    bad = o.or_(bad, o.not_(o.gt(p, o.c(0))));
+    inside = o.and_(inside, strictly_within(o, cell_offset(o, x[i], p), blk[i]));
+  }
+  for (size_t i = 0; i < out.size() && i < cb.size(); ++i) out[i] = o.select(bad, out[i], o.select(inside, cb[i], cg[i]));
+  return tex_done(o, o.select(bad, o.c(kSentinel), o.c(1)), &out, result);
+}
+
+// hfA_Wall(x, bricks, space, out, cBrick, cSpace): as tex::wall. Its odd course test
+// fabs(fmod(j + k, 2)) == 1 on the integer n = j + k (a sum of floors; inf or NaN at worst) is
+// |n/2 - trunc(n/2)| == 1/2: n/2 is exact, and every n beyond 2^53 is even for both.
+bool lower_a_wall(Ops& o, Args& a, int& result) {
+  const auto &x = a[0].elements, &bricks = a[1].elements, &space = a[2].elements;
+  const auto &cb = a[4].elements, &cs = a[5].elements;
+  auto& out = a[3].elements;
+  if (x.size() < 3 || bricks.size() < 3 || space.size() < 3) return tex_done(o, o.c(kSentinel), &out, result);
+  const int zero = o.c(0);
+  int b[3], p[3], bad = zero;
+  for (int i = 0; i < 3; ++i) {
+    b[i] = fmax(o, bricks[i], zero);
+    p[i] = o.add(b[i], fmax(o, space[i], zero));
+    bad = o.or_(bad, o.not_(o.ge(p[i], o.c(lib::kEps))));
+  }
+  const int stagger = bricks.size() >= 4 ? bricks[3] : o.c(0.5);
+  int j, k;
+  const int ly = cell_offset(o, x[1], p[1], &j), lz = cell_offset(o, x[2], p[2], &k);
+  const int odd = o.exactly(o.abs(o.op(Op::Frac, o.div(o.add(j, k), o.c(2)))), o.c(0.5));
+  const int lx = cell_offset(o, o.add(x[0], o.select(odd, o.mul(stagger, p[0]), zero)), p[0]);
+  const int brick =
+      o.and_(o.and_(strictly_within(o, lx, b[0]), strictly_within(o, ly, b[1])), strictly_within(o, lz, b[2]));
+  for (size_t i = 0; i < out.size() && (i < cb.size() || i < cs.size()); ++i) {
+    const int in_brick = i < cb.size() ? cb[i] : out[i], in_mortar = i < cs.size() ? cs[i] : out[i];
+    out[i] = o.select(bad, out[i], o.select(brick, in_brick, in_mortar));
+  }
+  return tex_done(o, o.select(bad, o.c(kSentinel), brick), &out, result);
+}
 
 // (f < a) ? 0 : 1
 bool lower_a_step(Ops& o, Args& a, int& result) {
