@@ -20,7 +20,8 @@ using namespace hfx::test;
 namespace {
 
 // Expanded into tape ops by core/src/compile/lower.cpp: their interval forms are those of
-// the ops (docs/architecture.md, "Interval forms of library calls").
+// the ops (docs/architecture.md, "Interval forms of library calls"). Those that keep a form
+// of their own (for tapes compiled with CompileOptions::lower = false) are tested unlowered.
 const std::set<std::string> kExpanded = {
     "hfSphere", "hfEllipsoid", "hfCylinderX", "hfCylinderY", "hfCylinderZ", "hfEllCylX", "hfEllCylY", "hfEllCylZ",
     "hfTorusX", "hfTorusY", "hfTorusZ", "hfBlock", "hfConeX", "hfConeY", "hfConeZ", "hfEllConeX", "hfEllConeY",
@@ -29,7 +30,8 @@ const std::set<std::string> kExpanded = {
     "hfDTorusY", "hfDTorusZ", "hfShift3D", "hfScale3D", "hfRotate3DX", "hfRotate3DY", "hfRotate3DZ", "hfTwistX",
     "hfTwistY", "hfTwistZ", "hfStretch3D", "hfTaperX", "hfTaperY", "hfTaperZ", "hfSpaceMapCubic", "hfSpaceMapExp",
     "hfBlendUni", "hfBlendInt", "hfA_Step", "hfA_Pulse", "hfA_Floor", "hfA_SmoothStep", "hfA_Modulo",
-    "hfA_SetColor", "hfA_Lerp", "hfA_Cerp"};
+    "hfA_SetColor", "hfA_Lerp", "hfA_Cerp", "hfA_Clamp", "hfA_Wave", "hfA_Gradient", "hfA_NoiseG",
+    "hfA_CheckerBoard"};
 // Native, without an interval form (all of the reals, may fail): none today.
 const std::set<std::string> kNoIntervalForm = {};
 
@@ -149,7 +151,9 @@ bool has_native_call(const Tape& t, const char* fn) {
 // Random boxes of sizes 1e-6 .. 4, some flat in some coordinates, a quarter of them centred
 // on (or next to) a singular point; points at corners and inside.
 void check_case(const Case& c, unsigned seed, int boxes = 300, int points = 24) {
-  Compiled comp = compile_text(model(c));
+  CompileOptions options;
+  options.lower = !kExpanded.count(c.fn);
+  Compiled comp = compile_text(model(c), options);
   ASSERT_TRUE(comp.tape) << c.fn << ":\n" << comp.messages;
   ASSERT_TRUE(has_native_call(*comp.tape, c.fn)) << c.fn << " is no longer a native call in its test model";
   const Tape& tape = *comp.tape;
@@ -203,8 +207,8 @@ TEST(IntervalCalls, EveryNativeFunctionHasAFormAndATestCase) {
   for (const Case& c : kCases) cased.insert(c.fn);
   for (const lib::Function& f : lib::functions()) {
     const std::string name = f.name;
-    if (kExpanded.count(name)) {
-      EXPECT_FALSE(cased.count(name)) << name << " is expanded into ops: its test case would not reach a Call";
+    if (kExpanded.count(name) && !f.interval) {
+      EXPECT_FALSE(cased.count(name)) << name << " is expanded into ops without a form of its own: its case tests nothing";
       continue;
     }
     if (kNoIntervalForm.count(name)) {
@@ -234,9 +238,9 @@ TEST(IntervalCalls, CorpusModelsWithCallsAreCulled) {
     const char* file;
     double a;
   };
+  // (attr_toolbox.hf with a = 4, 7, 9 is all ops now: CheckerBoard, Clamp, NoiseG, Wave are expanded.)
   const Model models[] = {{"attr_hsv_noise.hf", 0}, {"attr_union_wave.hf", 0}, {"attr_toolbox.hf", 2},
-                          {"attr_toolbox.hf", 3},   {"attr_toolbox.hf", 4},    {"attr_toolbox.hf", 5},
-                          {"attr_toolbox.hf", 7},   {"attr_toolbox.hf", 9}};
+                          {"attr_toolbox.hf", 3},   {"attr_toolbox.hf", 5}};
   for (const Model& m : models) {
     SCOPED_TRACE(std::string(m.file) + " a=" + std::to_string(m.a));
     std::vector<Diagnostic> diags;

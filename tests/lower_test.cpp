@@ -163,11 +163,6 @@ const Case kCases[] = {
     {"hfA_CheckerBoard", "array out[3], c1[3], c2[2], blk[3], gap[3]; out = [9, 9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1]; blk = [1, 1, 1]; gap = [1, 1, 1];\n e = hfA_CheckerBoard(x, blk, gap, out, c1, c2);\n my_model = e + out[1] + 2 * out[2] + 3 * out[3];"},  // colour sizes differ: 1, out untouched
     {"hfA_CheckerBoard", "array out[3], c1[3], c2[3], blk[2], gap[3]; out = [9, 9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1, 2]; blk = [1, 1]; gap = [1, 1, 1];\n e = hfA_CheckerBoard(x, blk, gap, out, c1, c2);\n my_model = e + out[1];"},  // sentinel
     {"hfA_CheckerBoard", "array out[3], c1[3], c2[3], blk[3], gap[3]; out = [9, 9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1, 2]; blk = [1, -1, 1]; gap = [1, 1, 1];\n e = hfA_CheckerBoard(x, blk, gap, out, c1, c2);\n my_model = e + out[1];"},  // period 0: sentinel
-    {"hfA_Wall", "array out[3], c1[3], c2[3], br[3], sp[3]; out = [0, 0, 0]; c1 = [0.8, 0.3, 0.2]; c2 = [0.6, 0.6, 0.6]; br = [0.8, 0.3, 0.4]; sp = [0.05, 0.05, 0.05];\n e = hfA_Wall(x, br, sp, out, c1, c2);\n my_model = e + out[1] + 2 * out[2] + 3 * out[3];", 6},
-    {"hfA_Wall", "array out[3], c1[2], c2[4], br[4], sp[3]; out = [9, 9, 9]; c1 = [1, 0.5]; c2[1] = 0; c2[2] = 1; c2[3] = x[3]; c2[4] = 3; br[1] = 0.5 + x[1]; br[2] = 0.3; br[3] = floor(x[3]) * 0.5; br[4] = x[2]; sp[1] = x[2] * 0.1; sp[2] = -0.1; sp[3] = 0.05;\n e = hfA_Wall(x, br, sp, out, c1, c2);\n my_model = e + out[1] + 2 * out[2] + 3 * out[3];"},
-    {"hfA_Wall", "array out[2], c1[3], c2[3], br[4], sp[3]; out = [9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1, 2]; br = [0.25, 0.1, 0.2, 0]; sp = [0, 0.02, 0];\n e = hfA_Wall(x, br, sp, out, c1, c2);\n my_model = e + out[1] + 2 * out[2];", 40},
-    {"hfA_Wall", "array out[3], c1[3], c2[3], br[3], sp[2]; out = [9, 9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1, 2]; br = [1, 1, 1]; sp = [1, 1];\n e = hfA_Wall(x, br, sp, out, c1, c2);\n my_model = e + out[1];"},  // sentinel
-    {"hfA_Wall", "array out[3], c1[3], c2[3], br[3], sp[3]; out = [9, 9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1, 2]; br = [1, 0, 1]; sp = [1, -1, 1];\n e = hfA_Wall(x, br, sp, out, c1, c2);\n my_model = e + out[1];"},  // period 0: sentinel
     {"hfSpaceMapExp", "array y[3], s0[3], t0[3], r0[3]; y[1] = x[1]; y[2] = x[2]; y[3] = x[3]; s0 = [0, 0, 0]; t0[1] = 0.5; t0[2] = 0.2; t0[3] = x[3]; r0 = [1, 0.5, 1];\n t = hfSpaceMapExp(y, s0, t0, r0);\n my_model = 1 - y[1] * y[1] - 2 * y[2] * y[2] - 3 * y[3] * y[3];"},
 };
 
@@ -297,7 +292,6 @@ TEST(Lower, TextureFunctionsTakeNaNAsTheirKernels) {
       {"hfA_Gradient", "", "my_model = hfA_Gradient(x[1], 0, 1, n, 1) + hfA_Gradient(q, x[2], x[3], -1, 1);"},
       {"hfA_NoiseG", "array y[3];", "y[1] = x[1]; y[2] = q; y[3] = x[3];\n my_model = hfA_NoiseG(y, 1, 1) + hfA_NoiseG(x, 1, n);"},
       {"hfA_CheckerBoard", "array out[3], c1[3], c2[3], blk[3], gap[3];", "out = [0, 0, 0]; c1 = [1, 0, 0]; c2[1] = n; c2[2] = 0; c2[3] = 1; blk = [1, 1, 1]; gap[1] = 0.5; gap[2] = q; gap[3] = 0.5;\n e = hfA_CheckerBoard(x, blk, gap, out, c1, c2);\n my_model = e + out[1];"},
-      {"hfA_Wall", "array out[3], c1[3], c2[3], br[3], sp[3], y[3];", "y[1] = x[1]; y[2] = q; y[3] = x[3]; out = [0, 0, 0]; c1 = [1, 0, 0]; c2 = [0, 0, 1]; br[1] = n; br[2] = 0.3; br[3] = 0.4; sp = [0.05, 0.05, 0.05];\n e = hfA_Wall(y, br, sp, out, c1, c2);\n my_model = e + out[1];"},
   };
   std::mt19937 rng(777);
   std::uniform_real_distribution<double> u(-2.5, 2.5);

@@ -117,6 +117,5 @@ bool lower_a_wave(Ops&, Args&, int&);
 bool lower_a_gradient(Ops&, Args&, int&);
 bool lower_a_noise_g(Ops&, Args&, int&);
 bool lower_a_checker_board(Ops&, Args&, int&);
-bool lower_a_wall(Ops&, Args&, int&);
 
 }  // namespace hfx::lowering
