@@ -31,7 +31,7 @@ const std::set<std::string> kExpanded = {
     "hfTwistY", "hfTwistZ", "hfStretch3D", "hfTaperX", "hfTaperY", "hfTaperZ", "hfSpaceMapCubic", "hfSpaceMapExp",
     "hfBlendUni", "hfBlendInt", "hfA_Step", "hfA_Pulse", "hfA_Floor", "hfA_SmoothStep", "hfA_Modulo",
     "hfA_SetColor", "hfA_Lerp", "hfA_Cerp", "hfA_Clamp", "hfA_Wave", "hfA_Gradient", "hfA_NoiseG",
-    "hfA_CheckerBoard"};
+    "hfA_CheckerBoard", "hfA_Wall"};
 // Native, without an interval form (all of the reals, may fail): none today.
 const std::set<std::string> kNoIntervalForm = {};
 

@@ -2,12 +2,14 @@
 // kernels: values, sentinels and error messages; the expansions leave no Call behind, and
 // the batch and interval evaluators agree with the scalar one on the expanded tapes.
 #include <cmath>
+#include <limits>
 #include <random>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "hfx/batch.h"
+#include "hfx/compile.h"
 #include "hfx/interval.h"
 #include "hfx/library.h"
 #include "test_util.h"
@@ -139,7 +141,7 @@ const Case kCases[] = {
     {"hfA_Lerp", "array o[3], c1[3], c2[2]; o = [9, 9, 9]; c1 = [1, 0.5, 0]; c2[1] = 0; c2[2] = x[3];\n t = hfA_Lerp(o, c1, c2, x[1], -1, 1);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
     {"hfA_Lerp", "array o[2], c1[3], c2[3]; o = [9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1, 2];\n t = hfA_Lerp(o, c1, c2, x[1], floor(x[2]), floor(x[3]));\n my_model = t + o[1] + 2 * o[2];"},
     {"hfA_Cerp", "array o[3], c1[3], c2[3]; o = [9, 9, 9]; c1 = [1, 0.5, 0]; c2[1] = 0; c2[2] = 1; c2[3] = x[2];\n t = hfA_Cerp(o, c1, c2, x[1], floor(x[3]), 1);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
-    // lower_texture.cpp: Clamp, Wave, Gradient, NoiseG, CheckerBoard
+    // lower_texture.cpp: Clamp, Wave, Gradient, NoiseG, CheckerBoard, Wall
     {"hfA_Clamp", "my_model = hfA_Clamp(x[1], -1, 1) + 10 * hfA_Clamp(x[2], x[3], 0.5);"},
     {"hfA_Clamp", "my_model = hfA_Clamp(x[1], x[2], x[3]);"},  // lo > hi: hi wins
     {"hfA_Clamp", "my_model = hfA_Clamp(floor(x[1]), floor(x[2]), floor(x[3]));"},  // equal values
@@ -163,6 +165,11 @@ const Case kCases[] = {
     {"hfA_CheckerBoard", "array out[3], c1[3], c2[2], blk[3], gap[3]; out = [9, 9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1]; blk = [1, 1, 1]; gap = [1, 1, 1];\n e = hfA_CheckerBoard(x, blk, gap, out, c1, c2);\n my_model = e + out[1] + 2 * out[2] + 3 * out[3];"},  // colour sizes differ: 1, out untouched
     {"hfA_CheckerBoard", "array out[3], c1[3], c2[3], blk[2], gap[3]; out = [9, 9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1, 2]; blk = [1, 1]; gap = [1, 1, 1];\n e = hfA_CheckerBoard(x, blk, gap, out, c1, c2);\n my_model = e + out[1];"},  // sentinel
     {"hfA_CheckerBoard", "array out[3], c1[3], c2[3], blk[3], gap[3]; out = [9, 9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1, 2]; blk = [1, -1, 1]; gap = [1, 1, 1];\n e = hfA_CheckerBoard(x, blk, gap, out, c1, c2);\n my_model = e + out[1];"},  // period 0: sentinel
+    {"hfA_Wall", "array out[3], c1[3], c2[3], br[3], sp[3]; out = [0, 0, 0]; c1 = [0.8, 0.3, 0.2]; c2 = [0.6, 0.6, 0.6]; br = [0.8, 0.3, 0.4]; sp = [0.05, 0.05, 0.05];\n e = hfA_Wall(x, br, sp, out, c1, c2);\n my_model = e + out[1] + 2 * out[2] + 3 * out[3];", 6},
+    {"hfA_Wall", "array out[3], c1[2], c2[4], br[4], sp[3]; out = [9, 9, 9]; c1 = [1, 0.5]; c2[1] = 0; c2[2] = 1; c2[3] = x[3]; c2[4] = 3; br[1] = 0.5 + x[1]; br[2] = 0.3; br[3] = floor(x[3]) * 0.5; br[4] = x[2]; sp[1] = x[2] * 0.1; sp[2] = -0.1; sp[3] = 0.05;\n e = hfA_Wall(x, br, sp, out, c1, c2);\n my_model = e + out[1] + 2 * out[2] + 3 * out[3];"},
+    {"hfA_Wall", "array out[2], c1[3], c2[3], br[4], sp[3]; out = [9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1, 2]; br = [0.25, 0.1, 0.2, 0]; sp = [0, 0.02, 0];\n e = hfA_Wall(x, br, sp, out, c1, c2);\n my_model = e + out[1] + 2 * out[2];", 40},
+    {"hfA_Wall", "array out[3], c1[3], c2[3], br[3], sp[2]; out = [9, 9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1, 2]; br = [1, 1, 1]; sp = [1, 1];\n e = hfA_Wall(x, br, sp, out, c1, c2);\n my_model = e + out[1];"},  // sentinel
+    {"hfA_Wall", "array out[3], c1[3], c2[3], br[3], sp[3]; out = [9, 9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1, 2]; br = [1, 0, 1]; sp = [1, -1, 1];\n e = hfA_Wall(x, br, sp, out, c1, c2);\n my_model = e + out[1];"},  // period 0: sentinel
     {"hfSpaceMapExp", "array y[3], s0[3], t0[3], r0[3]; y[1] = x[1]; y[2] = x[2]; y[3] = x[3]; s0 = [0, 0, 0]; t0[1] = 0.5; t0[2] = 0.2; t0[3] = x[3]; r0 = [1, 0.5, 1];\n t = hfSpaceMapExp(y, s0, t0, r0);\n my_model = 1 - y[1] * y[1] - 2 * y[2] * y[2] - 3 * y[3] * y[3];"},
 };
 
@@ -292,6 +299,7 @@ TEST(Lower, TextureFunctionsTakeNaNAsTheirKernels) {
       {"hfA_Gradient", "", "my_model = hfA_Gradient(x[1], 0, 1, n, 1) + hfA_Gradient(q, x[2], x[3], -1, 1);"},
       {"hfA_NoiseG", "array y[3];", "y[1] = x[1]; y[2] = q; y[3] = x[3];\n my_model = hfA_NoiseG(y, 1, 1) + hfA_NoiseG(x, 1, n);"},
       {"hfA_CheckerBoard", "array out[3], c1[3], c2[3], blk[3], gap[3];", "out = [0, 0, 0]; c1 = [1, 0, 0]; c2[1] = n; c2[2] = 0; c2[3] = 1; blk = [1, 1, 1]; gap[1] = 0.5; gap[2] = q; gap[3] = 0.5;\n e = hfA_CheckerBoard(x, blk, gap, out, c1, c2);\n my_model = e + out[1];"},
+      {"hfA_Wall", "array out[3], c1[3], c2[3], br[3], sp[3], y[3];", "y[1] = x[1]; y[2] = q; y[3] = x[3]; out = [0, 0, 0]; c1 = [1, 0, 0]; c2 = [0, 0, 1]; br[1] = n; br[2] = 0.3; br[3] = 0.4; sp = [0.05, 0.05, 0.05];\n e = hfA_Wall(y, br, sp, out, c1, c2);\n my_model = e + out[1];"},
   };
   std::mt19937 rng(777);
   std::uniform_real_distribution<double> u(-2.5, 2.5);
@@ -313,6 +321,38 @@ TEST(Lower, TextureFunctionsTakeNaNAsTheirKernels) {
     compare_batch(lowered.tape, pts, body);
   }
   EXPECT_GT(errors, 50);  // the NaN results were reached
+}
+
+int count_op(const Tape& t, Op op) {
+  int n = 0;
+  for (const Instr& in : t.code) n += in.op == op;
+  return n;
+}
+
+// A texturing expansion's NaN check goes with its outputs, as a native call's errors go with
+// the call: an unused hfA_Wave leaves nothing behind, a used one keeps its check, and the
+// tape of F alone drops the checks of calls that only feed s[] (with what they read).
+TEST(Lower, TextureChecksGoWithTheirOutputs) {
+  const std::string head = "my_model(x[3], a[1], s[3])\n{\n array o[3], c1[3], c2[3], b[3], g[3];\n";
+  Compiled dead = compile_text(head + " w = hfA_Wave(x[1], 0.2, 0.8, 3);\n my_model = 1 - x[2];\n}\n");
+  ASSERT_TRUE(dead.tape) << dead.messages;
+  EXPECT_EQ(count_op(*dead.tape, Op::Assert), 0) << disassemble(*dead.tape);
+  EXPECT_EQ(count_op(*dead.tape, Op::Sin), 0) << disassemble(*dead.tape);
+  Compiled used = compile_text(head + " w = hfA_Wave(x[1], 0.2, 0.8, 3);\n my_model = w - x[2];\n}\n");
+  ASSERT_TRUE(used.tape) << used.messages;
+  EXPECT_EQ(count_op(*used.tape, Op::Assert), 1) << disassemble(*used.tape);
+  EXPECT_FALSE(eval_at(*used.tape, {std::numeric_limits<double>::infinity(), 0, 0}).ok);  // sin(inf): the NaN error
+
+  Compiled wall = compile_text(head +
+                               " o = [0, 0, 0]; c1 = [1, 0, 0]; c2[1] = hfA_NoiseP(x); c2[2] = 0; c2[3] = x[3];"
+                               " b = [0.8, 0.3, 0.4]; g = [0.05, 0.05, 0.05];\n"
+                               " t = hfA_Wall(x, b, g, o, c1, c2);\n s[1] = o[1]; s[2] = o[2]; s[3] = o[3];\n"
+                               " my_model = 1 - x[1] * x[1] - x[2] * x[2];\n}\n");
+  ASSERT_TRUE(wall.tape) << wall.messages;
+  EXPECT_GT(count_op(*wall.tape, Op::Assert), 0);
+  auto geo = geometry_tape(wall.tape);
+  EXPECT_EQ(count_op(*geo, Op::Assert), 0) << disassemble(*geo);
+  EXPECT_EQ(count_op(*geo, Op::Call), 0) << disassemble(*geo);  // NoiseP fed only the Wall's colours
 }
 
 // A certain error (constant arguments) stays a native call, which reports it at runtime.

@@ -155,7 +155,7 @@ int Emitter::op(Op o, int a, int b, int c, int guard, int loc) {
 
 void Emitter::mov(int dst, int src) { emit({Op::Mov, dst, src, -1, -1, -1, -1}); }
 
-void Emitter::assert_true(int cond, const std::string& message, int guard, int loc) {
+void Emitter::assert_true(int cond, const std::string& message, int guard, int loc, int owner) {
   if (is_const(cond) && value_[cond] != 0) return;
   if (guard >= 0 && is_const(guard)) {
     if (value_[guard] == 0) return;
@@ -163,9 +163,9 @@ void Emitter::assert_true(int cond, const std::string& message, int guard, int l
   }
   int msg = add_string(message);
   Key key{(uint64_t(uint8_t(Op::Assert)) << 56) ^ (uint64_t(uint32_t(cond)) << 24) ^ uint64_t(uint32_t(msg)),
-          uint32_t(guard)};
+          uint32_t(guard) ^ (uint64_t(uint32_t(owner)) << 32)};
   if (lookup(key) >= 0) return;
-  emit({Op::Assert, -1, cond, msg, -1, guard, loc});
+  emit({Op::Assert, -1, cond, msg, owner, guard, loc});
   remember(key, 0);
 }
 

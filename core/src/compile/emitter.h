@@ -32,7 +32,10 @@ class Emitter {
   void mov(int dst, int src);
 
   // Raise strings[message] where `cond` is 0 and the guard holds.
-  void assert_true(int cond, const std::string& message, int guard, int loc);
+  // `owner` >= 0: the check of a library call's expansion whose output is that register;
+  // dead-code elimination keeps it only while the owner is live (as a native Call's errors
+  // go with the call). -1: the check always stays.
+  void assert_true(int cond, const std::string& message, int guard, int loc, int owner = -1);
 
   // A library call: fn, operand list (layout in compiler.cpp), result register, and the
   // registers the call defines besides its result (outputs of 'w' arrays).

@@ -17,9 +17,8 @@ struct Entry {
 
 // By canonical name (lib::Function::name). Absent: no expansion (iterative, table-driven
 // or too large: hfDEllipsoid, the SARDF quartics, hfBezierVolume, hfConvArc/Triangle/Mesh,
-// the texturing functions built on std::hypot, Perlin's tables, colour spaces or lookup
-// tables, and hfA_Wall: its NaN check reads the colours, which would keep their code, often
-// native noise, in geometry tapes, where the native call is dropped).
+// and the texturing functions built on std::hypot, Perlin's tables, colour spaces or lookup
+// tables).
 constexpr Entry kLowerings[] = {
     {"hfSphere", lower_sphere},
     {"hfEllipsoid", lower_ellipsoid},
@@ -85,6 +84,7 @@ constexpr Entry kLowerings[] = {
     {"hfA_Gradient", lower_a_gradient},
     {"hfA_NoiseG", lower_a_noise_g},
     {"hfA_CheckerBoard", lower_a_checker_board},
+    {"hfA_Wall", lower_a_wall},
 };
 
 }  // namespace

@@ -61,6 +61,18 @@ struct Ops {
     if (em.is_const(ok, &v) && v == 0) failed = true;
     if (!failed) em.assert_true(ok, message, guard, loc);
   }
+  // As require, for the outputs of an expansion: the check stays while one of them is live,
+  // as a native call's errors go with the call (one Assert per output; constant outputs,
+  // which are never NaN, keep no check: using only those drops it).
+  void require_for(int ok, const char* message, const std::vector<int>& outputs) {
+    double v;
+    if (em.is_const(ok, &v) && v == 0) failed = true;
+    if (failed) return;
+    bool owned = false;
+    for (int r : outputs)
+      if (!em.is_const(r)) em.assert_true(ok, message, guard, loc, r), owned = true;
+    if (!owned) em.assert_true(ok, message, guard, loc);
+  }
   // guarded<K> in library_table.cpp: a NaN result is an error.
   void result_not_nan(int v) { require(not_nan(v), "library function: the result is not a number for these arguments"); }
 };
@@ -117,5 +129,6 @@ bool lower_a_wave(Ops&, Args&, int&);
 bool lower_a_gradient(Ops&, Args&, int&);
 bool lower_a_noise_g(Ops&, Args&, int&);
 bool lower_a_checker_board(Ops&, Args&, int&);
+bool lower_a_wall(Ops&, Args&, int&);
 
 }  // namespace hfx::lowering

@@ -13,9 +13,11 @@ using lib::kSentinel;
 // guarded<> in texture_table.cpp: neither the value nor any element of a 'w' array may be NaN.
 bool tex_done(Ops& o, int value, const std::vector<int>* out, int& result) {
   int ok = o.not_nan(value);
+  std::vector<int> outputs = {value};
   if (out)
-    for (int r : *out) ok = o.and_(ok, o.not_nan(r));
-  o.require(ok, "texturing function: the result is not a number for these arguments");
+    for (int r : *out) ok = o.and_(ok, o.not_nan(r)), outputs.push_back(r);
+  // Kept while any output is live, as the native call would be.
+  o.require_for(ok, "texturing function: the result is not a number for these arguments", outputs);
   result = value;
   return true;
 }
@@ -34,7 +36,11 @@ int fmin(Ops& o, int a, int b) { return o.select(o.or_(o.lt(a, b), is_nan(o, b))
 int fmax(Ops& o, int a, int b) { return o.select(o.or_(o.gt(a, b), is_nan(o, b)), a, b); }
 
 // tex::cell_of (texture_pattern.cpp): the offset c - k p in the cell k = floor(c / p).
-int cell_offset(Ops& o, int c, int p) { return o.sub(c, o.mul(o.op(Op::Floor, o.div(c, p)), p)); }
+int cell_offset(Ops& o, int c, int p, int* k = nullptr) {
+  const int cell = o.op(Op::Floor, o.div(c, p));
+  if (k) *k = cell;
+  return o.sub(c, o.mul(cell, p));
+}
 
 // 0 < v < hi
 int strictly_within(Ops& o, int v, int hi) { return o.and_(o.gt(v, o.c(0)), o.lt(v, hi)); }
@@ -91,6 +97,35 @@ bool lower_a_checker_board(Ops& o, Args& a, int& result) {
   }
   for (size_t i = 0; i < out.size() && i < cb.size(); ++i) out[i] = o.select(bad, out[i], o.select(inside, cb[i], cg[i]));
   return tex_done(o, o.select(bad, o.c(kSentinel), o.c(1)), &out, result);
+}
+
+// hfA_Wall(x, bricks, space, out, cBrick, cSpace): as tex::wall. Its odd course test
+// fabs(fmod(j + k, 2)) == 1 on the integer n = j + k (a sum of floors; inf or NaN at worst) is
+// |n/2 - trunc(n/2)| == 1/2: n/2 is exact, and every n beyond 2^53 is even for both.
+bool lower_a_wall(Ops& o, Args& a, int& result) {
+  const auto &x = a[0].elements, &bricks = a[1].elements, &space = a[2].elements;
+  const auto &cb = a[4].elements, &cs = a[5].elements;
+  auto& out = a[3].elements;
+  if (x.size() < 3 || bricks.size() < 3 || space.size() < 3) return tex_done(o, o.c(kSentinel), &out, result);
+  const int zero = o.c(0);
+  int b[3], p[3], bad = zero;
+  for (int i = 0; i < 3; ++i) {
+    b[i] = fmax(o, bricks[i], zero);
+    p[i] = o.add(b[i], fmax(o, space[i], zero));
+    bad = o.or_(bad, o.not_(o.ge(p[i], o.c(lib::kEps))));
+  }
+  const int stagger = bricks.size() >= 4 ? bricks[3] : o.c(0.5);
+  int j, k;
+  const int ly = cell_offset(o, x[1], p[1], &j), lz = cell_offset(o, x[2], p[2], &k);
+  const int odd = o.exactly(o.abs(o.op(Op::Frac, o.div(o.add(j, k), o.c(2)))), o.c(0.5));
+  const int lx = cell_offset(o, o.add(x[0], o.select(odd, o.mul(stagger, p[0]), zero)), p[0]);
+  const int brick =
+      o.and_(o.and_(strictly_within(o, lx, b[0]), strictly_within(o, ly, b[1])), strictly_within(o, lz, b[2]));
+  for (size_t i = 0; i < out.size() && (i < cb.size() || i < cs.size()); ++i) {
+    const int in_brick = i < cb.size() ? cb[i] : out[i], in_mortar = i < cs.size() ? cs[i] : out[i];
+    out[i] = o.select(bad, out[i], o.select(brick, in_brick, in_mortar));
+  }
+  return tex_done(o, o.select(bad, o.c(kSentinel), brick), &out, result);
 }
 
 // (f < a) ? 0 : 1

@@ -37,7 +37,10 @@ void for_each_reg(Tape& t, Instr& in, Read read, Write write) {
       for (int i = 0; i < in.c; ++i) read(t.extra[in.b + i]);
       write(in.dst);
       return;
-    case Op::Assert:
+    case Op::Assert:  // c: the register whose liveness keeps the check (-1: none)
+      read(in.a);
+      if (in.c >= 0) read(in.c);
+      return;
     case Op::JumpIfNot: read(in.a); return;
     case Op::Jump: return;
     case Op::LoopCheck: read(in.a); write(in.dst); return;  // a == dst: the counter
@@ -61,7 +64,8 @@ void for_each_reg(const Tape& t, const Instr& in, Read read, Write write) {
 
 // Liveness for dead-code passes (the compiler's DCE, geometry_tape): an instruction is live
 // when it defines a register an output needs, or has an effect — an error check other than
-// a library Call's, control flow, a loop check — whatever it feeds. 1 per live instruction.
+// a library Call's, control flow, a loop check — whatever it feeds; an Assert with an owner
+// (Instr::c, an expansion's output) only once its owner is live. 1 per live instruction.
 std::vector<uint8_t> live_code(const Tape& t, const std::vector<int>& outputs);
 
 // The live instructions in order, jump targets moved with them.

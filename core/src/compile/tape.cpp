@@ -48,7 +48,10 @@ std::string disassemble(const Tape& t) {
     switch (in.op) {
       case Op::Call: line += "r" + std::to_string(in.dst) + " = call " + lib::functions()[in.a].name + " (" + std::to_string(in.c) + " operands)"; break;
       case Op::Load: line += "r" + std::to_string(in.dst) + " = load [" + std::to_string(in.c) + "] r" + std::to_string(in.a); break;
-      case Op::Assert: line += "assert r" + std::to_string(in.a) + " \"" + t.strings[in.b] + "\""; break;
+      case Op::Assert:
+        line += "assert r" + std::to_string(in.a) + " \"" + t.strings[in.b] + "\"";
+        if (in.c >= 0) line += " for r" + std::to_string(in.c);
+        break;
       case Op::JumpIfNot: line += "jump_if_not r" + std::to_string(in.a) + " -> " + std::to_string(in.b); break;
       case Op::Jump: line += "jump -> " + std::to_string(in.b); break;
       case Op::LoopCheck: line += "loop_check r" + std::to_string(in.dst); break;
