@@ -30,8 +30,8 @@ int smooth01(Ops& o, int t) {
 
 int is_nan(Ops& o, int v) { return o.not_(o.not_nan(v)); }
 
-// std::fmin and std::fmax as glibc computes them (minsd/maxsd plus a NaN fix): a where a < b
-// (a > b) or b is NaN, else b, so equal values (also 0 and -0) give b and a NaN the other.
+// tex::fmin_ab / fmax_ab (texture.h; glibc's std::fmin / fmax: minsd/maxsd plus a NaN fix):
+// a where a < b (a > b) or b is NaN, else b, so equal values (also 0 and -0) give b.
 int fmin(Ops& o, int a, int b) { return o.select(o.or_(o.lt(a, b), is_nan(o, b)), a, b); }
 int fmax(Ops& o, int a, int b) { return o.select(o.or_(o.gt(a, b), is_nan(o, b)), a, b); }
 

@@ -2,6 +2,7 @@
 // (texture_table.cpp), merged into lib::functions() by library_table.cpp.
 // Each kernel takes the HyperFun arguments in call order (args[0] = first argument).
 #pragma once
+#include <cmath>
 #include <span>
 
 #include "hfx/library.h"
@@ -113,6 +114,12 @@ inline int min_size(const Arg& a, const Arg& b, const Arg& c) {
   return ab < c.size ? ab : c.size;
 }
 inline bool has(const Arg& a, int n) { return a.data != nullptr && a.size >= n; }
+// std::fmin / std::fmax with their unspecified case fixed: C lets fmin(+0, -0) be either, and
+// gcc swaps the operands of these "commutative" calls at will, so the sign of a zero result
+// changed with the compiler's register allocation. Here equal operands give b and a NaN
+// operand gives the other one (glibc's rules); the compiler's expansions mirror these.
+inline double fmin_ab(double a, double b) { return (a < b || std::isnan(b)) ? a : b; }
+inline double fmax_ab(double a, double b) { return (a > b || std::isnan(b)) ? a : b; }
 // Copies src into dst, as many elements as both hold.
 inline void copy_into(Arg& dst, const Arg& src) {
   if (!dst.data || !src.data) return;

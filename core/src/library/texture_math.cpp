@@ -9,7 +9,7 @@ namespace hfx::lib::tex {
 // hfA_Clamp(f, a, b) = min(max(f, a), b) (b wins when a > b, as in the original).
 double clamp(Arg* a, Status&) {
   const double f = a[0].value, lo = a[1].value, hi = a[2].value;
-  return std::fmin(std::fmax(f, lo), hi);
+  return fmin_ab(fmax_ab(f, lo), hi);
 }
 
 // hfA_Step(f, a): 0 below a, 1 from a on.

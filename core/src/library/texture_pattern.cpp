@@ -38,7 +38,7 @@ inline double cell_of(double c, double p, double& local) {
 double wave(Arg* a, Status&) {
   const double v = a[0].value, c1 = a[1].value, c2 = a[2].value, freq = a[3].value;
   const double t = 0.5 * (1 + std::sin(freq * v));
-  const double lo = std::fmin(c1, c2), hi = std::fmax(c1, c2);
+  const double lo = fmin_ab(c1, c2), hi = fmax_ab(c1, c2);
   return lo + t * (hi - lo);
 }
 
@@ -99,8 +99,8 @@ double wall(Arg* a, Status&) {
   if (!has(x, 3) || !has(bricks, 3) || !has(space, 3)) return kSentinel;
   double b[3], p[3];
   for (int i = 0; i < 3; ++i) {
-    b[i] = std::fmax(bricks.data[i], 0.0);
-    p[i] = b[i] + std::fmax(space.data[i], 0.0);
+    b[i] = fmax_ab(bricks.data[i], 0.0);
+    p[i] = b[i] + fmax_ab(space.data[i], 0.0);
     if (!(p[i] >= kEps)) return kSentinel;
   }
   const double stagger = bricks.size >= 4 ? bricks.data[3] : 0.5;
