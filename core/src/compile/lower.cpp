@@ -17,9 +17,10 @@ struct Entry {
 
 // By canonical name (lib::Function::name). Absent: no expansion (iterative, table-driven
 // or too large: hfDEllipsoid, the SARDF quartics, hfBezierVolume, hfConvArc/Triangle/Mesh,
-// and the texturing functions built on fmin/fmax, noise or pattern tables: Circles,
-// Crackles, Wall, the colour conversions). The lookup tables and hfA_Spline are expanded
-// up to a size (lower_tables.cpp) and stay native beyond it; hfA_Union for a constant mode.
+// and the texturing functions built on Perlin's tables or colour spaces: hfA_Circles,
+// Crackles, NoiseP, Turbulence, the colour conversions, Mix, BlendUnion). The lookup tables
+// and hfA_Spline are expanded up to a size (lower_tables.cpp) and stay native beyond it;
+// hfA_Union is expanded for a constant mode.
 constexpr Entry kLowerings[] = {
     {"hfSphere", lower_sphere},
     {"hfEllipsoid", lower_ellipsoid},
@@ -84,6 +85,12 @@ constexpr Entry kLowerings[] = {
     {"hfA_LookUpTable", lower_a_look_up_table},
     {"hfA_SmoothLookUpTable", lower_a_smooth_look_up_table},
     {"hfA_Spline", lower_a_spline},
+    {"hfA_Clamp", lower_a_clamp},
+    {"hfA_Wave", lower_a_wave},
+    {"hfA_Gradient", lower_a_gradient},
+    {"hfA_NoiseG", lower_a_noise_g},
+    {"hfA_CheckerBoard", lower_a_checker_board},
+    {"hfA_Wall", lower_a_wall},
 };
 
 }  // namespace

@@ -56,30 +56,47 @@ struct Ops {
   int finite(int v) { return le(abs(v), c(std::numeric_limits<double>::max())); }
 
   // The kernel raises `message` where ok is 0. A certain failure is left to the native call.
-  void require(int ok, const char* message, bool attribute_check = false) {
+  void require(int ok, const char* message) {
     double v;
     if (em.is_const(ok, &v) && v == 0) failed = true;
-    if (!failed) em.assert_true(ok, message, guard, loc, attribute_check);
+    if (!failed) em.assert_true(ok, message, guard, loc);
+  }
+  // As require, for the outputs of an expansion: the check stays while one of them is live,
+  // as a native call's errors go with the call (one Assert per output; constant outputs,
+  // which are never NaN, keep no check: using only those drops it).
+  void require_for(int ok, const char* message, const std::vector<int>& outputs) {
+    double v;
+    if (em.is_const(ok, &v) && v == 0) failed = true;
+    if (failed) return;
+    bool owned = false;
+    for (int r : outputs)
+      if (!em.is_const(r)) em.assert_true(ok, message, guard, loc, r), owned = true;
+    if (!owned) em.assert_true(ok, message, guard, loc);
   }
   // guarded<K> in library_table.cpp: a NaN result is an error.
   void result_not_nan(int v) { require(not_nan(v), "library function: the result is not a number for these arguments"); }
 };
 
 // guarded<> in texture_table.cpp: neither the value nor any element of a 'w' array may be NaN.
-// Sets result = value; true, for the expansion to return. The check of the 'w' elements is
-// an attribute check (kAttributeCheck): geometry_tape drops it with the code that computes
-// them, as it drops a native call with its checks.
+// Sets result = value; true, for the expansion to return. The checks are kept while their
+// outputs are live (Ops::require_for), as the native call would be: the value's alone, so
+// that F reading the value (hfA_Union's) does not keep the colour code alive in geometry
+// tapes, and the 'w' elements' while any of them is.
 inline bool tex_done(Ops& o, int value, const std::vector<int>* out, int& result) {
   constexpr const char* kMessage = "texturing function: the result is not a number for these arguments";
-  o.require(o.not_nan(value), kMessage);
+  o.require_for(o.not_nan(value), kMessage, {value});
   if (out && !out->empty()) {
     int ok = o.not_nan((*out)[0]);
     for (size_t i = 1; i < out->size(); ++i) ok = o.and_(ok, o.not_nan((*out)[i]));
-    o.require(ok, kMessage, true);
+    o.require_for(ok, kMessage, *out);
   }
   result = value;
   return true;
 }
+
+// kern::gardner_series (frep_noise.cpp) at the first three elements of x: the product of
+// hfNoiseG, which hfA_NoiseG rescales (lower_primitives.cpp).
+int gardner_series(Ops& o, const std::vector<int>& x, int a1, int freq, int phase);
 
 using Args = std::vector<LoweredArg>;
 // One expansion: fills `result` (F) or the 'w' elements; false leaves the call native.
@@ -130,5 +147,11 @@ bool lower_a_union(Ops&, Args&, int&);
 bool lower_a_look_up_table(Ops&, Args&, int&);
 bool lower_a_smooth_look_up_table(Ops&, Args&, int&);
 bool lower_a_spline(Ops&, Args&, int&);
+bool lower_a_clamp(Ops&, Args&, int&);
+bool lower_a_wave(Ops&, Args&, int&);
+bool lower_a_gradient(Ops&, Args&, int&);
+bool lower_a_noise_g(Ops&, Args&, int&);
+bool lower_a_checker_board(Ops&, Args&, int&);
+bool lower_a_wall(Ops&, Args&, int&);
 
 }  // namespace hfx::lowering
