@@ -54,7 +54,7 @@ enum : unsigned {
   X(Union, "union", 2, 0)                   /* a + b + sqrt(a^2 + b^2)           */ \
   X(Inter, "inter", 2, 0)                   /* a + b - sqrt(a^2 + b^2)           */ \
   X(Diff, "diff", 2, 0)                     /* a - b - sqrt(a^2 + b^2)           */ \
-  X(Hypot, "hypot", 2, 0)                   /* std::hypot (library expansions)   */ \
+  X(UnionHypot, "union_hypot", 2, 0)        /* a + b + std::hypot(a, b) (hfA_Union) */ \
   X(Lt, "lt", 2, 0)                         /* comparisons give 1 or 0           */ \
   X(Gt, "gt", 2, 0)                                                                 \
   X(Le, "le", 2, 0)                                                                 \

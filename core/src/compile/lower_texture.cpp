@@ -182,7 +182,7 @@ bool lower_a_union(Ops& o, Args& a, int& result) {
   auto& out = a[2].elements;
   const auto &c1 = a[3].elements, &c2 = a[4].elements;
   const int zero = o.c(0);
-  const int u = o.add(o.add(f1, f2), o.op(Op::Hypot, f1, f2));
+  const int u = o.op(Op::UnionHypot, f1, f2);  // monotone: exact intervals at the corners
   const int near = o.gt(u, o.c(-lib::kEps));
   const int in1 = o.ge(f1, zero), in2 = o.ge(f2, zero);
   const int only1 = o.and_(in1, o.not_(in2)), only2 = o.and_(in2, o.not_(in1));

@@ -178,10 +178,10 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
         else HFX_LANES(std::atan2(va, vb))
         break;
       case Op::Union: HFX_LANES(va + vb + std::sqrt(va * va + vb * vb)) break;
-      // In float through double, which cannot overflow (glibc's hypotf does the same).
-      case Op::Hypot:
-        if constexpr (kVecMath) HFX_LANES(T(std::sqrt(double(va) * double(va) + double(vb) * double(vb))))
-        else HFX_LANES(std::hypot(va, vb))
+      // The hypot in float through double, which cannot overflow (as glibc's hypotf).
+      case Op::UnionHypot:
+        if constexpr (kVecMath) HFX_LANES(va + vb + T(std::sqrt(double(va) * double(va) + double(vb) * double(vb))))
+        else HFX_LANES(va + vb + std::hypot(va, vb))
         break;
       case Op::Inter: HFX_LANES(va + vb - std::sqrt(va * va + vb * vb)) break;
       case Op::Diff: HFX_LANES(va - vb - std::sqrt(va * va + vb * vb)) break;

@@ -299,13 +299,9 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
         if (fail) out = hull(out, point(0));
         break;
       }
-      case Op::Hypot: {  // non-decreasing in |a| and |b|
-        const Interval x = abs(a), y = abs(b);
-        out = {std::hypot(x.lo, y.lo), std::hypot(x.hi, y.hi)};
-        break;
-      }
       // The R-functions are non-decreasing in each argument (Diff: non-increasing in b).
       case Op::Union:
+      case Op::UnionHypot:
       case Op::Inter:
       case Op::Diff: break;  // below
       case Op::Lt: out = a.hi < b.lo ? point(1) : (a.lo >= b.hi ? point(0) : kBool); break;
@@ -349,7 +345,7 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
       case Op::Call: fail = eval_interval_call(t, in, R); break;
       case Op::JumpIfNot: case Op::Jump: case Op::LoopCheck: break;
     }
-    if (in.op == Op::Union || in.op == Op::Inter || in.op == Op::Diff) {
+    if (in.op == Op::Union || in.op == Op::UnionHypot || in.op == Op::Inter || in.op == Op::Diff) {
       const char* e = nullptr;
       if (in.op == Op::Diff) {
         out = {kernels::apply(in.op, a.lo, b.hi, 0, e), kernels::apply(in.op, a.hi, b.lo, 0, e)};

@@ -93,7 +93,7 @@ inline double apply(Op op, double a, double b, double c, const char*& err) {
       return std::fmod(round_half_up(a), d);
     }
     case Op::Union: return a + b + std::sqrt(a * a + b * b);
-    case Op::Hypot: return std::hypot(a, b);
+    case Op::UnionHypot: return a + b + std::hypot(a, b);
     case Op::Inter: return a + b - std::sqrt(a * a + b * b);
     case Op::Diff: return a - b - std::sqrt(a * a + b * b);
     case Op::Lt: return a < b ? 1.0 : 0.0;

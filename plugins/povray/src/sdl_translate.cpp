@@ -215,8 +215,8 @@ class Translator {
       case Op::Union:
         out = expr("@__union($0,$1)", {a, b});
         break;
-      case Op::Hypot:  // sqrt(a^2 + b^2): within an ulp of std::hypot short of overflow
-        out = expr("sqrt(@__sq($0)+@__sq($1))", {a, b}, true);
+      case Op::UnionHypot:  // hypot as sqrt(a^2 + b^2): within an ulp short of overflow
+        out = expr("@__union($0,$1)", {a, b});
         break;
       case Op::Inter:
         out = expr("@__inter($0,$1)", {a, b});
