@@ -23,6 +23,30 @@ namespace {
 
 constexpr int kParallelNode = 32;  // nodes this large hand their children to other threads
 
+// out[q * D + m] = src[m][q]: the attribute columns interleaved per point (BoxBlock::s). With
+// D known the compiler turns the loop into shuffles; it was a third of a textured bake.
+template <int D>
+void interleave_fixed(float* out, const std::vector<std::vector<float>>& src, size_t n) {
+  const float* col[D];
+  for (int m = 0; m < D; ++m) col[m] = src[m].data();
+  for (size_t q = 0; q < n; ++q)
+    for (int m = 0; m < D; ++m) out[q * D + m] = col[m][q];
+}
+
+void interleave(float* out, const std::vector<std::vector<float>>& src, int dim, size_t n) {
+  switch (dim) {
+    case 1: interleave_fixed<1>(out, src, n); return;
+    case 2: interleave_fixed<2>(out, src, n); return;
+    case 3: interleave_fixed<3>(out, src, n); return;
+    case 4: interleave_fixed<4>(out, src, n); return;
+    default:
+      for (int m = 0; m < dim; ++m) {
+        const float* c = src[m].data();
+        for (size_t q = 0; q < n; ++q) out[q * dim + m] = c[q];
+      }
+  }
+}
+
 struct Worker {
   explicit Worker(const std::shared_ptr<const Tape>& tape) : interval(tape), batch(tape) {}
   IntervalEvaluator interval;
@@ -157,12 +181,15 @@ struct Job {
     float* f = w.f.data();
     uint8_t* error = w.error.data();  // local pointers: uint8_t stores may alias the vectors
     if (ap == 0) {
+      int any = 0, count = 0;  // ints and no branches: gcc vectorises the loop only then
       for (size_t q = 0; q < np; ++q) {
-        bool bad = err[q] != kBatchOk;
-        error[q] = bad;
-        any_error |= bad;
-        inside += !bad && f[q] > 0;
+        const int bad = err[q] != kBatchOk;
+        error[q] = static_cast<uint8_t>(bad);
+        any |= bad;
+        count += (bad ^ 1) & (f[q] > 0);
       }
+      any_error = any != 0;
+      inside = count;
     } else {
       for (size_t q = 0; q < np; ++q) {
         bool bad = err[q] != kBatchOk;
@@ -191,8 +218,7 @@ struct Job {
     }
     if (want_s) {
       w.s_out.resize(np * root.s_dim);
-      for (size_t q = 0; q < np; ++q)
-        for (int m = 0; m < root.s_dim; ++m) w.s_out[q * root.s_dim + m] = w.s[m][q];
+      interleave(w.s_out.data(), w.s, root.s_dim, np);
     }
     BoxBlock b;
     b.i0 = lo[0], b.j0 = lo[1], b.k0 = lo[2];
