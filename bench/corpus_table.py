@@ -14,12 +14,13 @@ cases turns into noise between rows.
 
 The original's figure: ../shared/bench/README.md gives five models (sphere and CSG 3-10 M,
 the upper end used; gyroid 2.3 M; superellipsoid + torus + soft 0.42 M; gear 0.17 M). For
-the other cases it is estimated two ways, each calibrated on those five with the fastest
-rate among them (which favours the original), and capped at 10 M points/s:
+the other cases it is estimated two ways, each calibrated on the three models with one
+figure (the gyroid, the superellipsoid model, the gear) by the fastest rate among them,
+which favours the original, and capped at 10 M points/s:
 * by nodes: the syntax nodes a tree-walking interpreter evaluates per point
   (Tape::interpreted_nodes: every array-literal element, unrolled iteration, if-test; a
-  library call counts as one node, i.e. as free): about 540 M nodes/s (the CSG at 10 M);
-* by ops: the ops of hfx's optimised tape, about 100 M ops/s (the superellipsoid model).
+  library call counts as one node, i.e. as free): the gear's 246 M nodes/s;
+* by ops: the ops of hfx's optimised tape: the superellipsoid model's 102 M ops/s.
 The node estimate models the original, which recomputes everything per point (arrays,
 locals, every condition: ../shared/reference/hyperfun_language.md), without crediting it
 hfx's constant folding; the op estimate charges it for hfx's expansions of library calls
@@ -39,9 +40,14 @@ GIVEN = {
 }
 
 
+# The models with one figure calibrate the estimates; the sphere/CSG figure is a range for
+# two models (with its upper end for both, the CSG would give 540 M nodes/s and 150 M ops/s).
+CALIBRATION = ("bench_s4_gyroid", "doc_sample_superell_torus_soft", "bench_c1_gear")
+
+
 def calibrated_rate(rows, counter):
-    """The fastest per-unit rate (units/s) of the models with a given figure."""
-    rates = [GIVEN[c][0] * float(rows[c]["BatchFloat"][counter]) for c in GIVEN if c in rows]
+    """The fastest per-unit rate (units/s) of the calibration models."""
+    rates = [GIVEN[c][0] * float(rows[c]["BatchFloat"][counter]) for c in CALIBRATION if c in rows]
     return max(rates) if rates else 0.0
 
 
