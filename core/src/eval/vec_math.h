@@ -70,27 +70,45 @@ constexpr double kLn2c = 0x1.abc9e3b39803fp-56;  // ln 2 - kLn2
 constexpr double kLog2e = 0x1.71547652b82fep+0;
 constexpr double kInvLn10 = 0x1.bcb7b1526e50ep-2;
 
+// c[0] z^(N-1) + ... + c[N-1] by Horner's rule, one rounding per step (the tables' negative
+// coefficients make p z + (-c), which is exactly p z - c).
+template <size_t N>
+HFX_VM double horner(double z, const double (&c)[N]) {
+  double p = c[0];
+  for (size_t i = 1; i < N; ++i) p = p * z + c[i];
+  return p;
+}
+
+// The polynomials' coefficients, highest power first (the fits are described where they
+// are used: sin_poly, cos_poly, exp_d, log_d, atan_poly, sinh_small).
+inline constexpr double kSinCoeffs[] = {
+    1.0 / 6227020800.0, -1.0 / 39916800.0, 1.0 / 362880.0, -1.0 / 5040.0, 1.0 / 120.0, -1.0 / 6.0};
+inline constexpr double kCosCoeffs[] = {
+    1.0 / 87178291200.0, -1.0 / 479001600.0, 1.0 / 3628800.0, -1.0 / 40320.0, 1.0 / 720.0, -1.0 / 24.0, 0.5};
+inline constexpr double kExpCoeffs[] = {
+    0x1.72e12251fbba7p-19, 0x1.a17e155a6e44ap-16, 0x1.a01994b1f8691p-13, 0x1.6c162b9926943p-10,
+    0x1.11111123c4d3fp-7, 0x1.55555588c80e5p-5, 0x1.5555555550d6ap-3, 0x1.ffffffffe744fp-2,
+    0x1.0000000000006p+0, 0x1.000000000003dp+0};
+inline constexpr double kLogCoeffs[] = {
+    0x1.9194763aed89dp-4, 0x1.c620d3d63aee4p-4, 0x1.2494386cc53a1p-3, 0x1.9999962b4ed07p-3,
+    0x1.5555555671929p-2, 0x1.fffffffffff12p-1};
+inline constexpr double kAtanCoeffs[] = {
+    -0x1.9ec1ac1391c13p-6, 0x1.9b9e37b2f1638p-5, -0x1.0a7bc4dc65f3bp-4, 0x1.3a4ec8d3a6dbap-4,
+    -0x1.744e9f942507ep-4, 0x1.c71bca91633a8p-4, -0x1.249246f634ea7p-3, 0x1.999999922b9c0p-3,
+    -0x1.5555555550687p-2, 0x1.ffffffffffff7p-1};
+inline constexpr double kSinhCoeffs[] = {
+    1.0 / 6227020800.0, 1.0 / 39916800.0, 1.0 / 362880.0, 1.0 / 5040.0, 1.0 / 120.0, 1.0 / 6.0};
+
 // sin(r), cos(r) for |r| <= pi/4 (a little more is fine): Taylor to r^13 and r^14, whose
 // truncation is below 2^-44 relative. sin as r * (1 + ...) keeps the sign of a zero.
 HFX_VM double sin_poly(double r) {
   const double z = r * r;
-  double p = 1.0 / 6227020800.0;
-  p = p * z - 1.0 / 39916800.0;
-  p = p * z + 1.0 / 362880.0;
-  p = p * z - 1.0 / 5040.0;
-  p = p * z + 1.0 / 120.0;
-  p = p * z - 1.0 / 6.0;
+  const double p = horner(z, kSinCoeffs);
   return r * (1.0 + z * p);
 }
 HFX_VM double cos_poly(double r) {
   const double z = r * r;
-  double p = 1.0 / 87178291200.0;
-  p = p * z - 1.0 / 479001600.0;
-  p = p * z + 1.0 / 3628800.0;
-  p = p * z - 1.0 / 40320.0;
-  p = p * z + 1.0 / 720.0;
-  p = p * z - 1.0 / 24.0;
-  p = p * z + 0.5;
+  const double p = horner(z, kCosCoeffs);
   return 1.0 - z * p;
 }
 
@@ -117,16 +135,7 @@ HFX_VM double exp_d(double x) {
   double r = x - n * kLn2a;  // exact
   r = r - n * kLn2b;
   r = r - n * kLn2c;  // |r| <= ln2/2: a Chebyshev fit of degree 9 (mpmath chebyfit), below 2^-46
-  double p = 0x1.72e12251fbba7p-19;
-  p = p * r + 0x1.a17e155a6e44ap-16;
-  p = p * r + 0x1.a01994b1f8691p-13;
-  p = p * r + 0x1.6c162b9926943p-10;
-  p = p * r + 0x1.11111123c4d3fp-7;
-  p = p * r + 0x1.55555588c80e5p-5;
-  p = p * r + 0x1.5555555550d6ap-3;
-  p = p * r + 0x1.ffffffffe744fp-2;
-  p = p * r + 0x1.0000000000006p+0;
-  p = p * r + 0x1.000000000003dp+0;
+  const double p = horner(r, kExpCoeffs);
   const double scale = as_double((bits(k) + 1023) << 52);  // 2^n, |n| <= 1010
   return p * scale;
 }
@@ -150,12 +159,7 @@ HFX_VM double log_d(double x) {
   // ln m = 2 atanh(s), s = (m - 1) / (m + 1), |s| <= 0.172; atanh(s)/s as a Chebyshev fit
   // in z = s^2 (mpmath chebyfit, 6 terms), below 2^-45
   const double f = m - 1.0, s = f / (2.0 + f), z = s * s;
-  double p = 0x1.9194763aed89dp-4;
-  p = p * z + 0x1.c620d3d63aee4p-4;
-  p = p * z + 0x1.2494386cc53a1p-3;
-  p = p * z + 0x1.9999962b4ed07p-3;
-  p = p * z + 0x1.5555555671929p-2;
-  p = p * z + 0x1.fffffffffff12p-1;
+  const double p = horner(z, kLogCoeffs);
   const double lnm = 2.0 * s * p;
   return e * kLn2a + (lnm + e * (kLn2b + kLn2c));
 }
@@ -192,16 +196,7 @@ HFX_VM float pow_f(float x, float y) {
 // chebyfit, 10 terms, |error| < 1e-15).
 HFX_VM double atan_poly(double u) {
   const double z = u * u;
-  double p = -0x1.9ec1ac1391c13p-6;
-  p = p * z + 0x1.9b9e37b2f1638p-5;
-  p = p * z - 0x1.0a7bc4dc65f3bp-4;
-  p = p * z + 0x1.3a4ec8d3a6dbap-4;
-  p = p * z - 0x1.744e9f942507ep-4;
-  p = p * z + 0x1.c71bca91633a8p-4;
-  p = p * z - 0x1.249246f634ea7p-3;
-  p = p * z + 0x1.999999922b9c0p-3;
-  p = p * z - 0x1.5555555550687p-2;
-  p = p * z + 0x1.ffffffffffff7p-1;
+  const double p = horner(z, kAtanCoeffs);
   return u * p;
 }
 
@@ -244,12 +239,7 @@ HFX_VM float atan2_f(float y, float x) {
 // sinh x for |x| <= 0.5: the series to x^13, below 2^-50 (e^x - e^-x cancels there).
 HFX_VM double sinh_small(double x) {
   const double z = x * x;
-  double p = 1.0 / 6227020800.0;
-  p = p * z + 1.0 / 39916800.0;
-  p = p * z + 1.0 / 362880.0;
-  p = p * z + 1.0 / 5040.0;
-  p = p * z + 1.0 / 120.0;
-  p = p * z + 1.0 / 6.0;
+  const double p = horner(z, kSinhCoeffs);
   return x * (1.0 + z * p);
 }
 
