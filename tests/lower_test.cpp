@@ -359,6 +359,40 @@ int count_op(const Tape& t, Op op) {
   return n;
 }
 
+int count_checks(const Tape& t) {
+  int n = 0;
+  for (const Instr& in : t.code) n += is_check(in.op);
+  return n;
+}
+
+// The expansions' `le(abs(v), inf) and le(abs(w), DBL_MAX) and ...` checks are emitted as one
+// AssertNotNaN / AssertFinite per value (no abs, le or and left), with the same outcome: the
+// message and location of the call at a NaN or an overflowing point, in every evaluator.
+TEST(Lower, NaNAndOverflowChecksAreFused) {
+  const char* text =
+      "my_model(x[3], a[1])\n{\n array c[3], v[3];\n c = [0, 0, 0]; v = [-6, -6, -6];\n"
+      " my_model = hfBlock(x, v, 12, 12, 12) \\ hfSphere(x, c, 7);\n}\n";
+  Compiled m = compile_text(text);
+  ASSERT_TRUE(m.tape) << m.messages;
+  EXPECT_EQ(count_op(*m.tape, Op::Assert), 0) << disassemble(*m.tape);
+  EXPECT_EQ(count_op(*m.tape, Op::Abs), 0) << disassemble(*m.tape);
+  EXPECT_EQ(count_op(*m.tape, Op::And), 0) << disassemble(*m.tape);
+  EXPECT_EQ(count_op(*m.tape, Op::AssertNotNaN), 2) << disassemble(*m.tape);
+  EXPECT_EQ(count_op(*m.tape, Op::AssertFinite), 4) << disassemble(*m.tape);
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::nan("");
+  // Inside, outside, overflowing ((6 - x)(x + 6) = -inf at 1e200), NaN, infinite.
+  const std::vector<std::vector<double>> pts = {{1, 2, 3}, {9, 0, 0}, {1e200, 1, 1}, {nan, 0, 0}, {inf, 0, 0}, {-inf, 1e300, 0}};
+  const bool expect_ok[] = {true, true, false, false, false, false};
+  for (size_t p = 0; p < pts.size(); ++p) {
+    Point r = eval_at(*m.tape, pts[p]);
+    EXPECT_EQ(r.ok, expect_ok[p]) << "point " << p;
+    if (!r.ok) {
+      EXPECT_EQ(r.error.message, "library function: the result is not a number for these arguments");
+    }
+  }
+  compare_batch(m.tape, pts, "fused checks");
+}
+
 // A texturing expansion's NaN check goes with its outputs, as a native call's errors go with
 // the call: an unused hfA_Wave leaves nothing behind, a used one keeps its check, and the
 // tape of F alone drops the checks of calls that only feed s[] (with what they read).
@@ -366,11 +400,11 @@ TEST(Lower, TextureChecksGoWithTheirOutputs) {
   const std::string head = "my_model(x[3], a[1], s[3])\n{\n array o[3], c1[3], c2[3], b[3], g[3];\n";
   Compiled dead = compile_text(head + " w = hfA_Wave(x[1], 0.2, 0.8, 3);\n my_model = 1 - x[2];\n}\n");
   ASSERT_TRUE(dead.tape) << dead.messages;
-  EXPECT_EQ(count_op(*dead.tape, Op::Assert), 0) << disassemble(*dead.tape);
+  EXPECT_EQ(count_checks(*dead.tape), 0) << disassemble(*dead.tape);
   EXPECT_EQ(count_op(*dead.tape, Op::Sin), 0) << disassemble(*dead.tape);
   Compiled used = compile_text(head + " w = hfA_Wave(x[1], 0.2, 0.8, 3);\n my_model = w - x[2];\n}\n");
   ASSERT_TRUE(used.tape) << used.messages;
-  EXPECT_EQ(count_op(*used.tape, Op::Assert), 1) << disassemble(*used.tape);
+  EXPECT_EQ(count_checks(*used.tape), 1) << disassemble(*used.tape);
   EXPECT_FALSE(eval_at(*used.tape, {std::numeric_limits<double>::infinity(), 0, 0}).ok);  // sin(inf): the NaN error
 
   Compiled wall = compile_text(head +
@@ -379,9 +413,9 @@ TEST(Lower, TextureChecksGoWithTheirOutputs) {
                                " t = hfA_Wall(x, b, g, o, c1, c2);\n s[1] = o[1]; s[2] = o[2]; s[3] = o[3];\n"
                                " my_model = 1 - x[1] * x[1] - x[2] * x[2];\n}\n");
   ASSERT_TRUE(wall.tape) << wall.messages;
-  EXPECT_GT(count_op(*wall.tape, Op::Assert), 0);
+  EXPECT_GT(count_checks(*wall.tape), 0);
   auto geo = geometry_tape(wall.tape);
-  EXPECT_EQ(count_op(*geo, Op::Assert), 0) << disassemble(*geo);
+  EXPECT_EQ(count_checks(*geo), 0) << disassemble(*geo);
   EXPECT_EQ(count_op(*geo, Op::Call), 0) << disassemble(*geo);  // NoiseP fed only the Wall's colours
 }
 

@@ -11,6 +11,7 @@ enum : unsigned {
   kOpErr = 1u << 0,      // may raise a runtime error (masked by the instruction's guard)
   kOpBuiltin = 1u << 1,  // callable from HyperFun by the name in the table
   kOpControl = 1u << 2,  // changes control flow or has a side effect other than dst
+  kOpCheck = 1u << 3,    // an assertion: reads a, raises strings[b], c: owner, no dst
 };
 
 //  X(Enum, name, arity, flags)     `name` is also the HyperFun built-in name where kOpBuiltin
@@ -64,7 +65,9 @@ enum : unsigned {
   X(And, "and", 2, 0)                       /* truth(a) && truth(b)              */ \
   X(Or, "or", 2, 0)                                                                 \
   X(Select, "select", 3, 0)                 /* a != 0 ? b : c  (a is 0 or 1)     */ \
-  X(Assert, "assert", 1, kOpErr)            /* a == 0: error strings[b]; c: owner  */ \
+  X(Assert, "assert", 1, kOpErr | kOpCheck) /* a == 0: error strings[b]; c: owner  */ \
+  X(AssertNotNaN, "assert_not_nan", 1, kOpErr | kOpCheck) /* a is NaN: the same  */ \
+  X(AssertFinite, "assert_finite", 1, kOpErr | kOpCheck)  /* !(|a| <= DBL_MAX)   */ \
   X(Call, "call", 0, kOpErr)                /* library fn a, operands extra[b..] */ \
   X(Load, "load", 1, kOpErr)                /* dst = reg extra[b + round(a) - 1] */ \
   X(LoopCheck, "loop_check", 0, kOpErr)     /* ++dst; error if > loop limit      */ \
@@ -93,6 +96,11 @@ inline constexpr OpInfo kOpInfo[] = {
 inline constexpr int kOpCount = sizeof(kOpInfo) / sizeof(kOpInfo[0]);
 
 inline const OpInfo& op_info(Op op) { return kOpInfo[static_cast<int>(op)]; }
+
+// Assert and its fused forms (the emitter turns `assert(le(abs(v), inf) and ...)` into one
+// AssertNotNaN / AssertFinite per value: no stores, and the checks of library expansions are
+// half of a small tape).
+inline bool is_check(Op op) { return (op_info(op).flags & kOpCheck) != 0; }
 
 // The math built-in called `name` (lowercase), or nullptr.
 const OpInfo* find_builtin(std::string_view lowercase_name);

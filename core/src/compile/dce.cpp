@@ -14,7 +14,7 @@ std::vector<uint8_t> live_code(const Tape& t, const std::vector<int>& outputs) {
     for_each_reg(t, t.code[i], [](int) {}, [&](int r) { if (r >= 0) defs[r].push_back(static_cast<int>(i)); });
   std::vector<std::vector<int>> owned(t.num_regs);  // the checks each register keeps
   for (size_t i = 0; i < n; ++i)
-    if (t.code[i].op == Op::Assert && t.code[i].c >= 0) owned[t.code[i].c].push_back(static_cast<int>(i));
+    if (is_check(t.code[i].op) && t.code[i].c >= 0) owned[t.code[i].c].push_back(static_cast<int>(i));
   std::vector<uint8_t> live(n, 0), live_reg(t.num_regs, 0);
   std::vector<int> work;
   auto mark_reg = [&](int r) {
@@ -30,7 +30,7 @@ std::vector<uint8_t> live_code(const Tape& t, const std::vector<int>& outputs) {
     const unsigned flags = op_info(in.op).flags;
     const bool effect = (flags & kOpControl) || in.op == Op::LoopCheck ||
                         ((flags & kOpErr) && in.op != Op::Call && in.guard != kGuardNever &&
-                         !(in.op == Op::Assert && in.c >= 0));
+                         !(is_check(in.op) && in.c >= 0));
     if (effect) work.push_back(static_cast<int>(i));
   }
   while (!work.empty()) {

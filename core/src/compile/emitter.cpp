@@ -1,7 +1,9 @@
 #include "emitter.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "eval/kernels.h"
 
@@ -40,6 +42,7 @@ int Emitter::fresh() {
   is_bool_.push_back(0);
   is_const_.push_back(0);
   value_.push_back(0);
+  def_.push_back(-1);
   return tape_.num_regs++;
 }
 
@@ -57,6 +60,7 @@ void Emitter::push_scope() { scopes_.emplace_back(); }
 void Emitter::pop_scope() { scopes_.pop_back(); }
 
 int Emitter::emit(Instr in) {
+  if (in.dst >= 0 && !is_check(in.op) && in.op != Op::Call) def_[in.dst] = static_cast<int>(tape_.code.size());
   tape_.code.push_back(in);
   return static_cast<int>(tape_.code.size()) - 1;
 }
@@ -162,10 +166,56 @@ void Emitter::assert_true(int cond, const std::string& message, int guard, int l
     guard = -1;
   }
   int msg = add_string(message);
-  Key key{(uint64_t(uint8_t(Op::Assert)) << 56) ^ (uint64_t(uint32_t(cond)) << 24) ^ uint64_t(uint32_t(msg)),
+  // The library expansions' `le(abs(v), inf) and le(abs(w), DBL_MAX) and ...` becomes one
+  // check per value. Sound only if nothing between the first instruction read and here
+  // rewrites a register (a loop's mov) or jumps.
+  std::vector<std::pair<Op, int>> parts;
+  int first = static_cast<int>(tape_.code.size());
+  bool straight = split_checks(cond, parts, first);
+  for (size_t i = first; straight && i < tape_.code.size(); ++i) {
+    const Op o = tape_.code[i].op;
+    straight = o != Op::Mov && !(op_info(o).flags & kOpControl) && o != Op::LoopCheck;
+  }
+  if (!straight) parts.assign(1, {Op::Assert, cond});
+  for (auto [op, operand] : parts) emit_check(op, operand, msg, guard, loc, owner);
+}
+
+bool Emitter::split_checks(int cond, std::vector<std::pair<Op, int>>& parts, int& first) const {
+  if (is_const(cond)) {
+    if (value_[cond] != 0) return true;
+    parts.push_back({Op::Assert, cond});
+    return true;
+  }
+  const int d = def_[cond];
+  if (d < 0) return false;
+  const Instr& in = tape_.code[d];
+  first = std::min(first, d);
+  if (in.op == Op::And) {
+    // truth(a) && truth(b): only operands that are 0 or 1 split into `assert a; assert b`.
+    if (!is_bool(in.a) || !is_bool(in.b)) return false;
+    return split_checks(in.a, parts, first) && split_checks(in.b, parts, first);
+  }
+  double bound;
+  if (in.op == Op::Le && is_const(in.b, &bound) && def_[in.a] >= 0 && tape_.code[def_[in.a]].op == Op::Abs) {
+    const int abs_at = def_[in.a];
+    const int v = tape_.code[abs_at].a;
+    if (bound == INFINITY || bound == std::numeric_limits<double>::max()) {
+      first = std::min(first, abs_at);
+      parts.push_back({bound == INFINITY ? Op::AssertNotNaN : Op::AssertFinite, v});
+      return true;
+    }
+  }
+  if (!is_bool(cond)) return false;
+  parts.push_back({Op::Assert, cond});
+  return true;
+}
+
+void Emitter::emit_check(Op op, int operand, int msg, int guard, int loc, int owner) {
+  if (op == Op::Assert && is_const(operand) && value_[operand] != 0) return;
+  Key key{(uint64_t(uint8_t(op)) << 56) ^ (uint64_t(uint32_t(operand)) << 24) ^ uint64_t(uint32_t(msg)),
           uint32_t(guard) ^ (uint64_t(uint32_t(owner)) << 32)};
   if (lookup(key) >= 0) return;
-  emit({Op::Assert, -1, cond, msg, owner, guard, loc});
+  emit({op, -1, operand, msg, owner, guard, loc});
   remember(key, 0);
 }
 

@@ -72,6 +72,10 @@ class Emitter {
     size_t operator()(const Key& k) const { return k.a * 0x9E3779B97F4A7C15ull ^ (k.b + (k.a >> 7)); }
   };
   int emit(Instr in);
+  // The checks (op, operand) whose conjunction `cond` is, or false where splitting it would
+  // change its meaning; `first` becomes the lowest instruction read.
+  bool split_checks(int cond, std::vector<std::pair<Op, int>>& parts, int& first) const;
+  void emit_check(Op op, int operand, int msg, int guard, int loc, int owner);
   int lookup(const Key& k) const;
   void remember(const Key& k, int reg);
 
@@ -79,6 +83,7 @@ class Emitter {
   std::vector<uint8_t> is_const_;
   std::vector<uint8_t> is_bool_;
   std::vector<double> value_;
+  std::vector<int> def_;  // register -> the last instruction that wrote it, -1: none
   std::unordered_map<uint64_t, int> const_regs_;
   std::vector<std::unordered_map<Key, int, KeyHash>> scopes_;
   std::unordered_map<std::string, int> string_ids_;

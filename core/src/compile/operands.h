@@ -38,6 +38,8 @@ void for_each_reg(Tape& t, Instr& in, Read read, Write write) {
       write(in.dst);
       return;
     case Op::Assert:  // c: the register whose liveness keeps the check (-1: none)
+    case Op::AssertNotNaN:
+    case Op::AssertFinite:
       read(in.a);
       if (in.c >= 0) read(in.c);
       return;

@@ -49,7 +49,9 @@ std::string disassemble(const Tape& t) {
       case Op::Call: line += "r" + std::to_string(in.dst) + " = call " + lib::functions()[in.a].name + " (" + std::to_string(in.c) + " operands)"; break;
       case Op::Load: line += "r" + std::to_string(in.dst) + " = load [" + std::to_string(in.c) + "] r" + std::to_string(in.a); break;
       case Op::Assert:
-        line += "assert r" + std::to_string(in.a) + " \"" + t.strings[in.b] + "\"";
+      case Op::AssertNotNaN:
+      case Op::AssertFinite:
+        line += std::string(info.name) + " r" + std::to_string(in.a) + " \"" + t.strings[in.b] + "\"";
         if (in.c >= 0) line += " for r" + std::to_string(in.c);
         break;
       case Op::JumpIfNot: line += "jump_if_not r" + std::to_string(in.a) + " -> " + std::to_string(in.b); break;

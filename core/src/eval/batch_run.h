@@ -78,6 +78,7 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
   for (int i = 0; i < nv; ++i) err[i] = kBatchOk;
   for (int i = 0; i < nv; ++i) mask[i] = i < n;
   const T eps = static_cast<T>(kEps);
+  const T dbl_max = static_cast<T>(std::numeric_limits<double>::max());  // inf in float
   const int nconst = static_cast<int>(t.constants().size());
   int depth = 0;  // loops being executed: s.loop_pc[0..depth)
 
@@ -218,6 +219,12 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
         break;
       case Op::Assert:
         fail_where(in, pc, t.strings[in.b].c_str(), [&](int i) { return a[i] == 0; });
+        break;
+      case Op::AssertNotNaN:
+        fail_where(in, pc, t.strings[in.b].c_str(), [&](int i) { return a[i] != a[i]; });
+        break;
+      case Op::AssertFinite:  // in float the bound is T(DBL_MAX) = inf, as an unfused check's
+        fail_where(in, pc, t.strings[in.b].c_str(), [&](int i) { return !(std::fabs(a[i]) <= dbl_max); });
         break;
       case Op::Load: {
         const T* g = in.guard >= 0 ? R + in.guard * kLanes : nullptr;

@@ -334,6 +334,9 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
         fail = a.lo <= 0 && a.hi >= 0;
         break;
       }
+      // Intervals hold no NaN (see the NaN rule above), as for le(abs(v), inf) before fusion.
+      case Op::AssertNotNaN: break;
+      case Op::AssertFinite: fail = !(std::max(-a.lo, a.hi) <= std::numeric_limits<double>::max()); break;
       case Op::Load: {
         Interval k = monotone(a, kernels::round_half_up);
         fail = k.lo < 1 || k.hi > in.c;
@@ -422,7 +425,7 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune() const {
       continue;
     }
     if ((op_info(in.op).flags & kOpErr) && in.op != Op::Call && !can_fail_[pc]) {
-      if (in.op == Op::Assert) continue;
+      if (is_check(in.op)) continue;
       in.guard = kGuardNever;
     }
     code[m++] = in;
@@ -541,7 +544,7 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune_single_assignment(const uin
     Instr copy = in;
     bool armed = (op_info(in.op).flags & kOpErr) && in.op != Op::Call && in.guard != kGuardNever;
     if (disarmed(in, pc)) {
-      if (in.op == Op::Assert) continue;
+      if (is_check(in.op)) continue;
       copy.guard = kGuardNever;
       armed = false;
     }

@@ -2,6 +2,7 @@
 // so that a folded value is exactly the value the evaluator would compute.
 #pragma once
 #include <cmath>
+#include <limits>
 
 #include "hfx/opcodes.h"
 
@@ -11,6 +12,13 @@ namespace hfx::kernels {
 inline double round_half_up(double v) { return std::floor(v + 0.5); }
 
 inline double truth(double v) { return std::fabs(v) >= kEps ? 1.0 : 0.0; }
+
+// Whether a check (is_check) passes for its operand v.
+inline bool check_holds(Op op, double v) {
+  if (op == Op::AssertNotNaN) return !std::isnan(v);
+  if (op == Op::AssertFinite) return std::fabs(v) <= std::numeric_limits<double>::max();
+  return v != 0;  // Op::Assert
+}
 
 // HyperFun's b^e (see docs/language.md): integer exponents by repeated multiplication.
 inline double power(double b, double e, const char*& err) {

@@ -48,7 +48,9 @@ bool ScalarEvaluator::eval(const double* x, const double* s_in, double* f, doubl
           return fail(t, in, "while loop stopped after the iteration limit (a runaway loop?)", error);
         continue;
       case Op::Assert:
-        if (armed && r[in.a] == 0) {
+      case Op::AssertNotNaN:
+      case Op::AssertFinite:
+        if (armed && !kernels::check_holds(in.op, r[in.a])) {
           if (error) {
             error->message = t.strings[in.b];
             error->loc = in.loc >= 0 ? t.locs[in.loc] : SourceLoc{};

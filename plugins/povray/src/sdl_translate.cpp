@@ -3,6 +3,7 @@
 // for armed checks, an error flag that the include turns into "outside" (F) and 0 (s[]).
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <string>
 
 #include "hfx/library.h"
@@ -255,6 +256,10 @@ class Translator {
       case Op::Assert:
         if (is_const(a) && node(a).value != 0) return;
         error_term(in, expr("(abs($0)<=0)", {a}));
+        return;
+      case Op::AssertNotNaN: return;  // POV-Ray never sees a NaN here (see Op::Le)
+      case Op::AssertFinite:
+        error_term(in, expr("(abs($0)>$1)", {a, constant(std::numeric_limits<double>::max())}));
         return;
       case Op::Load:
         out = load(in, a);
