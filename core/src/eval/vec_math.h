@@ -20,7 +20,9 @@
 //
 //   for (int i = 0; i < nv; ++i) d[i] = vm::atan_f(a[i]);
 #pragma once
+#include <cstddef>
 #include <cstdint>
+#include <iterator>
 
 #ifndef HFX_BATCH_NS
 #error "define HFX_BATCH_NS before including vec_math.h"
@@ -80,11 +82,7 @@ HFX_VM double horner(double z, const double (&c)[N]) {
 }
 
 // The polynomials' coefficients, highest power first (the fits are described where they
-// are used: sin_poly, cos_poly, exp_d, log_d, atan_poly, sinh_small).
-inline constexpr double kSinCoeffs[] = {
-    1.0 / 6227020800.0, -1.0 / 39916800.0, 1.0 / 362880.0, -1.0 / 5040.0, 1.0 / 120.0, -1.0 / 6.0};
-inline constexpr double kCosCoeffs[] = {
-    1.0 / 87178291200.0, -1.0 / 479001600.0, 1.0 / 3628800.0, -1.0 / 40320.0, 1.0 / 720.0, -1.0 / 24.0, 0.5};
+// are used: exp_d, log_d, atan_poly, sinh_small).
 inline constexpr double kExpCoeffs[] = {
     0x1.72e12251fbba7p-19, 0x1.a17e155a6e44ap-16, 0x1.a01994b1f8691p-13, 0x1.6c162b9926943p-10,
     0x1.11111123c4d3fp-7, 0x1.55555588c80e5p-5, 0x1.5555555550d6ap-3, 0x1.ffffffffe744fp-2,
@@ -100,17 +98,19 @@ inline constexpr double kSinhCoeffs[] = {
     1.0 / 6227020800.0, 1.0 / 39916800.0, 1.0 / 362880.0, 1.0 / 5040.0, 1.0 / 120.0, 1.0 / 6.0};
 
 // sin(r), cos(r) for |r| <= pi/4 (a little more is fine): Taylor to r^13 and r^14, whose
-// truncation is below 2^-44 relative. sin as r * (1 + ...) keeps the sign of a zero.
-HFX_VM double sin_poly(double r) {
-  const double z = r * r;
-  const double p = horner(z, kSinCoeffs);
-  return r * (1.0 + z * p);
-}
-HFX_VM double cos_poly(double r) {
-  const double z = r * r;
-  const double p = horner(z, kCosCoeffs);
-  return 1.0 - z * p;
-}
+// truncation is below 2^-44 relative: sin r = r (1 + z S(z)) and cos r = 1 - z C(z), z = r^2.
+// Both are computed as u = 1 + z P(z) with P's coefficients chosen per lane — S with a
+// leading 0, or -C — and sin = r u, which is bit for bit the two separate polynomials
+// (0 z + c = c; negating every coefficient negates each Horner step exactly) at half the
+// work. sin as r u keeps the sign of a zero.
+inline constexpr double kSinCoeffs[] = {
+    0.0, 1.0 / 6227020800.0, -1.0 / 39916800.0, 1.0 / 362880.0, -1.0 / 5040.0, 1.0 / 120.0, -1.0 / 6.0};
+inline constexpr double kCosCoeffsNegated[] = {
+    -1.0 / 87178291200.0, 1.0 / 479001600.0, -1.0 / 3628800.0, 1.0 / 40320.0, -1.0 / 720.0, 1.0 / 24.0, -0.5};
+static_assert(sizeof kSinCoeffs == sizeof kCosCoeffsNegated);
+
+// m ? a : b for a mask m of all ones or all zeros.
+HFX_VM double sel64(uint64_t m, double a, double b) { return as_double((bits(a) & m) | (bits(b) & ~m)); }
 
 // sin(x) (quarter 0) or cos(x) = sin(x + pi/2) (quarter 1) for |x| <= kTrigMax; NaN and
 // infinities give NaN.
@@ -122,10 +122,13 @@ HFX_VM float sincos_f(float xf, uint64_t quarter) {
   double r = x - n * kPio2a;             // exact (Sterbenz)
   r = r - n * kPio2b;
   r = r - n * kPio2c;
-  const double s = sin_poly(r), c = cos_poly(r);
   const uint64_t odd = 0 - (q & 1);  // all ones in quadrants 1 and 3: the cosine
-  const uint64_t v = (bits(s) & ~odd) | (bits(c) & odd);
-  return to_float(as_double(v ^ ((q & 2) << 62)));  // quadrants 2 and 3: negated
+  const double z = r * r;
+  double p = sel64(odd, kCosCoeffsNegated[0], kSinCoeffs[0]);
+  for (size_t i = 1; i < std::size(kSinCoeffs); ++i) p = p * z + sel64(odd, kCosCoeffsNegated[i], kSinCoeffs[i]);
+  const double u = 1.0 + z * p;
+  const double v = u * sel64(odd, 1.0, r);
+  return to_float(as_double(bits(v) ^ ((q & 2) << 62)));  // quadrants 2 and 3: negated
 }
 
 // e^x for |x| <= 700 (callers clamp: e^±200 is already Inf and 0 in float).
