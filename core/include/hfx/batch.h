@@ -67,8 +67,12 @@ class BatchEvaluator {
 
   std::shared_ptr<const Tape> tape_;
   void (*run_)(const Tape&, int, BatchLanes<T>&);  // the lane loops of the chosen level
-  std::vector<T> storage_;    // the registers, with room to align them
+  // The registers, with room to align them. Left uninitialised and zeroed up to the largest
+  // tape run so far: a pruned tape of a large model uses a few hundred registers of
+  // thousands, and zeroing (first-touching) all of them was most of a cold `hfx slice`.
+  std::unique_ptr<T[]> storage_;
   T* regs_ = nullptr;         // num_regs * kLanes, 64-byte aligned
+  int ready_regs_ = 0;        // registers [0, ready_regs_) are constants, 0 or written by a run
   std::vector<int32_t> err_;  // kLanes
   std::vector<const char*> msg_;
   std::vector<uint8_t> mask_;

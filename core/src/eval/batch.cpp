@@ -52,11 +52,12 @@ BatchEvaluator<T>::BatchEvaluator(std::shared_ptr<const Tape> tape)
     : tape_(std::move(tape)), run_(batch_run_for<T>(batch_simd_level())), call_(std::make_shared<BatchCallPlan>()) {
   // 64-byte aligned: each register then starts a cache line and an AVX-512 vector.
   constexpr size_t kAlign = 64 / sizeof(T);
-  storage_.assign(static_cast<size_t>(tape_->num_regs) * kLanes + kAlign, T(0));
-  regs_ = storage_.data();
+  storage_.reset(new T[static_cast<size_t>(tape_->num_regs) * kLanes + kAlign]);
+  regs_ = storage_.get();
   while (reinterpret_cast<uintptr_t>(regs_) % 64) ++regs_;
   for (size_t c = 0; c < tape_->constants().size(); ++c)
     std::fill_n(&regs_[c * kLanes], kLanes, static_cast<T>(tape_->constants()[c]));
+  ready_regs_ = static_cast<int>(tape_->constants().size());
   err_.resize(kLanes);
   msg_.resize(kLanes);
   mask_.resize(kLanes);
@@ -88,6 +89,10 @@ template <class T>
 void BatchEvaluator<T>::eval_pruned(const Tape& t, size_t n, const T* const* x, const T* const* s_in, T* f,
                                     T* const* s_out, int32_t* errors, const char** messages) {
   if (&t != tape_.get()) reserve_loops(t);
+  if (t.num_regs > ready_regs_) {
+    std::fill(regs_ + size_t(ready_regs_) * kLanes, regs_ + size_t(t.num_regs) * kLanes, T(0));
+    ready_regs_ = t.num_regs;
+  }
   BatchLanes<T> lanes{regs_, err_.data(), msg_.data(), mask_.data(), loop_pc_.data(), loop_saved_.data(),
                       call_.get(), f, s_out, errors, messages, 0};
   for (size_t start = 0; start < n; start += kLanes) {
