@@ -129,11 +129,12 @@ void check_four_wide(const std::shared_ptr<const Tape>& tape, double lo, double 
       x[k] = boxes[k].data();
     }
     Interval F4[4];
-    four.eval4(x, nullptr, F4);
+    bool may_fail4[4];
+    four.eval4(x, nullptr, F4, may_fail4);
     for (int k = 0; k < 4; ++k) {
       bool may_fail = true;
       Interval F = one.eval(x[k], nullptr, &may_fail);
-      EXPECT_FALSE(may_fail) << what;
+      EXPECT_EQ(may_fail, may_fail4[k]) << what << " box " << k;
       EXPECT_EQ(std::memcmp(&F, &F4[k], sizeof F), 0)
           << what << " box " << k << ": [" << F.lo << ", " << F.hi << "] vs [" << F4[k].lo << ", " << F4[k].hi << "]";
       EXPECT_EQ(disassemble(*one.prune()), disassemble(*four.prune4(k))) << what << " box " << k;

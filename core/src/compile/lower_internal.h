@@ -49,8 +49,8 @@ struct Ops {
   int exactly(int v, int w) { return and_(le(v, w), ge(v, w)); }
   // |v| < kEps, as the kernels test semi-axes.
   int tiny(int v) { return lt(abs(v), c(lib::kEps)); }
-  // 1 unless v is NaN (infinities pass). Intervals never contain NaN, so the interval
-  // evaluator proves it and pruning drops the check.
+  // 1 unless v is NaN (infinities pass). The interval evaluator proves it over a box
+  // where v cannot be NaN (it flags the values that may be), and pruning drops the check.
   int not_nan(int v) { return le(abs(v), c(std::numeric_limits<double>::infinity())); }
   // 1 where v is finite (for checks whose only failures are infinite operands).
   int finite(int v) { return le(abs(v), c(std::numeric_limits<double>::max())); }

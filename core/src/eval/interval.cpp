@@ -22,7 +22,7 @@ Interval truth(Interval a) {
   if (m.hi < kEps) return point(0);
   return kBool;
 }
-// HyperFun's b^e for an exponent known exactly.
+// HyperFun's b^e (kernels::power).
 Interval power(Interval b, Interval e, bool& fail) {
   if (is_point(e) && e.lo - std::floor(e.lo) < kEps) {
     double k = kernels::round_half_up(std::fabs(e.lo));
@@ -46,15 +46,24 @@ Interval power(Interval b, Interval e, bool& fail) {
     if (e.lo <= kEps && abs(b).lo < kEps) fail = true;
     return r;
   }
-  if (b.lo >= kEps && e.lo > -kInf && e.hi < kInf) {
-    // exp(e log b): monotone in each argument on b > 0.
-    Interval l = monotone(b, [](double v) { return std::log(v); });
-    Interval p = mul(e, l);
-    Interval r = monotone(p, [](double v) { return std::exp(v); });
-    return {r.lo * (1 - 1e-12), r.hi * (1 + 1e-12)};
+  if (!(b.lo >= kEps && e.lo > -kInf && e.hi < kInf)) {
+    fail = true;
+    return kAll;
   }
-  fail = true;
-  return kAll;
+  // exp(e log b): monotone in each argument on b > 0.
+  Interval l = monotone(b, [](double v) { return std::log(v); });
+  Interval p = mul(e, l);
+  Interval r = monotone(p, [](double v) { return std::exp(v); });
+  r = {r.lo * (1 - 1e-12), r.hi * (1 + 1e-12)};
+  // The kernel takes an exponent within EPS above an integer n as n (b^n by multiplication).
+  const double n0 = std::floor(e.lo), n1 = std::floor(e.hi);
+  if (n1 - n0 > 4) {
+    fail = true;
+    return kAll;
+  }
+  for (double n = n0; n <= n1; ++n)
+    if (n + kEps > e.lo) r = hull(r, power(b, point(n), fail));
+  return r;
 }
 
 // A NaN end (inf - inf) becomes the whole line on that side.
@@ -62,6 +71,54 @@ inline Interval finite_or_whole(Interval o) {
   if (std::isnan(o.lo)) o.lo = -kInf;
   if (std::isnan(o.hi)) o.hi = kInf;
   return o;
+}
+
+// --- Where NaN appears ------------------------------------------------------------------
+// Ranges hold no NaN, so beside each register a flag says whether it may be NaN at some
+// point of the box (the range then bounds the values that are not). These say where an op
+// makes NaN out of operands that are not NaN, exactly by the IEEE rules for the ranges'
+// ends (a range holds +-inf only as an end); NaN operands are handled per op, by the
+// point semantics in kernels.h (comparisons and truth give 0 for NaN, so do not pass it on).
+inline bool holds(Interval a, double v) { return a.lo <= v && v <= a.hi; }
+inline bool may_be_inf(Interval a) { return (a.lo == -kInf) | (a.hi == kInf); }
+// inf + -inf
+inline bool add_nan(Interval a, Interval b) { return ((a.hi == kInf) & (b.lo == -kInf)) | ((a.lo == -kInf) & (b.hi == kInf)); }
+// inf - inf
+inline bool sub_nan(Interval a, Interval b) { return ((a.hi == kInf) & (b.hi == kInf)) | ((a.lo == -kInf) & (b.lo == -kInf)); }
+// 0 * inf
+inline bool mul_nan(Interval a, Interval b) { return (holds(a, 0) & may_be_inf(b)) | (holds(b, 0) & may_be_inf(a)); }
+// A value that may be NaN, seen by truth(): NaN is not >= EPS, so it counts as 0.
+inline Interval truth_of(Interval t, bool nan) { return nan ? hull(t, point(0)) : t; }
+
+// The R-functions are non-decreasing in each argument (Diff: non-increasing in b), so their
+// ends are their values at the box's corners, give or take the rounding of the kernel's
+// sum of terms up to |a| + |b| each (which may cancel: -0.5 + 0.33 is rounded as 0.5 is),
+// unless the squares under the root may overflow (union(-2e307, -2e307) is inf, union(0,
+// 0) is 0): then the ranges of the terms, added in the kernel's order.
+Interval r_function(Op op, Interval a, Interval b) {
+  const Interval ma = abs(a), mb = abs(b);
+  const bool hyp = op == Op::UnionHypot;
+  const double top = hyp ? std::hypot(ma.hi, mb.hi) : ma.hi * ma.hi + mb.hi * mb.hi;
+  if (top < kInf) {
+    const char* e = nullptr;
+    Interval r = op == Op::Diff ? Interval{kernels::apply(op, a.lo, b.hi, 0, e), kernels::apply(op, a.hi, b.lo, 0, e)}
+                                : Interval{kernels::apply(op, a.lo, b.lo, 0, e), kernels::apply(op, a.hi, b.hi, 0, e)};
+    const double tol = 1.5e-15 * (ma.hi + mb.hi);  // twice 3 roundings of 2^-53 (2 |a| + 2 |b|)
+    return {r.lo - tol, r.hi + tol};
+  }
+  const Interval root = hyp ? Interval{std::hypot(ma.lo, mb.lo), top} : sqrt_pos(add(square(a), square(b)));
+  const Interval lin = finite_or_whole(op == Op::Diff ? sub(a, b) : add(a, b));
+  return op == Op::Inter || op == Op::Diff ? sub(lin, root) : add(lin, root);
+}
+
+// The ops whose kernel returns 0 where it raises its error (kernels::apply).
+bool returns_zero_on_error(Op op) {
+  switch (op) {
+    case Op::Log: case Op::Logd: case Op::Tan: case Op::Asin: case Op::Acos: case Op::Div: case Op::Pow: case Op::Mod:
+      return true;
+    default:
+      return false;
+  }
 }
 
 bool rounds(Op op) {
@@ -84,7 +141,12 @@ void IntervalEvaluator::retarget(std::shared_ptr<const Tape> tape) {
   tape_ = std::move(tape);
   if (!same_family) {
     regs_.resize(tape_->num_regs);
-    for (size_t i = 0; i < tape_->constants().size(); ++i) regs_[i] = point(tape_->constants()[i]);
+    nan_.assign(tape_->num_regs, 0);
+    for (size_t i = 0; i < tape_->constants().size(); ++i) {
+      const double v = tape_->constants()[i];
+      regs_[i] = std::isnan(v) ? kAll : point(v);
+      nan_[i] = std::isnan(v);
+    }
   }
   // eval() writes every entry.
   choice_.resize(tape_->code.size());
@@ -94,6 +156,10 @@ void IntervalEvaluator::retarget(std::shared_ptr<const Tape> tape) {
 }
 
 Interval IntervalEvaluator::attribute(int i) const { return unbounded_ ? kAll : regs_[tape_->s_out_regs[i]]; }
+
+Interval IntervalEvaluator::range(int reg) const { return unbounded_ ? kAll : regs_[reg]; }
+
+bool IntervalEvaluator::may_be_nan(int reg) const { return unbounded_ || nan_[reg]; }
 
 Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* may_fail) {
   const Tape& t = *tape_;
@@ -105,8 +171,14 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
     return kAll;
   }
   Interval* R = regs_.data();
-  for (int i = 0; i < t.x_dim; ++i) R[t.x_regs[i]] = x[i];
-  for (int i = 0; i < t.s_dim; ++i) R[t.s_in_regs[i]] = s_in ? s_in[i] : point(0);
+  uint8_t* N = nan_.data();
+  // The box's ranges (a NaN end: unknown, may be NaN).
+  auto input = [&](int reg, Interval v) {
+    N[reg] = std::isnan(v.lo) || std::isnan(v.hi);
+    R[reg] = finite_or_whole(v);
+  };
+  for (int i = 0; i < t.x_dim; ++i) input(t.x_regs[i], x[i]);
+  for (int i = 0; i < t.s_dim; ++i) input(t.s_in_regs[i], s_in ? s_in[i] : point(0));
   bool any_fail = false;
   decided_ = 0;
   uint8_t* choice_out = choice_.data();
@@ -119,44 +191,67 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
     // endpoints computed in double contain every point value computed in double: no
     // outward rounding is needed (libm's functions below do need it).
     switch (in.op) {
-      case Op::Add:
-        R[in.dst] = finite_or_whole({R[in.a].lo + R[in.b].lo, R[in.a].hi + R[in.b].hi});
+      case Op::Add: {
+        const Interval a = R[in.a], b = R[in.b];
+        R[in.dst] = finite_or_whole({a.lo + b.lo, a.hi + b.hi});
+        N[in.dst] = N[in.a] | N[in.b] | add_nan(a, b);
         choice_out[pc] = 0, fail_out[pc] = 0;
         continue;
-      case Op::Sub:
-        R[in.dst] = finite_or_whole({R[in.a].lo - R[in.b].hi, R[in.a].hi - R[in.b].lo});
+      }
+      case Op::Sub: {
+        const Interval a = R[in.a], b = R[in.b];
+        R[in.dst] = finite_or_whole({a.lo - b.hi, a.hi - b.lo});
+        N[in.dst] = N[in.a] | N[in.b] | sub_nan(a, b);
         choice_out[pc] = 0, fail_out[pc] = 0;
         continue;
-      case Op::Mul:
-        R[in.dst] = finite_or_whole(in.a == in.b ? square(R[in.a]) : mul(R[in.a], R[in.b]));
+      }
+      case Op::Mul: {
+        const Interval a = R[in.a], b = R[in.b];
+        if (in.a == in.b) {
+          R[in.dst] = finite_or_whole(square(a));
+          N[in.dst] = N[in.a];
+        } else {
+          R[in.dst] = finite_or_whole(mul(a, b));
+          N[in.dst] = N[in.a] | N[in.b] | mul_nan(a, b);
+        }
         choice_out[pc] = 0, fail_out[pc] = 0;
         continue;
+      }
       case Op::Square:
         R[in.dst] = finite_or_whole(square(R[in.a]));
+        N[in.dst] = N[in.a];
         choice_out[pc] = 0, fail_out[pc] = 0;
         continue;
       case Op::Neg:
         R[in.dst] = {-R[in.a].hi, -R[in.a].lo};
+        N[in.dst] = N[in.a];
         choice_out[pc] = 0, fail_out[pc] = 0;
         continue;
       case Op::SqrtRaw: {
         Interval a = R[in.a];
         R[in.dst] = {std::sqrt(std::max(a.lo, 0.0)), std::sqrt(std::max(a.hi, 0.0))};
+        N[in.dst] = N[in.a] | (a.lo < 0);  // sqrt of a negative value is NaN
         choice_out[pc] = 0, fail_out[pc] = 0;
         continue;
       }
       case Op::Max: {
+        // a > b ? a : b: b where either is NaN, and b on a tie (max(+0, -0) is -0).
         Interval a = R[in.a], b = R[in.b];
-        uint8_t choice = a.lo >= b.hi ? 1 : b.lo >= a.hi ? 2 : 0;
-        R[in.dst] = {std::max(a.lo, b.lo), std::max(a.hi, b.hi)};
+        const uint8_t na = N[in.a], nb = N[in.b];
+        uint8_t choice = !(na | nb) && (a.lo > b.hi || (a.lo == b.hi && a.lo != 0)) ? 1 : b.lo >= a.hi ? 2 : 0;
+        R[in.dst] = {na ? b.lo : std::max(a.lo, b.lo), std::max(a.hi, b.hi)};
+        N[in.dst] = nb;
         choice_out[pc] = choice, fail_out[pc] = 0;
         decided_ += choice != 0;
         continue;
       }
       case Op::Min: {
+        // a < b ? a : b: as max.
         Interval a = R[in.a], b = R[in.b];
-        uint8_t choice = a.hi <= b.lo ? 1 : b.hi <= a.lo ? 2 : 0;
-        R[in.dst] = {std::min(a.lo, b.lo), std::min(a.hi, b.hi)};
+        const uint8_t na = N[in.a], nb = N[in.b];
+        uint8_t choice = !(na | nb) && (a.hi < b.lo || (a.hi == b.lo && a.hi != 0)) ? 1 : b.hi <= a.lo ? 2 : 0;
+        R[in.dst] = {std::min(a.lo, b.lo), na ? b.hi : std::min(a.hi, b.hi)};
+        N[in.dst] = nb;
         choice_out[pc] = choice, fail_out[pc] = 0;
         decided_ += choice != 0;
         continue;
@@ -166,8 +261,12 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
     }
     // Only the register operands (a Call's a, b, c are a function, an offset and a count).
     const int arity = op_info(in.op).arity;
-    Interval a = arity >= 1 && in.a >= 0 ? R[in.a] : Interval{}, b = arity >= 2 && in.b >= 0 ? R[in.b] : Interval{};
-    Interval c = arity >= 3 && in.c >= 0 ? R[in.c] : Interval{};
+    const bool ra = arity >= 1 && in.a >= 0, rb = arity >= 2 && in.b >= 0, rc = arity >= 3 && in.c >= 0;
+    Interval a = ra ? R[in.a] : Interval{}, b = rb ? R[in.b] : Interval{}, c = rc ? R[in.c] : Interval{};
+    // Whether each operand may be NaN, and whether the result may be (by default: where an
+    // operand may be; the cases below that differ set it).
+    const bool na = ra && N[in.a], nb = rb && N[in.b], nc = rc && N[in.c];
+    bool nan = na || nb;
     bool fail = false;
     uint8_t choice = 0;
     Interval out = kAll;
@@ -181,6 +280,7 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
       case Op::SqrtRaw: {
         Interval m = in.op == Op::Sqrt ? abs(a) : Interval{std::max(a.lo, 0.0), std::max(a.hi, 0.0)};
         out = monotone(m, [](double v) { return std::sqrt(v); });
+        if (in.op == Op::SqrtRaw) nan = na || a.lo < 0;
         break;
       }
       case Op::Square: out = square(a); break;
@@ -196,8 +296,8 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
           if (fail) out = hull(out, point(0));
         }
         break;
-      case Op::Sin: out = sin_range(a); break;
-      case Op::Cos: out = cos_range(a); break;
+      case Op::Sin: out = sin_range(a), nan = na || may_be_inf(a); break;  // sin(inf) is NaN
+      case Op::Cos: out = cos_range(a), nan = na || may_be_inf(a); break;
       case Op::Tan: {
         // Monotone between poles; a pole inside (or |cos| < EPS) may fail.
         double k = std::floor((a.lo + M_PI / 2) / M_PI);
@@ -206,6 +306,7 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
         } else {
           fail = true;
         }
+        nan = na || may_be_inf(a);  // |cos(inf)| < EPS is false: tan(inf) is NaN
         break;
       }
       case Op::Asin:
@@ -224,23 +325,35 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
         out = {std::cosh(m.lo), std::cosh(m.hi)};
         break;
       }
-      case Op::Sign: out = {a.lo > 0 ? 1.0 : (a.lo < 0 ? -1.0 : 0.0), a.hi > 0 ? 1.0 : (a.hi < 0 ? -1.0 : 0.0)}; break;
+      case Op::Sign:
+        out = {a.lo > 0 ? 1.0 : (a.lo < 0 ? -1.0 : 0.0), a.hi > 0 ? 1.0 : (a.hi < 0 ? -1.0 : 0.0)};
+        if (na) out = hull(out, point(0)), nan = false;  // sign(NaN) is 0
+        break;
       case Op::Ceil: out = monotone(a, [](double v) { return std::ceil(v); }); break;
       case Op::Floor: out = monotone(a, [](double v) { return std::floor(v); }); break;
       case Op::Int: out = monotone(a, [](double v) { return std::trunc(v); }); break;
       case Op::Frac:
         if (std::trunc(a.lo) == std::trunc(a.hi) && (a.lo >= 0 || a.hi <= 0)) out = {a.lo - std::trunc(a.lo), a.hi - std::trunc(a.hi)};
         else out = {a.lo < 0 ? -1.0 : 0.0, a.hi > 0 ? 1.0 : 0.0};
+        nan = na || may_be_inf(a);  // inf - trunc(inf)
         break;
-      case Op::Truth: out = truth(a); break;
+      case Op::Truth: out = truth_of(truth(a), na), nan = false; break;
       case Op::Not: {
-        Interval tr = truth(a);
+        Interval tr = truth_of(truth(a), na);
         out = {1 - tr.hi, 1 - tr.lo};
+        nan = false;
         break;
       }
-      case Op::Add: out = {a.lo + b.lo, a.hi + b.hi}; break;
-      case Op::Sub: out = {a.lo - b.hi, a.hi - b.lo}; break;
-      case Op::Mul: out = a.lo == b.lo && a.hi == b.hi && in.a == in.b ? square(a) : mul(a, b); break;
+      case Op::Add: out = {a.lo + b.lo, a.hi + b.hi}, nan = nan || add_nan(a, b); break;
+      case Op::Sub: out = {a.lo - b.hi, a.hi - b.lo}, nan = nan || sub_nan(a, b); break;
+      case Op::Mul:
+        if (in.a == in.b) {
+          out = square(a);
+        } else {
+          out = mul(a, b);
+          nan = nan || mul_nan(a, b);
+        }
+        break;
       case Op::Div: {
         Interval m = abs(b);
         fail = m.lo < kEps;
@@ -248,14 +361,20 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
           double q[4] = {a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi};
           out = {*std::min_element(q, q + 4), *std::max_element(q, q + 4)};
         }
+        nan = nan || (may_be_inf(a) && may_be_inf(b));  // inf / inf (0 / 0 is the error above)
         break;
       }
-      case Op::Pow: out = power(a, b, fail); break;
+      case Op::Pow:
+        out = power(a, b, fail);
+        nan = nan || (may_be_inf(b) && holds(a, 1));  // exp(inf * log 1)
+        fail = fail || (nb && a.lo < 0);  // a NaN exponent is not an integer
+        break;
       case Op::DivRaw:
         if (b.lo > 0 || b.hi < 0) {
           double q[4] = {a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi};
           out = {*std::min_element(q, q + 4), *std::max_element(q, q + 4)};
         }
+        nan = nan || (may_be_inf(a) && may_be_inf(b)) || (holds(a, 0) && holds(b, 0));
         break;
       case Op::PowRaw:
         if (is_point(b) && b.lo == std::floor(b.lo) && std::fabs(b.lo) <= 64) {
@@ -268,16 +387,20 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
         } else if (a.lo >= 0 && b.lo > 0) {
           out = {0, std::max(std::pow(a.hi, b.lo), std::pow(a.hi, b.hi))};
         }
+        // std::pow of a finite negative base and a finite exponent that is not an integer.
+        nan = nan || (a.lo < 0 && a.hi > -kInf && !(is_point(b) && (b.lo == std::floor(b.lo) || std::isinf(b.lo))));
         break;
       case Op::Max:
-        if (a.lo >= b.hi) choice = 1;
+        if (!nan && (a.lo > b.hi || (a.lo == b.hi && a.lo != 0))) choice = 1;
         else if (b.lo >= a.hi) choice = 2;
-        out = {std::max(a.lo, b.lo), std::max(a.hi, b.hi)};
+        out = {na ? b.lo : std::max(a.lo, b.lo), std::max(a.hi, b.hi)};
+        nan = nb;
         break;
       case Op::Min:
-        if (a.hi <= b.lo) choice = 1;
+        if (!nan && (a.hi < b.lo || (a.hi == b.lo && a.hi != 0))) choice = 1;
         else if (b.hi <= a.lo) choice = 2;
-        out = {std::min(a.lo, b.lo), std::min(a.hi, b.hi)};
+        out = {std::min(a.lo, b.lo), na ? b.hi : std::min(a.hi, b.hi)};
+        nan = nb;
         break;
       case Op::Atan2: {
         // The angle of a box that avoids the origin and the cut (negative x axis) is
@@ -297,82 +420,99 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
         Interval n = monotone(a, kernels::round_half_up);
         out = {n.lo >= 0 ? 0.0 : -m, n.hi <= 0 ? 0.0 : m};
         if (fail) out = hull(out, point(0));
+        nan = nan || may_be_inf(a);  // fmod(inf, d)
         break;
       }
-      // The R-functions are non-decreasing in each argument (Diff: non-increasing in b).
+      // The R-functions (r_function() below the switch) are NaN where their first sum
+      // (difference) may overflow to the sign the root then cancels: inf - inf.
       case Op::Union:
-      case Op::UnionHypot:
-      case Op::Inter:
-      case Op::Diff: break;  // below
+      case Op::UnionHypot: nan = nan || !(a.lo + b.lo > -kInf); break;  // below
+      case Op::Inter: nan = nan || !(a.hi + b.hi < kInf); break;
+      case Op::Diff: nan = nan || !(a.hi - b.lo < kInf); break;
+      // Comparisons are 0 where an operand is NaN.
       case Op::Lt: out = a.hi < b.lo ? point(1) : (a.lo >= b.hi ? point(0) : kBool); break;
       case Op::Gt: out = a.lo > b.hi ? point(1) : (a.hi <= b.lo ? point(0) : kBool); break;
       case Op::Le: out = a.hi <= b.lo ? point(1) : (a.lo > b.hi ? point(0) : kBool); break;
       case Op::Ge: out = a.lo >= b.hi ? point(1) : (a.hi < b.lo ? point(0) : kBool); break;
       case Op::Eq:
       case Op::Ne: {
-        Interval d = {a.lo - b.hi, a.hi - b.lo};
+        // |a - b| < EPS: 0 where a - b is NaN (so Ne is 1 there).
+        Interval d = finite_or_whole({a.lo - b.hi, a.hi - b.lo});
         Interval eq = (d.lo > -kEps && d.hi < kEps) ? point(1) : (abs(d).lo >= kEps ? point(0) : kBool);
+        if (nan || sub_nan(a, b)) eq = hull(eq, point(0));
         out = in.op == Op::Eq ? eq : Interval{1 - eq.hi, 1 - eq.lo};
+        nan = false;
         break;
       }
       case Op::And: {
-        Interval ta = truth(a), tb = truth(b);
+        Interval ta = truth_of(truth(a), na), tb = truth_of(truth(b), nb);
         out = {std::min(ta.lo, tb.lo), std::min(ta.hi, tb.hi)};
+        nan = false;
         break;
       }
       case Op::Or: {
-        Interval ta = truth(a), tb = truth(b);
+        Interval ta = truth_of(truth(a), na), tb = truth_of(truth(b), nb);
         out = {std::max(ta.lo, tb.lo), std::max(ta.hi, tb.hi)};
+        nan = false;
         break;
       }
       case Op::Select:
-        if (a.lo > 0 || a.hi < 0) choice = 2, out = b;       // cond is never 0
-        else if (a.lo == 0 && a.hi == 0) choice = 3, out = c;
-        else out = hull(b, c);
+        // a != 0 ? b : c: a NaN condition takes b.
+        if (a.lo > 0 || a.hi < 0) choice = 2, out = b, nan = nb;
+        else if (a.lo == 0 && a.hi == 0 && !na) choice = 3, out = c, nan = nc;
+        else out = hull(b, c), nan = nb || nc;
         break;
-      case Op::Assert: {
-        fail = a.lo <= 0 && a.hi >= 0;
+      case Op::Assert:
+        // Fires where a == 0 (not where a is NaN); kept where a may be NaN all the same.
+        fail = (a.lo <= 0 && a.hi >= 0) || na;
+        nan = false;
         break;
-      }
       case Op::Load: {
+        // An index out of range (or NaN) is an error, and element 1 where it is masked.
         Interval k = monotone(a, kernels::round_half_up);
-        fail = k.lo < 1 || k.hi > in.c;
+        fail = k.lo < 1 || k.hi > in.c || na;
         int lo = static_cast<int>(std::clamp(k.lo, 1.0, double(in.c))), hi = static_cast<int>(std::clamp(k.hi, 1.0, double(in.c)));
         out = R[t.extra[in.b + lo - 1]];
-        for (int i = lo; i <= hi; ++i) out = hull(out, R[t.extra[in.b + i - 1]]);
+        nan = false;
+        for (int i = lo; i <= hi; ++i) {
+          const int32_t r = t.extra[in.b + i - 1];
+          out = hull(out, R[r]);
+          nan = nan || N[r];
+        }
+        if (fail) out = hull(out, R[t.extra[in.b]]), nan = nan || N[t.extra[in.b]];
         break;
       }
-      case Op::Call: fail = eval_interval_call(t, in, R); break;
+      case Op::Call: fail = eval_interval_call(t, in, R, N); break;
       case Op::JumpIfNot: case Op::Jump: case Op::LoopCheck: break;
     }
-    if (in.op == Op::Union || in.op == Op::UnionHypot || in.op == Op::Inter || in.op == Op::Diff) {
-      const char* e = nullptr;
-      if (in.op == Op::Diff) {
-        out = {kernels::apply(in.op, a.lo, b.hi, 0, e), kernels::apply(in.op, a.hi, b.lo, 0, e)};
-      } else {
-        out = {kernels::apply(in.op, a.lo, b.lo, 0, e), kernels::apply(in.op, a.hi, b.hi, 0, e)};
-      }
-      if (std::isnan(out.lo)) out.lo = -kInf;
-      if (std::isnan(out.hi)) out.hi = kInf;
+    if (in.op == Op::Union || in.op == Op::UnionHypot || in.op == Op::Inter || in.op == Op::Diff) out = r_function(in.op, a, b);
+    // Comparisons: 0 where an operand is NaN.
+    if (in.op == Op::Lt || in.op == Op::Gt || in.op == Op::Le || in.op == Op::Ge) {
+      if (nan) out = hull(out, point(0));
+      nan = false;
     }
-    if (std::isnan(out.lo)) out.lo = -kInf;
-    if (std::isnan(out.hi)) out.hi = kInf;
+    // Where a check may be masked (its guard 0 somewhere in the box), the failing points get
+    // the kernel's 0.
+    if (fail && returns_zero_on_error(in.op) &&
+        (in.guard == kGuardNever || (in.guard >= 0 && holds(R[in.guard], 0))))
+      out = hull(out, point(0));
+    out = finite_or_whole(out);
     // Library functions round differently at different arguments (libm is not exactly
     // monotone): one ulp outwards keeps every point value inside.
-    if (rounds(in.op)) {
-      out.lo -= std::fabs(out.lo) * 2.3e-16 + 5e-324;  // at least one ulp (nextafter is slow)
-      out.hi += std::fabs(out.hi) * 2.3e-16 + 5e-324;
-    }
-    // A guard that is 0 over the whole box disarms the check.
-    if (fail && in.guard >= 0 && R[in.guard].lo == 0 && R[in.guard].hi == 0) fail = false;
+    if (rounds(in.op)) out = widen(out);  // at least one ulp (nextafter is slow)
+    // A guard that is 0 over the whole box disarms the check (a NaN guard arms it).
+    if (fail && in.guard >= 0 && R[in.guard].lo == 0 && R[in.guard].hi == 0 && !N[in.guard]) fail = false;
     if (in.guard == kGuardNever) fail = false;
     choice_[pc] = choice;
     can_fail_[pc] = fail;
     decided_ += choice != 0 || ((op_info(in.op).flags & kOpErr) && in.op != Op::Call && !fail && in.guard != kGuardNever);
     any_fail |= fail && (op_info(in.op).flags & kOpErr);
-    if (in.dst >= 0 && in.op != Op::Call) R[in.dst] = out;
+    if (in.dst >= 0 && in.op != Op::Call) R[in.dst] = out, N[in.dst] = nan;
   }
-  if (may_fail) *may_fail = any_fail;
+  // The point evaluators report a NaN F or attribute as an error.
+  bool nan_out = N[t.f_reg];
+  for (int32_t r : t.s_out_regs) nan_out |= N[r];
+  if (may_fail) *may_fail = any_fail || nan_out;
   return R[t.f_reg];
 }
 
@@ -630,26 +770,33 @@ namespace {
 inline double nan_to(double v, double whole) { return std::isnan(v) ? whole : v; }
 }  // namespace
 
-void IntervalEvaluator::eval4(const Interval* const x[4], const Interval* s_in, Interval F[4]) {
+void IntervalEvaluator::eval4(const Interval* const x[4], const Interval* s_in, Interval F[4], bool may_fail[4]) {
   const Tape& t = *tape_;
   evaluated_ = false;
   evaluated4_ = true;
   unbounded_ = false;
   if (!regs4_ready_ || regs4_family_ != t.family || regs4_.size() < static_cast<size_t>(t.num_regs)) {
     if (regs4_.size() < static_cast<size_t>(t.num_regs)) regs4_.resize(t.num_regs);
-    for (size_t i = 0; i < t.constants().size(); ++i)
-      for (int k = 0; k < 4; ++k) regs4_[i].lo[k] = regs4_[i].hi[k] = t.constants()[i];
+    nan4_.assign(regs4_.size(), Nan4{});
+    for (size_t i = 0; i < t.constants().size(); ++i) {
+      const double v = t.constants()[i];
+      const Interval r = std::isnan(v) ? kAll : point(v);
+      for (int k = 0; k < 4; ++k) regs4_[i].lo[k] = r.lo, regs4_[i].hi[k] = r.hi, nan4_[i].box[k] = std::isnan(v);
+    }
     regs4_family_ = t.family;
     regs4_ready_ = true;
   }
   Ranges4* R = regs4_.data();
+  Nan4* N = nan4_.data();
+  auto input = [&](int reg, int k, Interval v) {
+    N[reg].box[k] = std::isnan(v.lo) || std::isnan(v.hi);
+    v = finite_or_whole(v);
+    R[reg].lo[k] = v.lo, R[reg].hi[k] = v.hi;
+  };
   for (int i = 0; i < t.x_dim; ++i)
-    for (int k = 0; k < 4; ++k) R[t.x_regs[i]].lo[k] = x[k][i].lo, R[t.x_regs[i]].hi[k] = x[k][i].hi;
+    for (int k = 0; k < 4; ++k) input(t.x_regs[i], k, x[k][i]);
   for (int i = 0; i < t.s_dim; ++i)
-    for (int k = 0; k < 4; ++k) {
-      Interval v = s_in ? s_in[i] : point(0);
-      R[t.s_in_regs[i]].lo[k] = v.lo, R[t.s_in_regs[i]].hi[k] = v.hi;
-    }
+    for (int k = 0; k < 4; ++k) input(t.s_in_regs[i], k, s_in ? s_in[i] : point(0));
   const size_t n = t.code.size();
   choice4_.resize(4 * n);
   uint8_t* choice = choice4_.data();
@@ -658,28 +805,37 @@ void IntervalEvaluator::eval4(const Interval* const x[4], const Interval* s_in, 
     const Instr& in = t.code[pc];
     Ranges4& d = R[in.dst];
     const Ranges4& a = R[in.a];
+    Nan4& nd = N[in.dst];
+    const Nan4 na = N[in.a];
     uint8_t* ch = choice + 4 * pc;
     switch (in.op) {
       case Op::Add: {
         const Ranges4& b = R[in.b];
+        const Nan4 nb = N[in.b];
         for (int k = 0; k < 4; ++k) {
+          const Interval ak{a.lo[k], a.hi[k]}, bk{b.lo[k], b.hi[k]};
           d.lo[k] = nan_to(a.lo[k] + b.lo[k], -kInf);
           d.hi[k] = nan_to(a.hi[k] + b.hi[k], kInf);
+          nd.box[k] = na.box[k] | nb.box[k] | add_nan(ak, bk);
         }
         break;
       }
       case Op::Sub: {
         const Ranges4& b = R[in.b];
+        const Nan4 nb = N[in.b];
         for (int k = 0; k < 4; ++k) {
+          const Interval ak{a.lo[k], a.hi[k]}, bk{b.lo[k], b.hi[k]};
           const double lo = a.lo[k] - b.hi[k], hi = a.hi[k] - b.lo[k];
           d.lo[k] = nan_to(lo, -kInf);
           d.hi[k] = nan_to(hi, kInf);
+          nd.box[k] = na.box[k] | nb.box[k] | sub_nan(ak, bk);
         }
         break;
       }
       case Op::Mul:
         if (in.a != in.b) {
           const Ranges4& b = R[in.b];
+          const Nan4 nb = N[in.b];
           double lo[4], hi[4];
           for (int k = 0; k < 4; ++k) {
             // mul(): the products' minimum and maximum, first one kept on ties (as min_element).
@@ -691,7 +847,11 @@ void IntervalEvaluator::eval4(const Interval* const x[4], const Interval* s_in, 
             m = p3 < m ? p3 : m, M = M < p3 ? p3 : M;
             lo[k] = m, hi[k] = M;
           }
-          for (int k = 0; k < 4; ++k) d.lo[k] = nan_to(lo[k], -kInf), d.hi[k] = nan_to(hi[k], kInf);
+          for (int k = 0; k < 4; ++k) {
+            const Interval ak{a.lo[k], a.hi[k]}, bk{b.lo[k], b.hi[k]};
+            nd.box[k] = na.box[k] | nb.box[k] | mul_nan(ak, bk);
+            d.lo[k] = nan_to(lo[k], -kInf), d.hi[k] = nan_to(hi[k], kInf);
+          }
           break;
         }
         [[fallthrough]];
@@ -704,34 +864,42 @@ void IntervalEvaluator::eval4(const Interval* const x[4], const Interval* s_in, 
           d.lo[k] = nan_to(lo, -kInf);
           d.hi[k] = nan_to(hi, kInf);
         }
+        nd = na;
         break;
       case Op::Neg:
         for (int k = 0; k < 4; ++k) {
           const double lo = -a.hi[k], hi = -a.lo[k];
           d.lo[k] = lo, d.hi[k] = hi;
         }
+        nd = na;
         break;
       case Op::SqrtRaw:
         for (int k = 0; k < 4; ++k) {
+          nd.box[k] = na.box[k] | (a.lo[k] < 0);
           d.lo[k] = std::sqrt(std::max(a.lo[k], 0.0));
           d.hi[k] = std::sqrt(std::max(a.hi[k], 0.0));
         }
         break;
       case Op::Mov:
         d = a;
+        nd = na;
         break;
       case Op::Abs:
         for (int k = 0; k < 4; ++k) {
           const Interval r = abs(Interval{a.lo[k], a.hi[k]});
           d.lo[k] = r.lo, d.hi[k] = r.hi;
         }
+        nd = na;
         break;
       case Op::Max: {
         const Ranges4& b = R[in.b];
+        const Nan4 nb = N[in.b];
         for (int k = 0; k < 4; ++k) {
-          const uint8_t c = a.lo[k] >= b.hi[k] ? 1 : b.lo[k] >= a.hi[k] ? 2 : 0;
-          const double lo = std::max(a.lo[k], b.lo[k]), hi = std::max(a.hi[k], b.hi[k]);
+          const bool clean = !(na.box[k] | nb.box[k]);
+          const uint8_t c = clean && (a.lo[k] > b.hi[k] || (a.lo[k] == b.hi[k] && a.lo[k] != 0)) ? 1 : b.lo[k] >= a.hi[k] ? 2 : 0;
+          const double lo = na.box[k] ? b.lo[k] : std::max(a.lo[k], b.lo[k]), hi = std::max(a.hi[k], b.hi[k]);
           d.lo[k] = lo, d.hi[k] = hi;
+          nd.box[k] = nb.box[k];
           ch[k] = c;
           decided[k] += c != 0;
         }
@@ -739,10 +907,13 @@ void IntervalEvaluator::eval4(const Interval* const x[4], const Interval* s_in, 
       }
       case Op::Min: {
         const Ranges4& b = R[in.b];
+        const Nan4 nb = N[in.b];
         for (int k = 0; k < 4; ++k) {
-          const uint8_t c = a.hi[k] <= b.lo[k] ? 1 : b.hi[k] <= a.lo[k] ? 2 : 0;
-          const double lo = std::min(a.lo[k], b.lo[k]), hi = std::min(a.hi[k], b.hi[k]);
+          const bool clean = !(na.box[k] | nb.box[k]);
+          const uint8_t c = clean && (a.hi[k] < b.lo[k] || (a.hi[k] == b.lo[k] && a.hi[k] != 0)) ? 1 : b.hi[k] <= a.lo[k] ? 2 : 0;
+          const double lo = std::min(a.lo[k], b.lo[k]), hi = na.box[k] ? b.hi[k] : std::min(a.hi[k], b.hi[k]);
           d.lo[k] = lo, d.hi[k] = hi;
+          nd.box[k] = nb.box[k];
           ch[k] = c;
           decided[k] += c != 0;
         }
@@ -750,7 +921,7 @@ void IntervalEvaluator::eval4(const Interval* const x[4], const Interval* s_in, 
       }
       default:
         // four_wide() admits no other op.
-        for (int k = 0; k < 4; ++k) d.lo[k] = -kInf, d.hi[k] = kInf;
+        for (int k = 0; k < 4; ++k) d.lo[k] = -kInf, d.hi[k] = kInf, nd.box[k] = 1;
         break;
     }
     ch[0] = ch[1] = ch[2] = ch[3] = 0;
@@ -758,6 +929,11 @@ void IntervalEvaluator::eval4(const Interval* const x[4], const Interval* s_in, 
   for (int k = 0; k < 4; ++k) {
     F[k] = {R[t.f_reg].lo[k], R[t.f_reg].hi[k]};
     decided4_[k] = decided[k];
+    if (may_fail) {
+      bool nan = N[t.f_reg].box[k];
+      for (int32_t r : t.s_out_regs) nan |= N[r].box[k];
+      may_fail[k] = nan;  // as eval(): the ops here raise no errors, but a NaN F is one
+    }
   }
 }
 

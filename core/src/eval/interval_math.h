@@ -72,8 +72,12 @@ Interval monotone(Interval a, F f) {
 
 // Outwards by a relative `rel` plus an absolute `abs_tol`: room for the rounding of a
 // formula evaluated in a different order (or by a different algorithm) than the kernel.
+// An end at the far infinity (lo = +inf: every value overflowed) steps to the largest
+// double (inf - inf would make it NaN).
 inline Interval widen(Interval a, double rel = 2.3e-16, double abs_tol = 5e-324) {
-  return {a.lo - std::fabs(a.lo) * rel - abs_tol, a.hi + std::fabs(a.hi) * rel + abs_tol};
+  constexpr double kMax = std::numeric_limits<double>::max();
+  return {a.lo == kInf ? kMax : a.lo - std::fabs(a.lo) * rel - abs_tol,
+          a.hi == -kInf ? -kMax : a.hi + std::fabs(a.hi) * rel + abs_tol};
 }
 
 }  // namespace hfx::interval_math

@@ -121,11 +121,12 @@ struct Job {
     fill_s_box(w);
     w.interval.retarget(pruned);
     Interval F[4];
-    w.interval.eval4(boxes, w.s_box.data(), F);
+    bool may_fail[4];  // F may be NaN (these tapes raise no errors)
+    w.interval.eval4(boxes, w.s_box.data(), F, may_fail);
     std::array<std::shared_ptr<const Tape>, 4> next;
     for (int k = 0; k < 4; ++k) {
       const auto& q = quarters[k];
-      if (!valid(q) || settle(w, F[k], false, q[0], q[1], q[2], q[3])) continue;
+      if (!valid(q) || settle(w, F[k], may_fail[k], q[0], q[1], q[2], q[3])) continue;
       next[k] = w.interval.prune4(k);
     }
     auto run = [&](int k) {
