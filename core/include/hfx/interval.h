@@ -77,7 +77,8 @@ class IntervalEvaluator {
   struct Nan4 {
     uint8_t box[4];
   };
-  std::vector<Nan4> nan4_;          // eval4(): nan_ per box
+  std::vector<Nan4> nan4_;          // eval4(): nan_ per box (only after a pass that needs them)
+  bool constants4_finite_ = true;   // no constant of regs4_'s family is infinite or NaN
   uint64_t regs4_family_ = 0;
   bool regs4_ready_ = false;
   std::vector<uint8_t> choice4_;    // eval4(): choice of box k for instruction pc at [4 pc + k]

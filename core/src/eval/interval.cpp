@@ -238,7 +238,7 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
         // a > b ? a : b: b where either is NaN, and b on a tie (max(+0, -0) is -0).
         Interval a = R[in.a], b = R[in.b];
         const uint8_t na = N[in.a], nb = N[in.b];
-        uint8_t choice = !(na | nb) && (a.lo > b.hi || (a.lo == b.hi && a.lo != 0)) ? 1 : b.lo >= a.hi ? 2 : 0;
+        uint8_t choice = !(na | nb) && a.lo >= b.hi && (a.lo != 0 || b.hi != 0) ? 1 : b.lo >= a.hi ? 2 : 0;
         R[in.dst] = {na ? b.lo : std::max(a.lo, b.lo), std::max(a.hi, b.hi)};
         N[in.dst] = nb;
         choice_out[pc] = choice, fail_out[pc] = 0;
@@ -249,7 +249,7 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
         // a < b ? a : b: as max.
         Interval a = R[in.a], b = R[in.b];
         const uint8_t na = N[in.a], nb = N[in.b];
-        uint8_t choice = !(na | nb) && (a.hi < b.lo || (a.hi == b.lo && a.hi != 0)) ? 1 : b.hi <= a.lo ? 2 : 0;
+        uint8_t choice = !(na | nb) && a.hi <= b.lo && (a.hi != 0 || b.lo != 0) ? 1 : b.hi <= a.lo ? 2 : 0;
         R[in.dst] = {std::min(a.lo, b.lo), na ? b.hi : std::min(a.hi, b.hi)};
         N[in.dst] = nb;
         choice_out[pc] = choice, fail_out[pc] = 0;
@@ -391,13 +391,13 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
         nan = nan || (a.lo < 0 && a.hi > -kInf && !(is_point(b) && (b.lo == std::floor(b.lo) || std::isinf(b.lo))));
         break;
       case Op::Max:
-        if (!nan && (a.lo > b.hi || (a.lo == b.hi && a.lo != 0))) choice = 1;
+        if (!nan && a.lo >= b.hi && (a.lo != 0 || b.hi != 0)) choice = 1;
         else if (b.lo >= a.hi) choice = 2;
         out = {na ? b.lo : std::max(a.lo, b.lo), std::max(a.hi, b.hi)};
         nan = nb;
         break;
       case Op::Min:
-        if (!nan && (a.hi < b.lo || (a.hi == b.lo && a.hi != 0))) choice = 1;
+        if (!nan && a.hi <= b.lo && (a.hi != 0 || b.lo != 0)) choice = 1;
         else if (b.hi <= a.lo) choice = 2;
         out = {std::min(a.lo, b.lo), na ? b.hi : std::min(a.hi, b.hi)};
         nan = nb;
@@ -778,9 +778,11 @@ void IntervalEvaluator::eval4(const Interval* const x[4], const Interval* s_in, 
   if (!regs4_ready_ || regs4_family_ != t.family || regs4_.size() < static_cast<size_t>(t.num_regs)) {
     if (regs4_.size() < static_cast<size_t>(t.num_regs)) regs4_.resize(t.num_regs);
     nan4_.assign(regs4_.size(), Nan4{});
+    constants4_finite_ = true;
     for (size_t i = 0; i < t.constants().size(); ++i) {
       const double v = t.constants()[i];
       const Interval r = std::isnan(v) ? kAll : point(v);
+      constants4_finite_ = constants4_finite_ && std::isfinite(v);
       for (int k = 0; k < 4; ++k) regs4_[i].lo[k] = r.lo, regs4_[i].hi[k] = r.hi, nan4_[i].box[k] = std::isnan(v);
     }
     regs4_family_ = t.family;
@@ -788,8 +790,13 @@ void IntervalEvaluator::eval4(const Interval* const x[4], const Interval* s_in, 
   }
   Ranges4* R = regs4_.data();
   Nan4* N = nan4_.data();
+  // Without an infinite end anywhere (constants, boxes, results) and without sqrt_raw of a
+  // range reaching below 0, nothing here can be NaN: a first pass without the flags says
+  // whether that is so (the usual case); otherwise a second pass keeps them.
+  bool finite = constants4_finite_;
   auto input = [&](int reg, int k, Interval v) {
     N[reg].box[k] = std::isnan(v.lo) || std::isnan(v.hi);
+    finite = finite && std::isfinite(v.lo) && std::isfinite(v.hi);
     v = finite_or_whole(v);
     R[reg].lo[k] = v.lo, R[reg].hi[k] = v.hi;
   };
@@ -801,138 +808,170 @@ void IntervalEvaluator::eval4(const Interval* const x[4], const Interval* s_in, 
   choice4_.resize(4 * n);
   uint8_t* choice = choice4_.data();
   long decided[4] = {0, 0, 0, 0};
-  for (size_t pc = 0; pc < n; ++pc) {
-    const Instr& in = t.code[pc];
-    Ranges4& d = R[in.dst];
-    const Ranges4& a = R[in.a];
-    Nan4& nd = N[in.dst];
-    const Nan4 na = N[in.a];
-    uint8_t* ch = choice + 4 * pc;
-    switch (in.op) {
-      case Op::Add: {
-        const Ranges4& b = R[in.b];
-        const Nan4 nb = N[in.b];
-        for (int k = 0; k < 4; ++k) {
-          const Interval ak{a.lo[k], a.hi[k]}, bk{b.lo[k], b.hi[k]};
-          d.lo[k] = nan_to(a.lo[k] + b.lo[k], -kInf);
-          d.hi[k] = nan_to(a.hi[k] + b.hi[k], kInf);
-          nd.box[k] = na.box[k] | nb.box[k] | add_nan(ak, bk);
-        }
-        break;
-      }
-      case Op::Sub: {
-        const Ranges4& b = R[in.b];
-        const Nan4 nb = N[in.b];
-        for (int k = 0; k < 4; ++k) {
-          const Interval ak{a.lo[k], a.hi[k]}, bk{b.lo[k], b.hi[k]};
-          const double lo = a.lo[k] - b.hi[k], hi = a.hi[k] - b.lo[k];
-          d.lo[k] = nan_to(lo, -kInf);
-          d.hi[k] = nan_to(hi, kInf);
-          nd.box[k] = na.box[k] | nb.box[k] | sub_nan(ak, bk);
-        }
-        break;
-      }
-      case Op::Mul:
-        if (in.a != in.b) {
+  // One pass; kNaN: with the flags, else returns false where it met what could make NaN.
+  auto pass = [&](auto track) {
+    constexpr bool kNaN = decltype(track)::value;
+    // The sum of the widths of what add, sub, mul and square give: not finite once one of
+    // them has an infinite end (a sum overflowing to inf only costs the second pass).
+    double widths[4] = {0, 0, 0, 0};
+    int special = 0;  // sqrt_raw below 0, an op of no four-wide form
+    for (int k = 0; k < 4; ++k) decided[k] = 0;
+    for (size_t pc = 0; pc < n; ++pc) {
+      const Instr& in = t.code[pc];
+      Ranges4& d = R[in.dst];
+      const Ranges4& a = R[in.a];
+      [[maybe_unused]] Nan4& nd = N[in.dst];
+      [[maybe_unused]] const Nan4 na = kNaN ? N[in.a] : Nan4{};
+      uint8_t* ch = choice + 4 * pc;
+      switch (in.op) {
+        case Op::Add: {
           const Ranges4& b = R[in.b];
-          const Nan4 nb = N[in.b];
-          double lo[4], hi[4];
           for (int k = 0; k < 4; ++k) {
-            // mul(): the products' minimum and maximum, first one kept on ties (as min_element).
-            const double p0 = mul0(a.lo[k], b.lo[k]), p1 = mul0(a.lo[k], b.hi[k]);
-            const double p2 = mul0(a.hi[k], b.lo[k]), p3 = mul0(a.hi[k], b.hi[k]);
-            double m = p0, M = p0;
-            m = p1 < m ? p1 : m, M = M < p1 ? p1 : M;
-            m = p2 < m ? p2 : m, M = M < p2 ? p2 : M;
-            m = p3 < m ? p3 : m, M = M < p3 ? p3 : M;
-            lo[k] = m, hi[k] = M;
+            const double lo = a.lo[k] + b.lo[k], hi = a.hi[k] + b.hi[k];
+            d.lo[k] = nan_to(lo, -kInf);
+            d.hi[k] = nan_to(hi, kInf);
+            if constexpr (!kNaN) widths[k] += d.hi[k] - d.lo[k];
           }
-          for (int k = 0; k < 4; ++k) {
-            const Interval ak{a.lo[k], a.hi[k]}, bk{b.lo[k], b.hi[k]};
-            nd.box[k] = na.box[k] | nb.box[k] | mul_nan(ak, bk);
-            d.lo[k] = nan_to(lo[k], -kInf), d.hi[k] = nan_to(hi[k], kInf);
+          if constexpr (kNaN) {
+            const Nan4 nb = N[in.b];
+            for (int k = 0; k < 4; ++k)
+              nd.box[k] = na.box[k] | nb.box[k] | add_nan({a.lo[k], a.hi[k]}, {b.lo[k], b.hi[k]});
           }
           break;
         }
-        [[fallthrough]];
-      case Op::Square:
-        for (int k = 0; k < 4; ++k) {
-          // square(), without branches.
-          const double l = a.lo[k], h = a.hi[k], l2 = l * l, h2 = h * h;
-          const double lo = l >= 0 ? l2 : (h <= 0 ? h2 : 0.0);
-          const double hi = l >= 0 ? h2 : (h <= 0 ? l2 : std::max(l2, h2));
-          d.lo[k] = nan_to(lo, -kInf);
-          d.hi[k] = nan_to(hi, kInf);
+        case Op::Sub: {
+          const Ranges4& b = R[in.b];
+          if constexpr (kNaN) {
+            const Nan4 nb = N[in.b];
+            for (int k = 0; k < 4; ++k)
+              nd.box[k] = na.box[k] | nb.box[k] | sub_nan({a.lo[k], a.hi[k]}, {b.lo[k], b.hi[k]});
+          }
+          for (int k = 0; k < 4; ++k) {
+            const double lo = a.lo[k] - b.hi[k], hi = a.hi[k] - b.lo[k];
+            d.lo[k] = nan_to(lo, -kInf);
+            d.hi[k] = nan_to(hi, kInf);
+            if constexpr (!kNaN) widths[k] += d.hi[k] - d.lo[k];
+          }
+          break;
         }
-        nd = na;
-        break;
-      case Op::Neg:
-        for (int k = 0; k < 4; ++k) {
-          const double lo = -a.hi[k], hi = -a.lo[k];
-          d.lo[k] = lo, d.hi[k] = hi;
+        case Op::Mul:
+          if (in.a != in.b) {
+            const Ranges4& b = R[in.b];
+            if constexpr (kNaN) {
+              const Nan4 nb = N[in.b];
+              for (int k = 0; k < 4; ++k)
+                nd.box[k] = na.box[k] | nb.box[k] | mul_nan({a.lo[k], a.hi[k]}, {b.lo[k], b.hi[k]});
+            }
+            double lo[4], hi[4];
+            for (int k = 0; k < 4; ++k) {
+              // mul(): the products' minimum and maximum, first one kept on ties (as min_element).
+              const double p0 = mul0(a.lo[k], b.lo[k]), p1 = mul0(a.lo[k], b.hi[k]);
+              const double p2 = mul0(a.hi[k], b.lo[k]), p3 = mul0(a.hi[k], b.hi[k]);
+              double m = p0, M = p0;
+              m = p1 < m ? p1 : m, M = M < p1 ? p1 : M;
+              m = p2 < m ? p2 : m, M = M < p2 ? p2 : M;
+              m = p3 < m ? p3 : m, M = M < p3 ? p3 : M;
+              lo[k] = m, hi[k] = M;
+            }
+            for (int k = 0; k < 4; ++k) {
+              d.lo[k] = nan_to(lo[k], -kInf), d.hi[k] = nan_to(hi[k], kInf);
+              if constexpr (!kNaN) widths[k] += d.hi[k] - d.lo[k];
+            }
+            break;
+          }
+          [[fallthrough]];
+        case Op::Square:
+          for (int k = 0; k < 4; ++k) {
+            // square(), without branches.
+            const double l = a.lo[k], h = a.hi[k], l2 = l * l, h2 = h * h;
+            const double lo = l >= 0 ? l2 : (h <= 0 ? h2 : 0.0);
+            const double hi = l >= 0 ? h2 : (h <= 0 ? l2 : std::max(l2, h2));
+            d.lo[k] = nan_to(lo, -kInf);
+            d.hi[k] = nan_to(hi, kInf);
+            if constexpr (!kNaN) widths[k] += d.hi[k] - d.lo[k];
+          }
+          if constexpr (kNaN) nd = na;
+          break;
+        case Op::Neg:
+          for (int k = 0; k < 4; ++k) {
+            const double lo = -a.hi[k], hi = -a.lo[k];
+            d.lo[k] = lo, d.hi[k] = hi;
+          }
+          if constexpr (kNaN) nd = na;
+          break;
+        case Op::SqrtRaw:
+          for (int k = 0; k < 4; ++k) {
+            if constexpr (kNaN) nd.box[k] = na.box[k] | (a.lo[k] < 0);
+            else special |= a.lo[k] < 0;
+            d.lo[k] = std::sqrt(std::max(a.lo[k], 0.0));
+            d.hi[k] = std::sqrt(std::max(a.hi[k], 0.0));
+          }
+          break;
+        case Op::Mov:
+          d = a;
+          if constexpr (kNaN) nd = na;
+          break;
+        case Op::Abs:
+          for (int k = 0; k < 4; ++k) {
+            const Interval r = abs(Interval{a.lo[k], a.hi[k]});
+            d.lo[k] = r.lo, d.hi[k] = r.hi;
+          }
+          if constexpr (kNaN) nd = na;
+          break;
+        case Op::Max: {
+          // As eval(): a only where neither may be NaN and not on a tie at 0.
+          const Ranges4& b = R[in.b];
+          [[maybe_unused]] const Nan4 nb = kNaN ? N[in.b] : Nan4{};
+          for (int k = 0; k < 4; ++k) {
+            const bool clean = !kNaN || !(na.box[k] | nb.box[k]);
+            const bool na_k = kNaN && na.box[k];
+            const bool c1 = clean & (a.lo[k] >= b.hi[k]) & ((a.lo[k] != 0) | (b.hi[k] != 0));
+            const uint8_t c = c1 ? 1 : b.lo[k] >= a.hi[k] ? 2 : 0;
+            const double lo = na_k ? b.lo[k] : std::max(a.lo[k], b.lo[k]), hi = std::max(a.hi[k], b.hi[k]);
+            d.lo[k] = lo, d.hi[k] = hi;
+            if constexpr (kNaN) nd.box[k] = nb.box[k];
+            ch[k] = c;
+            decided[k] += c != 0;
+          }
+          continue;
         }
-        nd = na;
-        break;
-      case Op::SqrtRaw:
-        for (int k = 0; k < 4; ++k) {
-          nd.box[k] = na.box[k] | (a.lo[k] < 0);
-          d.lo[k] = std::sqrt(std::max(a.lo[k], 0.0));
-          d.hi[k] = std::sqrt(std::max(a.hi[k], 0.0));
+        case Op::Min: {
+          const Ranges4& b = R[in.b];
+          [[maybe_unused]] const Nan4 nb = kNaN ? N[in.b] : Nan4{};
+          for (int k = 0; k < 4; ++k) {
+            const bool clean = !kNaN || !(na.box[k] | nb.box[k]);
+            const bool na_k = kNaN && na.box[k];
+            const bool c1 = clean & (a.hi[k] <= b.lo[k]) & ((a.hi[k] != 0) | (b.lo[k] != 0));
+            const uint8_t c = c1 ? 1 : b.hi[k] <= a.lo[k] ? 2 : 0;
+            const double lo = std::min(a.lo[k], b.lo[k]), hi = na_k ? b.hi[k] : std::min(a.hi[k], b.hi[k]);
+            d.lo[k] = lo, d.hi[k] = hi;
+            if constexpr (kNaN) nd.box[k] = nb.box[k];
+            ch[k] = c;
+            decided[k] += c != 0;
+          }
+          continue;
         }
-        break;
-      case Op::Mov:
-        d = a;
-        nd = na;
-        break;
-      case Op::Abs:
-        for (int k = 0; k < 4; ++k) {
-          const Interval r = abs(Interval{a.lo[k], a.hi[k]});
-          d.lo[k] = r.lo, d.hi[k] = r.hi;
-        }
-        nd = na;
-        break;
-      case Op::Max: {
-        const Ranges4& b = R[in.b];
-        const Nan4 nb = N[in.b];
-        for (int k = 0; k < 4; ++k) {
-          const bool clean = !(na.box[k] | nb.box[k]);
-          const uint8_t c = clean && (a.lo[k] > b.hi[k] || (a.lo[k] == b.hi[k] && a.lo[k] != 0)) ? 1 : b.lo[k] >= a.hi[k] ? 2 : 0;
-          const double lo = na.box[k] ? b.lo[k] : std::max(a.lo[k], b.lo[k]), hi = std::max(a.hi[k], b.hi[k]);
-          d.lo[k] = lo, d.hi[k] = hi;
-          nd.box[k] = nb.box[k];
-          ch[k] = c;
-          decided[k] += c != 0;
-        }
-        continue;
+        default:
+          // four_wide() admits no other op.
+          for (int k = 0; k < 4; ++k) d.lo[k] = -kInf, d.hi[k] = kInf;
+          if constexpr (kNaN) nd = Nan4{{1, 1, 1, 1}};
+          else special = 1;
+          break;
       }
-      case Op::Min: {
-        const Ranges4& b = R[in.b];
-        const Nan4 nb = N[in.b];
-        for (int k = 0; k < 4; ++k) {
-          const bool clean = !(na.box[k] | nb.box[k]);
-          const uint8_t c = clean && (a.hi[k] < b.lo[k] || (a.hi[k] == b.lo[k] && a.hi[k] != 0)) ? 1 : b.hi[k] <= a.lo[k] ? 2 : 0;
-          const double lo = std::min(a.lo[k], b.lo[k]), hi = na.box[k] ? b.hi[k] : std::min(a.hi[k], b.hi[k]);
-          d.lo[k] = lo, d.hi[k] = hi;
-          nd.box[k] = nb.box[k];
-          ch[k] = c;
-          decided[k] += c != 0;
-        }
-        continue;
-      }
-      default:
-        // four_wide() admits no other op.
-        for (int k = 0; k < 4; ++k) d.lo[k] = -kInf, d.hi[k] = kInf, nd.box[k] = 1;
-        break;
+      ch[0] = ch[1] = ch[2] = ch[3] = 0;
     }
-    ch[0] = ch[1] = ch[2] = ch[3] = 0;
-  }
+    return special == 0 && std::isfinite(widths[0] + widths[1] + widths[2] + widths[3]);
+  };
+  const bool clean = finite && pass(std::false_type{});
+  if (!clean) pass(std::true_type{});
   for (int k = 0; k < 4; ++k) {
     F[k] = {R[t.f_reg].lo[k], R[t.f_reg].hi[k]};
     decided4_[k] = decided[k];
     if (may_fail) {
-      bool nan = N[t.f_reg].box[k];
-      for (int32_t r : t.s_out_regs) nan |= N[r].box[k];
-      may_fail[k] = nan;  // as eval(): the ops here raise no errors, but a NaN F is one
+      // As eval(): the ops here raise no errors, but a NaN F or attribute is one.
+      bool nan = !clean && N[t.f_reg].box[k];
+      for (int32_t r : t.s_out_regs) nan |= !clean && N[r].box[k];
+      may_fail[k] = nan;
     }
   }
 }
