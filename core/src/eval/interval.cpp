@@ -791,8 +791,9 @@ void IntervalEvaluator::eval4(const Interval* const x[4], const Interval* s_in, 
   Ranges4* R = regs4_.data();
   Nan4* N = nan4_.data();
   // Without an infinite end anywhere (constants, boxes, results) and without sqrt_raw of a
-  // range reaching below 0, nothing here can be NaN: a first pass without the flags says
-  // whether that is so (the usual case); otherwise a second pass keeps them.
+  // range reaching below 0, nothing here can be NaN, and without a tie between the ends
+  // min/max compare no zero signs: a first pass without the flags says whether that is so
+  // (the usual case); otherwise a second pass keeps them.
   bool finite = constants4_finite_;
   auto input = [&](int reg, int k, Interval v) {
     N[reg].box[k] = std::isnan(v.lo) || std::isnan(v.hi);
@@ -814,7 +815,7 @@ void IntervalEvaluator::eval4(const Interval* const x[4], const Interval* s_in, 
     // The sum of the widths of what add, sub, mul and square give: not finite once one of
     // them has an infinite end (a sum overflowing to inf only costs the second pass).
     double widths[4] = {0, 0, 0, 0};
-    int special = 0;  // sqrt_raw below 0, an op of no four-wide form
+    int special = 0;  // sqrt_raw below 0, a min/max tie, an op of no four-wide form
     for (int k = 0; k < 4; ++k) decided[k] = 0;
     for (size_t pc = 0; pc < n; ++pc) {
       const Instr& in = t.code[pc];
@@ -919,13 +920,16 @@ void IntervalEvaluator::eval4(const Interval* const x[4], const Interval* s_in, 
           if constexpr (kNaN) nd = na;
           break;
         case Op::Max: {
-          // As eval(): a only where neither may be NaN and not on a tie at 0.
+          // As eval(): a only where neither may be NaN and not on a tie at 0 (without ties,
+          // a.lo >= b.hi is a.lo > b.hi).
           const Ranges4& b = R[in.b];
           [[maybe_unused]] const Nan4 nb = kNaN ? N[in.b] : Nan4{};
           for (int k = 0; k < 4; ++k) {
             const bool clean = !kNaN || !(na.box[k] | nb.box[k]);
             const bool na_k = kNaN && na.box[k];
-            const bool c1 = clean & (a.lo[k] >= b.hi[k]) & ((a.lo[k] != 0) | (b.hi[k] != 0));
+            bool c1 = a.lo[k] >= b.hi[k];
+            if constexpr (kNaN) c1 = c1 & clean & ((a.lo[k] != 0) | (b.hi[k] != 0));
+            else special |= a.lo[k] == b.hi[k];  // a tie: the second pass decides it
             const uint8_t c = c1 ? 1 : b.lo[k] >= a.hi[k] ? 2 : 0;
             const double lo = na_k ? b.lo[k] : std::max(a.lo[k], b.lo[k]), hi = std::max(a.hi[k], b.hi[k]);
             d.lo[k] = lo, d.hi[k] = hi;
@@ -941,7 +945,9 @@ void IntervalEvaluator::eval4(const Interval* const x[4], const Interval* s_in, 
           for (int k = 0; k < 4; ++k) {
             const bool clean = !kNaN || !(na.box[k] | nb.box[k]);
             const bool na_k = kNaN && na.box[k];
-            const bool c1 = clean & (a.hi[k] <= b.lo[k]) & ((a.hi[k] != 0) | (b.lo[k] != 0));
+            bool c1 = a.hi[k] <= b.lo[k];
+            if constexpr (kNaN) c1 = c1 & clean & ((a.hi[k] != 0) | (b.lo[k] != 0));
+            else special |= a.hi[k] == b.lo[k];
             const uint8_t c = c1 ? 1 : b.hi[k] <= a.lo[k] ? 2 : 0;
             const double lo = std::min(a.lo[k], b.lo[k]), hi = na_k ? b.hi[k] : std::min(a.hi[k], b.hi[k]);
             d.lo[k] = lo, d.hi[k] = hi;
