@@ -52,6 +52,8 @@ void GridPoints(benchmark::State& state, const CorpusCase& c, bool attributes) {
   state.counters["evaluated"] = evaluated / points;
   state.counters["tape"] = static_cast<double>(c.tape->size());
   state.counters["tape_mean"] = stats.tape_mean;
+  state.counters["blocks"] = static_cast<double>(stats.blocks);
+  state.counters["leaves"] = static_cast<double>(stats.leaves);
 }
 
 const bool kRegistered = [] {

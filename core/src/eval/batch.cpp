@@ -87,7 +87,9 @@ void BatchEvaluator<T>::eval(size_t n, const T* const* x, const T* const* s_in, 
 template <class T>
 void BatchEvaluator<T>::eval_pruned(const Tape& t, size_t n, const T* const* x, const T* const* s_in, T* f,
                                     T* const* s_out, int32_t* errors, const char** messages) {
-  if (&t != tape_.get()) reserve_loops(t);
+  // Only a tape with jumps can have loops (a pruned tape of a straight-line model is not
+  // scanned: the samplers call this per leaf).
+  if (&t != tape_.get() && !t.straight_line()) reserve_loops(t);
   BatchLanes<T> lanes{regs_, err_.data(), msg_.data(), mask_.data(), loop_pc_.data(), loop_saved_.data(),
                       call_.get(), f, s_out, errors, messages, 0};
   for (size_t start = 0; start < n; start += kLanes) {

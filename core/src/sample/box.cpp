@@ -47,6 +47,27 @@ void interleave(float* out, const std::vector<std::vector<float>>& src, int dim,
   }
 }
 
+// One axis' coordinates c[] over a leaf of pi x pj x pk points (point p = (k*pj + j)*pi + i):
+// axis 0 repeats the row c[0..pi), axis 1 holds c[j] along row j, axis 2 c[k] over plane k.
+// W: pi when known at compile time (the leaf without apron), so that rows become a few
+// vector stores; 0: pi at run time.
+template <int W>
+void fill_axis(float* __restrict x, const float* __restrict c, int axis, int pi_run, int pj, int pk) {
+  const int pi = W ? W : pi_run;
+  if (axis == 0) {
+    for (int r = 0; r < pj * pk; ++r, x += pi)
+      for (int q = 0; q < pi; ++q) x[q] = c[q];
+  } else if (axis == 1) {
+    for (int k = 0; k < pk; ++k)
+      for (int j = 0; j < pj; ++j, x += pi)
+        for (int q = 0; q < pi; ++q) x[q] = c[j];
+  } else {
+    const int plane = pi * pj;
+    for (int k = 0; k < pk; ++k, x += plane)
+      for (int q = 0; q < plane; ++q) x[q] = c[k];
+  }
+}
+
 struct Worker {
   explicit Worker(const std::shared_ptr<const Tape>& tape) : interval(tape), batch(tape) {}
   IntervalEvaluator interval;
@@ -58,6 +79,9 @@ struct Worker {
   std::vector<Interval> box, s_box;   // node() scratch, unused once a node recurses
   std::vector<int32_t> err;
   std::vector<uint8_t> error;
+  int shape[3] = {0, 0, 0};  // fill_coordinates(): the leaf shape the axis arrays hold,
+  int filled[3] = {};        // and the first index along each axis (INT_MIN: none)
+  bool error_dirty = false;  // error[] holds a 1 somewhere (else it is all zero)
   long blocks = 0, culled = 0, leaves = 0, tape_total = 0, inside = 0, errors = 0;
   long long first_error = LLONG_MAX;  // lowest linear index (k, j, i order) of an error point
 };
@@ -121,7 +145,35 @@ struct Job {
     if (size >= kParallelNode) {
       tbb::parallel_for(0, count, [&](int c) { node(workers.local(), pruned, children[c], half); });
     } else {
-      for (int c = 0; c < count; ++c) node(workers.local(), pruned, children[c], half);
+      for (int c = 0; c < count; ++c) node(w, pruned, children[c], half);  // this thread's worker
+    }
+  }
+
+  // The grid coordinates of a leaf of pi x pj x pk points (apron included) from lo - apron:
+  // x_i repeats one row, x_j is constant along rows, x_k constant over planes. Sibling
+  // leaves share two of the three axes, so an axis whose array already holds the right
+  // values (same first point, same shape) is not rewritten.
+  void fill_coordinates(Worker& w, const int lo[3], int pi, int pj, int pk) const {
+    const int ap = apron;
+    const bool same_shape = w.shape[0] == pi && w.shape[1] == pj && w.shape[2] == pk;
+    if (!same_shape) {
+      w.shape[0] = pi, w.shape[1] = pj, w.shape[2] = pk;
+      w.filled[0] = w.filled[1] = w.filled[2] = INT_MIN;
+    }
+    // Two axes on one coordinate would overwrite each other's values: then every leaf
+    // writes all three, in order (the last axis wins, as it did point by point).
+    const bool distinct = req.axis[0] != req.axis[1] && req.axis[0] != req.axis[2] && req.axis[1] != req.axis[2];
+    for (int a = 0; a < 3; ++a) {
+      const int first = lo[a] - ap;
+      if (distinct && w.filled[a] == first) continue;
+      w.filled[a] = distinct ? first : INT_MIN;
+      const int side = a == 0 ? pi : a == 1 ? pj : pk;
+      constexpr int kMaxSide = kBoxLeaf + 2 * kMaxApron;
+      float c[kMaxSide];
+      for (int q = 0; q < side; ++q) c[q] = static_cast<float>(coord(a, first + q));
+      float* x = w.x[req.axis[a]].data();
+      if (pi == kBoxLeaf) fill_axis<kBoxLeaf>(x, c, a, kBoxLeaf, pj, pk);
+      else fill_axis<0>(x, c, a, pi, pj, pk);
     }
   }
 
@@ -137,21 +189,9 @@ struct Job {
       for (int c = 0; c < root.x_dim; ++c) w.x[c].assign(np, static_cast<float>(fixed(c)));
       w.xs.clear();
       for (auto& c : w.x) w.xs.push_back(c.data());
+      w.shape[0] = 0;  // the axes' arrays are refilled
     }
-    constexpr int kMaxSide = kBoxLeaf + 2 * kMaxApron;
-    float ci[kMaxSide], cj[kMaxSide], ck[kMaxSide];
-    for (int a = 0; a < pi; ++a) ci[a] = static_cast<float>(coord(0, lo[0] - ap + a));
-    for (int a = 0; a < pj; ++a) cj[a] = static_cast<float>(coord(1, lo[1] - ap + a));
-    for (int a = 0; a < pk; ++a) ck[a] = static_cast<float>(coord(2, lo[2] - ap + a));
-    float *xi = w.x[req.axis[0]].data(), *xj = w.x[req.axis[1]].data(), *xk = w.x[req.axis[2]].data();
-    size_t p = 0;
-    for (int c = 0; c < pk; ++c)
-      for (int b = 0; b < pj; ++b)
-        for (int a = 0; a < pi; ++a, ++p) {
-          xi[p] = ci[a];
-          xj[p] = cj[b];
-          xk[p] = ck[c];
-        }
+    fill_coordinates(w, lo, pi, pj, pk);
     w.sip.clear();
     if (!req.s_in.empty()) {
       w.s_in.resize(root.s_dim);
@@ -175,39 +215,49 @@ struct Job {
                         w.err.data());
     ++w.leaves;
     w.tape_total += static_cast<long>(t.size());
-    long inside = 0;
-    bool any_error = false;
+    // Errors are rare: one pass (no branches, no stores: it vectorises) asks whether there
+    // is any (kBatchOk is -1, every other code has a zero bit: the AND of all codes is -1
+    // exactly when none failed) and counts F > 0; only with errors are they counted again.
+    static_assert(kBatchOk == -1 && kBatchNaN == -2);
     const int32_t* err = w.err.data();
     float* f = w.f.data();
+    int32_t all = -1;
+    int positive = 0;  // ints: gcc vectorises the loop only then
+    for (size_t q = 0; q < np; ++q) all &= err[q], positive += f[q] > 0;
+    const bool any_error = all != kBatchOk;
     uint8_t* error = w.error.data();  // local pointers: uint8_t stores may alias the vectors
+    if (any_error) {
+      for (size_t q = 0; q < np; ++q) error[q] = static_cast<uint8_t>(err[q] != kBatchOk);
+      w.error_dirty = true;
+    } else if (w.error_dirty) {
+      std::fill(w.error.begin(), w.error.end(), uint8_t(0));
+      w.error_dirty = false;
+    }
+    long inside = 0;
     if (ap == 0) {
-      int any = 0, count = 0;  // ints and no branches: gcc vectorises the loop only then
-      for (size_t q = 0; q < np; ++q) {
-        const int bad = err[q] != kBatchOk;
-        error[q] = static_cast<uint8_t>(bad);
-        any |= bad;
-        count += (bad ^ 1) & (f[q] > 0);
+      int count = positive;
+      if (any_error) {
+        count = 0;
+        for (size_t q = 0; q < np; ++q) count += (error[q] ^ 1) & (f[q] > 0);
       }
-      any_error = any != 0;
       inside = count;
     } else {
-      for (size_t q = 0; q < np; ++q) {
-        bool bad = err[q] != kBatchOk;
-        error[q] = bad;
-        any_error |= bad;
-        if (bad) f[q] = 0;  // the apron's errors are not counted below
-      }
+      if (any_error)
+        for (size_t q = 0; q < np; ++q)
+          if (error[q]) f[q] = 0;  // the apron's errors are not counted below
       for (int c = ap; c < nk + ap; ++c)
         for (int b = ap; b < nj + ap; ++b) {
           const size_t row = (size_t(c) * pj + b) * pi;
-          for (int a = ap; a < ni + ap; ++a) inside += !error[row + a] && f[row + a] > 0;
+          int count = 0;
+          for (int a = ap; a < ni + ap; ++a) count += (error[row + a] ^ 1) & (f[row + a] > 0);
+          inside += count;
         }
     }
     w.inside += inside;
     if (any_error) {
       for (int k = lo[2]; k < hi[2]; ++k)
         for (int j = lo[1]; j < hi[1]; ++j) {
-          p = (size_t(k - lo[2] + ap) * pj + (j - lo[1] + ap)) * pi + ap;
+          size_t p = (size_t(k - lo[2] + ap) * pj + (j - lo[1] + ap)) * pi + ap;
           for (int i = lo[0]; i < hi[0]; ++i, ++p)
             if (w.error[p]) {
               ++w.errors;
