@@ -50,10 +50,14 @@ struct BatchCallPlan {
 template <class T>
 BatchEvaluator<T>::BatchEvaluator(std::shared_ptr<const Tape> tape)
     : tape_(std::move(tape)), run_(batch_run_for<T>(batch_simd_level())), call_(std::make_shared<BatchCallPlan>()) {
-  // 64-byte aligned: each register then starts a cache line and an AVX-512 vector.
+  // 64-byte aligned: each register then starts a cache line and an AVX-512 vector. Only the
+  // constants are written here (every other register is written before it is read): a
+  // pruned tape renumbers its registers densely after the constants, so the samplers'
+  // leaves touch a few kilobytes of a file that is 8 MB for prospero, and the pages they
+  // never touch are never faulted in (zeroing them cost a fresh process ~8 MB of faults).
   constexpr size_t kAlign = 64 / sizeof(T);
-  storage_.assign(static_cast<size_t>(tape_->num_regs) * kLanes + kAlign, T(0));
-  regs_ = storage_.data();
+  storage_ = std::make_unique_for_overwrite<T[]>(static_cast<size_t>(tape_->num_regs) * kLanes + kAlign);
+  regs_ = storage_.get();
   while (reinterpret_cast<uintptr_t>(regs_) % 64) ++regs_;
   for (size_t c = 0; c < tape_->constants().size(); ++c)
     std::fill_n(&regs_[c * kLanes], kLanes, static_cast<T>(tape_->constants()[c]));
