@@ -12,6 +12,7 @@
 #include "hfx/eval.h"
 #include "hfx/interval.h"
 #include "hfx/sampler.h"
+#include "leaf_kernels.h"
 #include "tiles.h"
 
 namespace hfx {
@@ -31,6 +32,10 @@ struct Worker {
   std::vector<Interval> box4;         // quarters() scratch: the four boxes
   std::vector<float> f;
   std::vector<int32_t> err;
+  // leaf(): the tile origin and width the u and v arrays hold (-1: none; the height is
+  // fixed by the array size, which resets them)
+  int filled_u = -1, filled_w = 0, filled_v = -1, filled_vw = 0;
+  long errors = 0;  // leaf points with an error (sample_slice looks for the first only then)
   long tiles = 0, culled = 0, leaves = 0, tape_total = 0, inside = 0;
 };
 
@@ -41,6 +46,7 @@ struct Job {
   Slice& out;
   double du, dv;
   bool four_wide;  // the tape's quarters can be interval-evaluated four at a time
+  sample::LeafKernels kernels;
   double u(int i) const { return req.u0 + (i + 0.5) * du; }
   double v(int j) const { return req.v1 - (j + 0.5) * dv; }
 
@@ -140,20 +146,26 @@ struct Job {
     const Tape& root = *tape;
     const int tw = i1 - i0;
     const size_t n = size_t(tw) * (j1 - j0);
-    w.x.resize(root.x_dim);
-    for (int k = 0; k < root.x_dim; ++k) {
-      w.x[k].resize(n);
-      if (k == req.axis_u || k == req.axis_v) continue;
-      std::fill(w.x[k].begin(), w.x[k].end(), static_cast<float>(sample::value_or_zero(req.at, k)));
+    // Fixed coordinates never change: their arrays are refilled only when the size does.
+    // The u row and the v values are rewritten only when the tile moved along that axis
+    // (two of the four quarters of a tile share each).
+    if (w.x.size() != size_t(root.x_dim) || w.x[0].size() != n) {
+      w.x.resize(root.x_dim);
+      for (int k = 0; k < root.x_dim; ++k) w.x[k].assign(n, static_cast<float>(sample::value_or_zero(req.at, k)));
+      w.filled_u = w.filled_v = -1;
     }
-    // The tile's column coordinates once, then row by row.
     float* xu = w.x[req.axis_u].data();
     float* xv = w.x[req.axis_v].data();
-    for (int i = 0; i < tw; ++i) xu[i] = static_cast<float>(u(i0 + i));
-    for (int j = j0; j < j1; ++j) {
-      float* row_u = xu + size_t(j - j0) * tw;
-      if (j > j0) std::copy_n(xu, tw, row_u);
-      std::fill_n(xv + size_t(j - j0) * tw, tw, static_cast<float>(v(j)));
+    const bool distinct = req.axis_u != req.axis_v;  // else both are written, v last, as before
+    if (!distinct || w.filled_u != i0 || w.filled_w != tw) {
+      for (int i = 0; i < tw; ++i) xu[i] = static_cast<float>(u(i0 + i));
+      for (int j = j0 + 1; j < j1; ++j) std::copy_n(xu, tw, xu + size_t(j - j0) * tw);
+      w.filled_u = distinct ? i0 : -1, w.filled_w = tw;
+      if (!distinct) w.filled_v = -1;
+    }
+    if (!distinct || w.filled_v != j0 || w.filled_vw != tw) {
+      for (int j = j0; j < j1; ++j) std::fill_n(xv + size_t(j - j0) * tw, tw, static_cast<float>(v(j)));
+      w.filled_v = distinct ? j0 : -1, w.filled_vw = tw;
     }
     w.xp.clear();
     for (auto& c : w.x) w.xp.push_back(c.data());
@@ -177,17 +189,27 @@ struct Job {
                         w.err.data());
     ++w.leaves;
     w.tape_total += static_cast<long>(t.size());
-    long inside = 0;
+    // Errors are rare: one scan asks whether the leaf has any and counts F > 0; without,
+    // the rows are copied and out.error (zero from the start, every pixel is written once)
+    // is left alone.
+    int positive = 0;
+    const bool any_error = kernels.scan(w.err.data(), w.f.data(), n, &positive) != kBatchOk;
+    long inside = any_error ? 0 : positive;
     for (int j = j0; j < j1; ++j) {
       const size_t p0 = size_t(j - j0) * tw, q0 = size_t(j) * out.width + i0;
       const float* f = w.f.data() + p0;
       const int32_t* err = w.err.data() + p0;
       float* of = out.f.data() + q0;
       uint8_t* oe = out.error.data() + q0;
-      for (int i = 0; i < tw; ++i) {
-        of[i] = f[i];
-        oe[i] = err[i] != kBatchOk;
-        inside += (err[i] == kBatchOk) & (f[i] > 0);
+      if (!any_error) {
+        std::copy_n(f, tw, of);
+      } else {
+        for (int i = 0; i < tw; ++i) {
+          of[i] = f[i];
+          oe[i] = err[i] != kBatchOk;
+          inside += (err[i] == kBatchOk) & (f[i] > 0);
+          w.errors += err[i] != kBatchOk;
+        }
       }
       for (int k = 0; k < root.s_dim; ++k)
         for (int i = 0; i < tw; ++i) out.s[(q0 + i) * root.s_dim + k] = w.s[k][p0 + i];
@@ -212,11 +234,12 @@ Slice sample_slice(const std::shared_ptr<const Tape>& tape, const SliceRequest& 
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(tape); });
   Job job{workers, tape, req, out, (req.u1 - req.u0) / out.width, (req.v1 - req.v0) / out.height,
-          IntervalEvaluator::four_wide(*tape)};
+          IntervalEvaluator::four_wide(*tape), sample::leaf_kernels()};
   // One root: the whole tape is evaluated once, and every quarter inherits its pruning.
   job.tile(workers.local(), tape, 0, 0, out.width, out.height);
-  long tape_total = 0;
+  long tape_total = 0, errors = 0;
   for (Worker& w : workers) {
+    errors += w.errors;
     out.stats.tiles += w.tiles;
     out.stats.culled += w.culled;
     out.stats.leaves += w.leaves;
@@ -225,8 +248,9 @@ Slice sample_slice(const std::shared_ptr<const Tape>& tape, const SliceRequest& 
   }
   out.stats.tape_mean = out.stats.leaves ? double(tape_total) / out.stats.leaves : 0;
   out.stats.eval_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  // Errors: count them and ask the reference evaluator for the first one's message.
-  for (size_t q = 0; q < pixels; ++q) {
+  // Errors: count them and ask the reference evaluator for the first one's message (culled
+  // tiles have none, so without errors at the leaves there is nothing to look for).
+  for (size_t q = 0; errors > 0 && q < pixels; ++q) {
     if (!out.error[q]) continue;
     if (out.stats.errors++ == 0) {
       std::vector<double> x(tape->x_dim);
