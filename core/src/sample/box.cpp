@@ -59,8 +59,12 @@ struct Worker {
   std::vector<Interval> box, s_box;   // node() scratch, unused once a node recurses
   std::vector<int32_t> err;
   std::vector<uint8_t> error;
-  int shape[3] = {0, 0, 0};  // fill_coordinates(): the leaf shape the axis arrays hold,
-  int filled[3] = {};        // and the first index along each axis (INT_MIN: none)
+  // fill_coordinates(): the leaf shape the axis arrays hold; per axis two arrays, the first
+  // index along the axis each holds (INT_MIN: none) and the one used last.
+  int shape[3] = {0, 0, 0};
+  std::vector<float> axis_values[3][2];
+  int axis_first[3][2] = {};
+  int axis_recent[3] = {};
   bool error_dirty = false;  // error[] holds a 1 somewhere (else it is all zero)
   long blocks = 0, culled = 0, leaves = 0, tape_total = 0, inside = 0, errors = 0;
   long long first_error = LLONG_MAX;  // lowest linear index (k, j, i order) of an error point
@@ -131,28 +135,43 @@ struct Job {
   }
 
   // The grid coordinates of a leaf of pi x pj x pk points (apron included) from lo - apron:
-  // x_i repeats one row, x_j is constant along rows, x_k constant over planes. Sibling
-  // leaves share two of the three axes, so an axis whose array already holds the right
-  // values (same first point, same shape) is not rewritten.
+  // x_i repeats one row, x_j is constant along rows, x_k constant over planes. Each axis
+  // keeps its arrays for the last two positions along it (the children of a node take two
+  // positions on every axis), so most leaves only point the batch at arrays already filled.
   void fill_coordinates(Worker& w, const int lo[3], int pi, int pj, int pk) const {
     const int ap = apron;
+    const size_t np = size_t(pi) * pj * pk;
     const bool same_shape = w.shape[0] == pi && w.shape[1] == pj && w.shape[2] == pk;
     if (!same_shape) {
       w.shape[0] = pi, w.shape[1] = pj, w.shape[2] = pk;
-      w.filled[0] = w.filled[1] = w.filled[2] = INT_MIN;
+      for (int a = 0; a < 3; ++a)
+        for (int k = 0; k < 2; ++k) w.axis_first[a][k] = INT_MIN, w.axis_values[a][k].resize(np);
     }
     // Two axes on one coordinate would overwrite each other's values: then every leaf
-    // writes all three, in order (the last axis wins, as it did point by point).
+    // writes all three into that coordinate's array, in order (the last axis wins, as it
+    // did point by point).
     const bool distinct = req.axis[0] != req.axis[1] && req.axis[0] != req.axis[2] && req.axis[1] != req.axis[2];
     for (int a = 0; a < 3; ++a) {
       const int first = lo[a] - ap;
-      if (distinct && w.filled[a] == first) continue;
-      w.filled[a] = distinct ? first : INT_MIN;
+      float* x;
+      if (distinct) {
+        int k = w.axis_first[a][0] == first ? 0 : w.axis_first[a][1] == first ? 1 : -1;
+        if (k >= 0) {
+          w.axis_recent[a] = k;
+          w.xs[req.axis[a]] = w.axis_values[a][k].data();
+          continue;
+        }
+        k = 1 - w.axis_recent[a];  // the one used less recently
+        w.axis_first[a][k] = first, w.axis_recent[a] = k;
+        x = w.axis_values[a][k].data();
+        w.xs[req.axis[a]] = x;
+      } else {
+        x = w.x[req.axis[a]].data();
+      }
       const int side = a == 0 ? pi : a == 1 ? pj : pk;
       constexpr int kMaxSide = kBoxLeaf + 2 * kMaxApron;
       float c[kMaxSide];
       for (int q = 0; q < side; ++q) c[q] = static_cast<float>(coord(a, first + q));
-      float* x = w.x[req.axis[a]].data();
       kernels.fill_axis(x, c, a, pi, pj, pk);
     }
   }
