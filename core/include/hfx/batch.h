@@ -67,7 +67,7 @@ class BatchEvaluator {
 
   std::shared_ptr<const Tape> tape_;
   void (*run_)(const Tape&, int, BatchLanes<T>&);  // the lane loops of the chosen level
-  std::unique_ptr<T[]> storage_;  // the registers, with room to align them (not zeroed)
+  std::unique_ptr<T[]> storage_;  // the registers, with room to align them (see the constructor)
   T* regs_ = nullptr;         // num_regs * kLanes, 64-byte aligned
   std::vector<int32_t> err_;  // kLanes
   std::vector<const char*> msg_;

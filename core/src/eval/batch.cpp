@@ -47,20 +47,28 @@ struct BatchCallPlan {
   const char* text[kMaxCallArgs] = {};
 };
 
+// Registers zeroed at construction after the constants: where the pruned tapes of the
+// samplers' leaves put theirs (see below).
+constexpr size_t kZeroedRegs = 1024;
+
 template <class T>
 BatchEvaluator<T>::BatchEvaluator(std::shared_ptr<const Tape> tape)
     : tape_(std::move(tape)), run_(batch_run_for<T>(batch_simd_level())), call_(std::make_shared<BatchCallPlan>()) {
-  // 64-byte aligned: each register then starts a cache line and an AVX-512 vector. Only the
-  // constants are written here (every other register is written before it is read): a
-  // pruned tape renumbers its registers densely after the constants, so the samplers'
-  // leaves touch a few kilobytes of a file that is 8 MB for prospero, and the pages they
-  // never touch are never faulted in (zeroing them cost a fresh process ~8 MB of faults).
+  // 64-byte aligned: each register then starts a cache line and an AVX-512 vector. Written
+  // here: the constants and the kZeroedRegs registers after them, zero (the padding lanes
+  // of a batch compute on what a register holds, so they start from zeros as they did when
+  // the whole file was zeroed). A pruned tape renumbers its registers densely after the
+  // constants, so the samplers' leaves stay in that range of a file that is 8 MB for
+  // prospero, and the pages never touched are never faulted in (zeroing all of them cost a
+  // fresh process 8 MB of page faults).
   constexpr size_t kAlign = 64 / sizeof(T);
   storage_ = std::make_unique_for_overwrite<T[]>(static_cast<size_t>(tape_->num_regs) * kLanes + kAlign);
   regs_ = storage_.get();
   while (reinterpret_cast<uintptr_t>(regs_) % 64) ++regs_;
-  for (size_t c = 0; c < tape_->constants().size(); ++c)
-    std::fill_n(&regs_[c * kLanes], kLanes, static_cast<T>(tape_->constants()[c]));
+  const size_t nconst = tape_->constants().size();
+  for (size_t c = 0; c < nconst; ++c) std::fill_n(&regs_[c * kLanes], kLanes, static_cast<T>(tape_->constants()[c]));
+  const size_t zeroed = std::min<size_t>(tape_->num_regs, nconst + kZeroedRegs) - std::min<size_t>(tape_->num_regs, nconst);
+  std::fill_n(regs_ + nconst * kLanes, zeroed * kLanes, T(0));
   err_.resize(kLanes);
   msg_.resize(kLanes);
   mask_.resize(kLanes);
