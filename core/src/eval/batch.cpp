@@ -50,9 +50,15 @@ struct BatchCallPlan {
 template <class T>
 BatchEvaluator<T>::BatchEvaluator(std::shared_ptr<const Tape> tape)
     : tape_(std::move(tape)), run_(batch_run_for<T>(batch_simd_level())), call_(std::make_shared<BatchCallPlan>()) {
-  // 64-byte aligned: each register then starts a cache line and an AVX-512 vector.
+  // 64-byte aligned: each register then starts a cache line and an AVX-512 vector. Written
+  // here: the constants only; eval_pruned zeroes the registers up to the largest tape run
+  // so far (the padding lanes of a batch compute on what a register holds, so they start
+  // from zeros as when the whole file was zeroed). A pruned tape renumbers its registers
+  // densely after the constants, so the samplers' leaves stay in a small part of a file that
+  // is 8 MB for prospero, and the pages never touched are never faulted in (zeroing all of
+  // them cost a fresh process 8 MB of page faults).
   constexpr size_t kAlign = 64 / sizeof(T);
-  storage_.reset(new T[static_cast<size_t>(tape_->num_regs) * kLanes + kAlign]);
+  storage_ = std::make_unique_for_overwrite<T[]>(static_cast<size_t>(tape_->num_regs) * kLanes + kAlign);
   regs_ = storage_.get();
   while (reinterpret_cast<uintptr_t>(regs_) % 64) ++regs_;
   for (size_t c = 0; c < tape_->constants().size(); ++c)
@@ -88,7 +94,9 @@ void BatchEvaluator<T>::eval(size_t n, const T* const* x, const T* const* s_in, 
 template <class T>
 void BatchEvaluator<T>::eval_pruned(const Tape& t, size_t n, const T* const* x, const T* const* s_in, T* f,
                                     T* const* s_out, int32_t* errors, const char** messages) {
-  if (&t != tape_.get()) reserve_loops(t);
+  // Only a tape with jumps can have loops (a pruned tape of a straight-line model is not
+  // scanned: the samplers call this per leaf).
+  if (&t != tape_.get() && !t.straight_line()) reserve_loops(t);
   if (t.num_regs > ready_regs_) {
     std::fill(regs_ + size_t(ready_regs_) * kLanes, regs_ + size_t(t.num_regs) * kLanes, T(0));
     ready_regs_ = t.num_regs;

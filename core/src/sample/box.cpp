@@ -16,6 +16,7 @@
 #include "hfx/eval.h"
 #include "hfx/interval.h"
 #include "hfx/sampler.h"
+#include "leaf_kernels.h"
 #include "tiles.h"
 
 namespace hfx {
@@ -58,6 +59,13 @@ struct Worker {
   std::vector<Interval> box, s_box;   // node() scratch, unused once a node recurses
   std::vector<int32_t> err;
   std::vector<uint8_t> error;
+  // fill_coordinates(): the leaf shape the axis arrays hold; per axis two arrays, the first
+  // index along the axis each holds (INT_MIN: none) and the one used last.
+  int shape[3] = {0, 0, 0};
+  std::vector<float> axis_values[3][2];
+  int axis_first[3][2] = {};
+  int axis_recent[3] = {};
+  bool error_dirty = false;  // error[] holds a 1 somewhere (else it is all zero)
   long blocks = 0, culled = 0, leaves = 0, tape_total = 0, inside = 0, errors = 0;
   long long first_error = LLONG_MAX;  // lowest linear index (k, j, i order) of an error point
 };
@@ -69,6 +77,7 @@ struct Job {
   const BoxCallback& callback;
   int n[3];
   int margin, apron;
+  sample::LeafKernels kernels;
 
   double fixed(int c) const { return sample::value_or_zero(req.at, c); }
   double s0(int m) const { return sample::value_or_zero(req.s_in, m); }
@@ -121,7 +130,49 @@ struct Job {
     if (size >= kParallelNode) {
       tbb::parallel_for(0, count, [&](int c) { node(workers.local(), pruned, children[c], half); });
     } else {
-      for (int c = 0; c < count; ++c) node(workers.local(), pruned, children[c], half);
+      for (int c = 0; c < count; ++c) node(w, pruned, children[c], half);  // this thread's worker
+    }
+  }
+
+  // The grid coordinates of a leaf of pi x pj x pk points (apron included) from lo - apron:
+  // x_i repeats one row, x_j is constant along rows, x_k constant over planes. Each axis
+  // keeps its arrays for the last two positions along it (the children of a node take two
+  // positions on every axis), so most leaves only point the batch at arrays already filled.
+  void fill_coordinates(Worker& w, const int lo[3], int pi, int pj, int pk) const {
+    const int ap = apron;
+    const size_t np = size_t(pi) * pj * pk;
+    const bool same_shape = w.shape[0] == pi && w.shape[1] == pj && w.shape[2] == pk;
+    if (!same_shape) {
+      w.shape[0] = pi, w.shape[1] = pj, w.shape[2] = pk;
+      for (int a = 0; a < 3; ++a)
+        for (int k = 0; k < 2; ++k) w.axis_first[a][k] = INT_MIN, w.axis_values[a][k].resize(np);
+    }
+    // Two axes on one coordinate would overwrite each other's values: then every leaf
+    // writes all three into that coordinate's array, in order (the last axis wins, as it
+    // did point by point).
+    const bool distinct = req.axis[0] != req.axis[1] && req.axis[0] != req.axis[2] && req.axis[1] != req.axis[2];
+    for (int a = 0; a < 3; ++a) {
+      const int first = lo[a] - ap;
+      float* x;
+      if (distinct) {
+        int k = w.axis_first[a][0] == first ? 0 : w.axis_first[a][1] == first ? 1 : -1;
+        if (k >= 0) {
+          w.axis_recent[a] = k;
+          w.xs[req.axis[a]] = w.axis_values[a][k].data();
+          continue;
+        }
+        k = 1 - w.axis_recent[a];  // the one used less recently
+        w.axis_first[a][k] = first, w.axis_recent[a] = k;
+        x = w.axis_values[a][k].data();
+        w.xs[req.axis[a]] = x;
+      } else {
+        x = w.x[req.axis[a]].data();
+      }
+      const int side = a == 0 ? pi : a == 1 ? pj : pk;
+      constexpr int kMaxSide = kBoxLeaf + 2 * kMaxApron;
+      float c[kMaxSide];
+      for (int q = 0; q < side; ++q) c[q] = static_cast<float>(coord(a, first + q));
+      kernels.fill_axis(x, c, a, pi, pj, pk);
     }
   }
 
@@ -137,21 +188,9 @@ struct Job {
       for (int c = 0; c < root.x_dim; ++c) w.x[c].assign(np, static_cast<float>(fixed(c)));
       w.xs.clear();
       for (auto& c : w.x) w.xs.push_back(c.data());
+      w.shape[0] = 0;  // the axes' arrays are refilled
     }
-    constexpr int kMaxSide = kBoxLeaf + 2 * kMaxApron;
-    float ci[kMaxSide], cj[kMaxSide], ck[kMaxSide];
-    for (int a = 0; a < pi; ++a) ci[a] = static_cast<float>(coord(0, lo[0] - ap + a));
-    for (int a = 0; a < pj; ++a) cj[a] = static_cast<float>(coord(1, lo[1] - ap + a));
-    for (int a = 0; a < pk; ++a) ck[a] = static_cast<float>(coord(2, lo[2] - ap + a));
-    float *xi = w.x[req.axis[0]].data(), *xj = w.x[req.axis[1]].data(), *xk = w.x[req.axis[2]].data();
-    size_t p = 0;
-    for (int c = 0; c < pk; ++c)
-      for (int b = 0; b < pj; ++b)
-        for (int a = 0; a < pi; ++a, ++p) {
-          xi[p] = ci[a];
-          xj[p] = cj[b];
-          xk[p] = ck[c];
-        }
+    fill_coordinates(w, lo, pi, pj, pk);
     w.sip.clear();
     if (!req.s_in.empty()) {
       w.s_in.resize(root.s_dim);
@@ -175,39 +214,46 @@ struct Job {
                         w.err.data());
     ++w.leaves;
     w.tape_total += static_cast<long>(t.size());
-    long inside = 0;
-    bool any_error = false;
+    // Errors are rare: one pass asks whether there is any and counts F > 0; only with
+    // errors are they counted again.
     const int32_t* err = w.err.data();
     float* f = w.f.data();
+    int positive = 0;
+    const int32_t all = kernels.scan(err, f, np, &positive);
+    const bool any_error = all != kBatchOk;
     uint8_t* error = w.error.data();  // local pointers: uint8_t stores may alias the vectors
+    if (any_error) {
+      for (size_t q = 0; q < np; ++q) error[q] = static_cast<uint8_t>(err[q] != kBatchOk);
+      w.error_dirty = true;
+    } else if (w.error_dirty) {
+      std::fill(w.error.begin(), w.error.end(), uint8_t(0));
+      w.error_dirty = false;
+    }
+    long inside = 0;
     if (ap == 0) {
-      int any = 0, count = 0;  // ints and no branches: gcc vectorises the loop only then
-      for (size_t q = 0; q < np; ++q) {
-        const int bad = err[q] != kBatchOk;
-        error[q] = static_cast<uint8_t>(bad);
-        any |= bad;
-        count += (bad ^ 1) & (f[q] > 0);
+      int count = positive;
+      if (any_error) {
+        count = 0;
+        for (size_t q = 0; q < np; ++q) count += (error[q] ^ 1) & (f[q] > 0);
       }
-      any_error = any != 0;
       inside = count;
     } else {
-      for (size_t q = 0; q < np; ++q) {
-        bool bad = err[q] != kBatchOk;
-        error[q] = bad;
-        any_error |= bad;
-        if (bad) f[q] = 0;  // the apron's errors are not counted below
-      }
+      if (any_error)
+        for (size_t q = 0; q < np; ++q)
+          if (error[q]) f[q] = 0;  // the apron's errors are not counted below
       for (int c = ap; c < nk + ap; ++c)
         for (int b = ap; b < nj + ap; ++b) {
           const size_t row = (size_t(c) * pj + b) * pi;
-          for (int a = ap; a < ni + ap; ++a) inside += !error[row + a] && f[row + a] > 0;
+          int count = 0;
+          for (int a = ap; a < ni + ap; ++a) count += (error[row + a] ^ 1) & (f[row + a] > 0);
+          inside += count;
         }
     }
     w.inside += inside;
     if (any_error) {
       for (int k = lo[2]; k < hi[2]; ++k)
         for (int j = lo[1]; j < hi[1]; ++j) {
-          p = (size_t(k - lo[2] + ap) * pj + (j - lo[1] + ap)) * pi + ap;
+          size_t p = (size_t(k - lo[2] + ap) * pj + (j - lo[1] + ap)) * pi + ap;
           for (int i = lo[0]; i < hi[0]; ++i, ++p)
             if (w.error[p]) {
               ++w.errors;
@@ -254,7 +300,7 @@ BoxResult sample_box(const std::shared_ptr<const Tape>& model_tape, const BoxReq
     throw std::invalid_argument("sample_box: the apron must be 0.." + std::to_string(kMaxApron) +
                                 " and at most the margin");
   Job job{workers, tape, req, callback, {std::max(req.nx, 1), std::max(req.ny, 1), std::max(req.nz, 1)},
-          req.margin, req.apron};
+          req.margin, req.apron, sample::leaf_kernels()};
   // One root cube (a power of two times the leaf size): leaves then align with multiples of
   // kBoxLeaf, and every node inherits its parent's pruning.
   int size = kBoxLeaf;
