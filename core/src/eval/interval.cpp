@@ -833,6 +833,30 @@ void IntervalEvaluator::eval4(const Interval* const x[4], const Interval* s_in, 
       [[maybe_unused]] Nan4& nd = N[in.dst];
       [[maybe_unused]] const Nan4 na = kNaN ? N[in.a] : Nan4{};
       uint8_t* ch = choice + 4 * pc;
+      // max as eval(): a only where neither may be NaN and not on a tie at 0 (without ties,
+      // a.lo >= b.hi is a.lo > b.hi); b where a may be NaN. min(a, b) is exactly
+      // -max(-a, -b) (ties and NaN take b in both, negation is exact), so it runs the same
+      // code on the mirrored ranges.
+      auto minmax = [&](auto is_max) {
+        constexpr bool kMax = decltype(is_max)::value;
+        const Ranges4& b = R[in.b];
+        [[maybe_unused]] const Nan4 nb = kNaN ? N[in.b] : Nan4{};
+        for (int k = 0; k < 4; ++k) {
+          const double alo = kMax ? a.lo[k] : -a.hi[k], ahi = kMax ? a.hi[k] : -a.lo[k];
+          const double blo = kMax ? b.lo[k] : -b.hi[k], bhi = kMax ? b.hi[k] : -b.lo[k];
+          const bool clean = !kNaN || !(na.box[k] | nb.box[k]);
+          const bool na_k = kNaN && na.box[k];
+          bool c1 = alo >= bhi;
+          if constexpr (kNaN) c1 = c1 & clean & ((alo != 0) | (bhi != 0));
+          else special |= alo == bhi;  // a tie: the second pass decides it
+          const uint8_t c = c1 ? 1 : blo >= ahi ? 2 : 0;
+          const double lo = na_k ? blo : std::max(alo, blo), hi = std::max(ahi, bhi);
+          d.lo[k] = kMax ? lo : -hi, d.hi[k] = kMax ? hi : -lo;
+          if constexpr (kNaN) nd.box[k] = nb.box[k];
+          ch[k] = c;
+          decided[k] += c != 0;
+        }
+      };
       switch (in.op) {
         case Op::Add: {
           const Ranges4& b = R[in.b];
@@ -928,44 +952,8 @@ void IntervalEvaluator::eval4(const Interval* const x[4], const Interval* s_in, 
           }
           if constexpr (kNaN) nd = na;
           break;
-        case Op::Max: {
-          // As eval(): a only where neither may be NaN and not on a tie at 0 (without ties,
-          // a.lo >= b.hi is a.lo > b.hi).
-          const Ranges4& b = R[in.b];
-          [[maybe_unused]] const Nan4 nb = kNaN ? N[in.b] : Nan4{};
-          for (int k = 0; k < 4; ++k) {
-            const bool clean = !kNaN || !(na.box[k] | nb.box[k]);
-            const bool na_k = kNaN && na.box[k];
-            bool c1 = a.lo[k] >= b.hi[k];
-            if constexpr (kNaN) c1 = c1 & clean & ((a.lo[k] != 0) | (b.hi[k] != 0));
-            else special |= a.lo[k] == b.hi[k];  // a tie: the second pass decides it
-            const uint8_t c = c1 ? 1 : b.lo[k] >= a.hi[k] ? 2 : 0;
-            const double lo = na_k ? b.lo[k] : std::max(a.lo[k], b.lo[k]), hi = std::max(a.hi[k], b.hi[k]);
-            d.lo[k] = lo, d.hi[k] = hi;
-            if constexpr (kNaN) nd.box[k] = nb.box[k];
-            ch[k] = c;
-            decided[k] += c != 0;
-          }
-          continue;
-        }
-        case Op::Min: {
-          const Ranges4& b = R[in.b];
-          [[maybe_unused]] const Nan4 nb = kNaN ? N[in.b] : Nan4{};
-          for (int k = 0; k < 4; ++k) {
-            const bool clean = !kNaN || !(na.box[k] | nb.box[k]);
-            const bool na_k = kNaN && na.box[k];
-            bool c1 = a.hi[k] <= b.lo[k];
-            if constexpr (kNaN) c1 = c1 & clean & ((a.hi[k] != 0) | (b.lo[k] != 0));
-            else special |= a.hi[k] == b.lo[k];
-            const uint8_t c = c1 ? 1 : b.hi[k] <= a.lo[k] ? 2 : 0;
-            const double lo = std::min(a.lo[k], b.lo[k]), hi = na_k ? b.hi[k] : std::min(a.hi[k], b.hi[k]);
-            d.lo[k] = lo, d.hi[k] = hi;
-            if constexpr (kNaN) nd.box[k] = nb.box[k];
-            ch[k] = c;
-            decided[k] += c != 0;
-          }
-          continue;
-        }
+        case Op::Max: minmax(std::true_type{}); continue;
+        case Op::Min: minmax(std::false_type{}); continue;
         default:
           // four_wide() admits no other op.
           for (int k = 0; k < 4; ++k) d.lo[k] = -kInf, d.hi[k] = kInf;
