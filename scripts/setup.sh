@@ -13,7 +13,7 @@ packages=(
   libpng-dev python3 python3-numpy
   # hosts (later issues): OpenVDB bakes, colour management, threads, POV-Ray, Blender
   # (OpenVDB's CMake Find module also wants Boost.Iostreams; povray-includes has functions.inc)
-  libopenvdb-dev libboost-iostreams-dev python3-openvdb libtbb-dev libopencolorio-dev opencolorio-tools povray povray-includes blender
+  libopenvdb-dev libxbyak-dev libboost-iostreams-dev python3-openvdb libtbb-dev libopencolorio-dev opencolorio-tools povray povray-includes blender
   # mesh files (hfx mesh, hfx paint)
   libopenmesh-dev
 )

@@ -36,8 +36,21 @@ SimdLevel batch_simd_level();
 // Returns the level set.
 SimdLevel set_batch_simd_level(SimdLevel level);
 
+// Straight-line tapes of arithmetic, comparisons, selects and checks compiled to machine
+// code at the AVX-512 level (x86-64 builds with xbyak): the same results bit for bit, 1.5-3x
+// the lane loops' speed on small tapes. A tape is compiled once an evaluator has been asked
+// for a few thousand of its points. On by default where supported; the environment
+// variable HFX_JIT=0 or set_batch_jit(false) turns it off for evaluators built later.
+bool batch_jit_supported();
+bool batch_jit_enabled();
+bool set_batch_jit(bool on);  // returns the new state (false where unsupported)
+
 template <class T>
 struct BatchLanes;  // internal: the state of one batch run
+namespace jit {
+template <class T>
+class Cache;  // internal: compiled kernels (batch_jit.h)
+}
 struct BatchCallPlan;  // internal: scratch of native library calls
 
 // Not thread-safe: one per thread (they may share the tape).
@@ -79,6 +92,7 @@ class BatchEvaluator {
   std::vector<int> loop_pc_;        // the loops being executed (see batch_lanes.h)
   std::vector<uint8_t> loop_saved_;  // kLanes per nesting level
   std::shared_ptr<BatchCallPlan> call_;  // scratch of native library calls
+  std::shared_ptr<jit::Cache<T>> jit_;   // nullptr: the JIT is off
 };
 
 extern template class BatchEvaluator<float>;

@@ -10,6 +10,7 @@
 #include <type_traits>
 
 #include "hfx/library.h"
+#include "batch_jit.h"
 #include "batch_lanes.h"
 #include "call_args.h"
 #include "kernels.h"
@@ -17,6 +18,15 @@
 namespace hfx {
 
 const char* const kBatchNaNMessage = "the model's value is not a number (NaN) here";
+
+const char* check_message(const Tape& t, int32_t pc) {
+  const Instr& in = t.code[pc];
+  switch (in.op) {
+    case Op::Sqrt: return kernels::kSqrtOfNegative;
+    case Op::Div: return kernels::kDivisionByZero;
+    default: return t.strings[in.b].c_str();  // Assert, AssertNotNaN, AssertFinite
+  }
+}
 
 SourceLoc batch_error_location(const Tape& t, int32_t code) {
   if (code < 0 || code >= static_cast<int32_t>(t.code.size())) return {};
@@ -50,6 +60,7 @@ struct BatchCallPlan {
 template <class T>
 BatchEvaluator<T>::BatchEvaluator(std::shared_ptr<const Tape> tape)
     : tape_(std::move(tape)), run_(batch_run_for<T>(batch_simd_level())), call_(std::make_shared<BatchCallPlan>()) {
+  if (batch_jit_enabled() && batch_simd_level() == SimdLevel::Avx512) jit_ = std::make_shared<jit::Cache<T>>();
   // 64-byte aligned: each register then starts a cache line and an AVX-512 vector. Written
   // here: the constants only; eval_pruned zeroes the registers up to the largest tape run
   // so far (the padding lanes of a batch compute on what a register holds, so they start
@@ -101,8 +112,9 @@ void BatchEvaluator<T>::eval_pruned(const Tape& t, size_t n, const T* const* x, 
     std::fill(regs_ + size_t(ready_regs_) * kLanes, regs_ + size_t(t.num_regs) * kLanes, T(0));
     ready_regs_ = t.num_regs;
   }
+  const jit::Kernel* kernel = jit_ ? jit_->find(t, n) : nullptr;
   BatchLanes<T> lanes{regs_, err_.data(), msg_.data(), mask_.data(), loop_pc_.data(), loop_saved_.data(),
-                      call_.get(), f, s_out, errors, messages, 0};
+                      call_.get(), kernel ? kernel->fn : nullptr, f, s_out, errors, messages, 0};
   for (size_t start = 0; start < n; start += kLanes) {
     int m = static_cast<int>(std::min<size_t>(kLanes, n - start));
     for (int i = 0; i < t.x_dim; ++i) std::copy_n(x[i] + start, m, &regs_[t.x_regs[i] * kLanes]);

@@ -21,6 +21,8 @@ struct BatchLanes {
   int* loop_pc;        // the JumpIfNot of each loop being executed, innermost last
   uint8_t* loop_saved;  // the mask on entry of each of them, kLanes each
   BatchCallPlan* call;  // scratch of the Call path
+  // The tape compiled to machine code (batch_jit.h), or nullptr: run() then only calls it.
+  int (*jit)(void* regs, int32_t* err, int n);
   // Where the batch's results go (eval()'s arrays, offset by the batch's first point);
   // s_out, errors and messages may be nullptr.
   T* f;
@@ -32,6 +34,10 @@ struct BatchLanes {
 
 // The message of kBatchNaN (one string for every level, so that pointers compare equal).
 extern const char* const kBatchNaNMessage;
+
+// The message of the error a check or domain-checked op at pc raised (the compiled kernels
+// record only the pc).
+const char* check_message(const Tape& t, int32_t pc);
 
 // One batch of n <= kLanes points over tape t (registers already hold x and s), results
 // written to s.f, s.s_out, s.errors and s.messages.

@@ -76,6 +76,13 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
   const char** msg = s.msg;
   uint8_t* mask = s.mask;
   for (int i = 0; i < nv; ++i) err[i] = kBatchOk;
+  if (s.jit) {  // the whole tape as machine code (batch_jit.h)
+    if (s.jit(R, err, n))
+      for (int i = 0; i < n; ++i)
+        if (err[i] != kBatchOk) msg[i] = check_message(t, err[i]);
+    finish(t, n, s);
+    return;
+  }
   for (int i = 0; i < nv; ++i) mask[i] = i < n;
   const T eps = static_cast<T>(kEps);
   const T dbl_max = static_cast<T>(std::numeric_limits<double>::max());  // inf in float
@@ -112,7 +119,7 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
       case Op::Neg: HFX_LANES(-va) break;
       case Op::Abs: HFX_LANES(std::fabs(va)) break;
       case Op::Sqrt:
-        fail_where(in, pc, "square root of a negative value", [&](int i) { return a[i] < 0; });
+        fail_where(in, pc, kernels::kSqrtOfNegative, [&](int i) { return a[i] < 0; });
         HFX_LANES(std::sqrt(std::fabs(va)))
         break;
       case Op::SqrtRaw: HFX_LANES(std::sqrt(va)) break;
@@ -164,7 +171,7 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
       case Op::Sub: HFX_LANES(va - vb) break;
       case Op::Mul: HFX_LANES(va * vb) break;
       case Op::Div:
-        fail_where(in, pc, "division by zero (|divisor| < 1e-6)", [&](int i) { return std::fabs(b[i]) < eps; });
+        fail_where(in, pc, kernels::kDivisionByZero, [&](int i) { return std::fabs(b[i]) < eps; });
         HFX_LANES(va / vb)
         break;
       case Op::DivRaw: HFX_LANES(va / vb) break;

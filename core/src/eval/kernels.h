@@ -11,6 +11,11 @@ namespace hfx::kernels {
 // HyperFun rounds indices and mod() operands half up.
 inline double round_half_up(double v) { return std::floor(v + 0.5); }
 
+// The messages of the ops' domain errors, one array each for every evaluator (scalar.cpp),
+// so that the batch paths' message pointers compare equal.
+extern const char kSqrtOfNegative[];
+extern const char kDivisionByZero[];
+
 inline double truth(double v) { return std::fabs(v) >= kEps ? 1.0 : 0.0; }
 
 // Whether a check (is_check) passes for its operand v.
@@ -50,7 +55,7 @@ inline double apply(Op op, double a, double b, double c, const char*& err) {
     case Op::Neg: return -a;
     case Op::Abs: return std::fabs(a);
     case Op::Sqrt:
-      if (a < 0) err = "square root of a negative value";
+      if (a < 0) err = kSqrtOfNegative;
       return std::sqrt(std::fabs(a));
     case Op::Exp: return std::exp(a);
     case Op::Log:
@@ -87,7 +92,7 @@ inline double apply(Op op, double a, double b, double c, const char*& err) {
     case Op::Sub: return a - b;
     case Op::Mul: return a * b;
     case Op::Div:
-      if (std::fabs(b) < kEps) { err = "division by zero (|divisor| < 1e-6)"; return 0; }
+      if (std::fabs(b) < kEps) { err = kDivisionByZero; return 0; }
       return a / b;
     case Op::Pow: return power(a, b, err);
     case Op::DivRaw: return a / b;

@@ -9,6 +9,11 @@
 
 namespace hfx {
 
+namespace kernels {
+const char kSqrtOfNegative[] = "square root of a negative value";
+const char kDivisionByZero[] = "division by zero (|divisor| < 1e-6)";
+}  // namespace kernels
+
 ScalarEvaluator::ScalarEvaluator(std::shared_ptr<const Tape> tape) : tape_(std::move(tape)) {
   regs_.assign(tape_->num_regs, 0.0);
   std::copy(tape_->constants().begin(), tape_->constants().end(), regs_.begin());

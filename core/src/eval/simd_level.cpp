@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "batch_jit.h"
 #include "batch_lanes.h"
 
 namespace hfx {
@@ -92,6 +93,23 @@ SimdLevel set_batch_simd_level(SimdLevel level) {
   const SimdLevel chosen = best_supported(level);
   current_level().store(chosen, std::memory_order_relaxed);
   return chosen;
+}
+
+namespace {
+std::atomic<bool>& jit_on() {
+  static std::atomic<bool> on{[] {
+    const char* env = std::getenv("HFX_JIT");
+    return jit::supported() && !(env && !std::strcmp(env, "0"));
+  }()};
+  return on;
+}
+}  // namespace
+
+bool batch_jit_supported() { return jit::supported(); }
+bool batch_jit_enabled() { return jit_on().load(std::memory_order_relaxed); }
+bool set_batch_jit(bool on) {
+  jit_on().store(on && jit::supported(), std::memory_order_relaxed);
+  return batch_jit_enabled();
 }
 
 template <class T>

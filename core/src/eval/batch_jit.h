@@ -1,0 +1,88 @@
+// Straight-line tapes compiled to AVX-512 machine code for the batch evaluator.
+//
+// The lane loops (batch_run.h) run one op over all the lanes of a batch, so every op loads
+// its operands from the register file and stores its result: for a small tape that is most
+// of the time. A compiled kernel runs the whole tape over one vector of lanes (16 floats or
+// 8 doubles) at a time with the values in zmm registers (spilled to their place in the
+// register file only when the 30 registers are not enough), then the next vector.
+// The ops and their order are the lane loops' own IEEE ops, so results, NaNs, -0s and error
+// codes are the same bit for bit (tests/jit_test.cpp compares them on random tapes).
+//
+// Compiled: straight-line tapes of the arithmetic, comparison, select, R-function and check
+// ops (what small models and the samplers' pruned leaf tapes are made of). A tape with any
+// other op (transcendental functions, native calls, array loads, loops) runs in the lane
+// loops as before.
+//
+// Usage (batch.cpp):
+//   jit::Cache<float> cache;                          // one per BatchEvaluator (one thread)
+//   const jit::Kernel* k = cache.find(tape, n);      // compiled once asked for enough points
+//   lanes.jit = k ? k->fn : nullptr;                  // batch_run.h's run() then calls it
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <unordered_map>
+#include <vector>
+
+#include "hfx/tape.h"
+
+namespace hfx::jit {
+
+// The machine code of one tape: fn(regs, err, n) runs a batch of n lanes over the register
+// file (x and s already in their registers, constants broadcast in theirs) and writes F and
+// s[] to theirs; err[i] (kBatchOk on entry) gets the pc of the first check that failed in
+// lane i < n. Returns nonzero if any lane failed.
+struct Kernel {
+  using Fn = int (*)(void* regs, int32_t* err, int n);
+  Fn fn = nullptr;
+  size_t code_bytes = 0;
+  std::shared_ptr<void> code;  // owns the executable memory
+};
+
+// Whether this build and CPU compile tapes (x86-64 with AVX-512 F/DQ/BW/VL and xbyak).
+bool supported();
+
+// The tape compiled for T (float or double), or nullptr where it has an op the compiler does
+// not handle, or its register file is too large to address.
+template <class T>
+std::unique_ptr<Kernel> compile(const Tape& tape);
+
+// The kernels of the tapes one evaluator runs (its tape and the tapes pruned from it),
+// found by content: the samplers prune a new Tape object per tile, and neighbouring tiles
+// often get the same code. A tape is compiled once it has been asked for kCompileAfter
+// points in all (compiling costs about as much as interpreting a few thousand points), so
+// one-off evaluations and the many short-lived tapes of a large model's tiles stay
+// interpreted. Compiled kernels are also kept process-wide (they read constants from the
+// register file, so they depend on the code only): the evaluators of other threads and of
+// later samplings of the same model take them from there.
+template <class T>
+class Cache {
+ public:
+  static constexpr size_t kCompileAfter = 4096;
+  static constexpr size_t kMaxEntries = 4096;
+
+  // The kernel for `tape`, about to be run on n points; nullptr: interpret it.
+  const Kernel* find(const Tape& tape, size_t n);
+
+  // What a kernel depends on: the code and the registers it reads and writes.
+  struct Key {
+    std::vector<Instr> code;
+    std::vector<int32_t> x_regs, s_in_regs, s_out_regs;
+    int32_t f_reg = -1;
+    int num_regs = 0;
+  };
+
+ private:
+  struct Entry {
+    Key key;
+    size_t points = 0;  // asked for so far
+    bool tried = false;
+    std::shared_ptr<const Kernel> kernel;
+  };
+  std::unordered_multimap<uint64_t, Entry> entries_;
+};
+
+extern template class Cache<float>;
+extern template class Cache<double>;
+
+}  // namespace hfx::jit

@@ -1,0 +1,263 @@
+// The batch JIT (core/src/eval/batch_jit.h) against the lane loops it replaces: the same
+// value bits (NaN, -0 and infinities included), the same error codes and messages, in float
+// and double, on random tapes of every compiled op (registers written more than once, read
+// before written, more live values than the CPU has registers, guarded and disarmed checks,
+// batches that are not a multiple of the vector width), on every corpus model, on
+// prospero and through the box sampler's pruned tapes.
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <random>
+
+#include "eval/batch_jit.h"
+#include "hfx/batch.h"
+#include "hfx/sampler.h"
+#include "test_util.h"
+
+using namespace hfx;
+using namespace hfx::test;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+const Op kCompiledOps[] = {Op::Mov,   Op::Neg,  Op::Abs,    Op::Sqrt,  Op::SqrtRaw, Op::Square, Op::Sign,
+                           Op::Ceil,  Op::Floor, Op::Int,   Op::Frac,  Op::Truth,   Op::Not,    Op::Add,
+                           Op::Sub,   Op::Mul,  Op::Div,    Op::DivRaw, Op::Max,    Op::Min,    Op::Union,
+                           Op::Inter, Op::Diff, Op::Lt,     Op::Gt,    Op::Le,      Op::Ge,     Op::Eq,
+                           Op::Ne,    Op::And,  Op::Or,     Op::Select, Op::Assert, Op::AssertNotNaN,
+                           Op::AssertFinite};
+
+// A random straight-line tape of `length` compiled ops over x[1..3], s[1..s_dim] and
+// constants at the edges of every op's rules (eps, +-0, infinities, NaN, float's range).
+std::shared_ptr<Tape> random_tape(std::mt19937& rng, int length) {
+  auto t = std::make_shared<Tape>();
+  const std::vector<double> k = {0,    -0.0, 1,    -1,   2,      0.5,     1e-6, 9.9999e-7, 1.00001e-6, -1e-6,
+                                 kInf, -kInf, kNaN, 1e30, -3.25, 1e-40, 3.4e38, 1e300,     0.3,        7};
+  t->constant_pool = std::make_shared<const std::vector<double>>(k);
+  const int nk = static_cast<int>(k.size());
+  t->x_dim = 3;
+  t->s_dim = static_cast<int>(rng() % 3);
+  int next = nk;
+  for (int i = 0; i < t->x_dim; ++i) t->x_regs.push_back(next++);
+  for (int i = 0; i < t->s_dim; ++i) t->s_in_regs.push_back(next++);
+  const int first_work = next;
+  // A few registers that are read before anything writes them (zeros, then what the
+  // previous batch left there), as a tape that reuses registers can have.
+  const int unwritten = static_cast<int>(rng() % 3);
+  next += unwritten;
+  auto operand = [&]() -> int32_t {
+    const unsigned pick = rng() % 10;
+    if (pick == 0) return static_cast<int32_t>(rng() % nk);
+    if (pick < 6 && next > first_work) return next - 1 - static_cast<int32_t>(rng() % std::min(next - first_work, 4));
+    return static_cast<int32_t>(rng() % next);  // anything so far: many values stay live
+  };
+  for (int i = 0; i < length; ++i) {
+    Instr in;
+    in.op = kCompiledOps[rng() % std::size(kCompiledOps)];
+    const int arity = op_info(in.op).arity;
+    in.a = operand();
+    if (arity >= 2) in.b = operand();
+    if (arity >= 3) in.c = operand();
+    if (op_info(in.op).flags & kOpErr) {
+      const unsigned g = rng() % 6;
+      in.guard = g == 0 ? kGuardNever : g == 1 ? operand() : kGuardAlways;
+    }
+    if (is_check(in.op)) {
+      in.b = static_cast<int32_t>(t->strings.size());
+      t->strings.push_back("check " + std::to_string(i));
+    } else if (rng() % 5 == 0 && next > first_work) {
+      in.dst = first_work + static_cast<int32_t>(rng() % (next - first_work));  // written again
+    } else {
+      in.dst = next++;
+    }
+    t->code.push_back(in);
+  }
+  int32_t last = -1;
+  for (const Instr& in : t->code)
+    if (in.dst >= 0) last = in.dst;
+  t->f_reg = last >= 0 ? last : first_work;
+  for (int i = 0; i < t->s_dim; ++i) t->s_out_regs.push_back(static_cast<int32_t>(rng() % next));
+  t->num_regs = next;
+  return t;
+}
+
+template <class T>
+struct Run {
+  std::vector<T> f;
+  std::vector<std::vector<T>> s;
+  std::vector<int32_t> err;
+  std::vector<const char*> msg;
+};
+
+// Two calls (the second batch sees what the first left in the registers).
+template <class T>
+Run<T> run(const std::shared_ptr<const Tape>& tape, bool jit, const std::vector<std::vector<T>>& x,
+           const std::vector<std::vector<T>>& s_in) {
+  set_batch_jit(jit);
+  BatchEvaluator<T> ev(tape);
+  set_batch_jit(true);
+  const size_t n = x.empty() ? 0 : x[0].size();
+  Run<T> r;
+  r.f.assign(n, T(0));
+  r.s.assign(tape->s_dim, std::vector<T>(n));
+  r.err.assign(n, 0);
+  r.msg.assign(n, nullptr);
+  std::vector<const T*> xp, sp;
+  std::vector<T*> op;
+  for (auto& c : x) xp.push_back(c.data());
+  for (auto& c : s_in) sp.push_back(c.data());
+  for (auto& c : r.s) op.push_back(c.data());
+  const size_t half = n / 2;
+  for (size_t start : {size_t(0), half}) {
+    const size_t m = start == 0 ? half : n - half;
+    std::vector<const T*> xs, ss;
+    std::vector<T*> os;
+    for (auto* p : xp) xs.push_back(p + start);
+    for (auto* p : sp) ss.push_back(p + start);
+    for (auto* p : op) os.push_back(p + start);
+    ev.eval(m, xs.data(), ss.empty() ? nullptr : ss.data(), r.f.data() + start, os.empty() ? nullptr : os.data(),
+            r.err.data() + start, r.msg.data() + start);
+  }
+  return r;
+}
+
+template <class T>
+bool same_bits(T a, T b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+// Lane-loop and compiled runs agree everywhere; returns the number of points that failed.
+template <class T>
+size_t expect_same(const std::shared_ptr<const Tape>& tape, const std::vector<std::vector<T>>& x,
+                   const std::vector<std::vector<T>>& s_in, const std::string& what) {
+  const Run<T> a = run<T>(tape, false, x, s_in), b = run<T>(tape, true, x, s_in);
+  size_t failed = 0, shown = 0;
+  for (size_t i = 0; i < a.f.size(); ++i) {
+    failed += a.err[i] != kBatchOk;
+    bool ok = a.err[i] == b.err[i] && same_bits(a.f[i], b.f[i]) &&
+              (a.msg[i] == b.msg[i] || (a.msg[i] && b.msg[i] && !std::strcmp(a.msg[i], b.msg[i])));
+    for (int m = 0; m < tape->s_dim; ++m) ok = ok && same_bits(a.s[m][i], b.s[m][i]);
+    if (!ok && shown++ < 3)
+      ADD_FAILURE() << what << " point " << i << ": lanes f=" << a.f[i] << " err=" << a.err[i] << ", jit f=" << b.f[i]
+                    << " err=" << b.err[i] << "\n"
+                    << disassemble(*tape);
+  }
+  return failed;
+}
+
+template <class T>
+std::vector<std::vector<T>> random_values(std::mt19937& rng, int dim, size_t n, double lo, double hi, bool special) {
+  const double edge[] = {0, -0.0, 1e-6, -1e-6, 9.9999e-7, kInf, -kInf, kNaN, 1e30, -1e30, 1, -1, 0.5};
+  std::uniform_real_distribution<double> u(lo, hi);
+  std::vector<std::vector<T>> v(dim, std::vector<T>(n));
+  for (auto& c : v)
+    for (auto& e : c) e = static_cast<T>(special && rng() % 6 == 0 ? edge[rng() % std::size(edge)] : u(rng));
+  return v;
+}
+
+// Enough points that the first call compiles (jit::Cache::kCompileAfter), and a tail.
+constexpr size_t kPoints = 2 * jit::Cache<float>::kCompileAfter + 37;
+
+}  // namespace
+
+TEST(Jit, CompilesTheOpsItClaims) {
+  if (!batch_jit_supported()) GTEST_SKIP() << "no batch JIT in this build or on this CPU";
+  std::mt19937 rng(1);
+  for (int i = 0; i < 20; ++i) {
+    auto tape = random_tape(rng, 40);
+    EXPECT_NE(jit::compile<float>(*tape), nullptr) << disassemble(*tape);
+    EXPECT_NE(jit::compile<double>(*tape), nullptr);
+  }
+  // Not compiled: transcendental functions, loops (the lane loops run them).
+  Compiled c = compile_text("m(x[3], a[1]) { m = sin(x[1]) - x[2]; }");
+  ASSERT_TRUE(c.tape) << c.messages;
+  EXPECT_EQ(jit::compile<float>(*c.tape), nullptr);
+}
+
+TEST(Jit, RandomTapesBitIdenticalToLaneLoops) {
+  if (!batch_jit_supported()) GTEST_SKIP() << "no batch JIT in this build or on this CPU";
+  std::mt19937 rng(20261214);
+  size_t failed = 0, points = 0;
+  for (int i = 0; i < 120; ++i) {
+    const int length = i < 60 ? 5 + int(rng() % 30) : 60 + int(rng() % 200);  // the long ones spill
+    auto tape = random_tape(rng, length);
+    const bool special = i % 2 == 0;
+    auto x = random_values<float>(rng, 3, kPoints, -3, 3, special);
+    auto s = random_values<float>(rng, tape->s_dim, kPoints, -2, 2, special);
+    failed += expect_same<float>(tape, x, s, "float tape " + std::to_string(i));
+    auto xd = random_values<double>(rng, 3, kPoints, -3, 3, special);
+    auto sd = random_values<double>(rng, tape->s_dim, kPoints, -2, 2, special);
+    failed += expect_same<double>(tape, xd, sd, "double tape " + std::to_string(i));
+    points += 2 * kPoints;
+    if (HasFailure()) break;
+  }
+  // The tapes exercise the error paths too (guards, first error wins).
+  EXPECT_GT(failed, points / 100);
+  EXPECT_LT(failed, points);
+}
+
+TEST(Jit, CorpusModelsBitIdenticalToLaneLoops) {
+  if (!batch_jit_supported()) GTEST_SKIP() << "no batch JIT in this build or on this CPU";
+  const std::string dir = std::string(HFX_SHARED_DIR) + "/corpus/models";
+  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "../shared/corpus is absent";
+  std::mt19937 rng(5);
+  int compiled = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    std::vector<Diagnostic> d;
+    auto program = Program::parse_file(e.path().string(), d);
+    if (!program) continue;
+    for (size_t o = 0; o < program->objects().size(); ++o) {
+      auto tape = compile(*program, o, {}, d);
+      if (!tape) continue;
+      if (!jit::compile<float>(*tape)) continue;
+      ++compiled;
+      const std::string what = e.path().filename().string() + " object " + std::to_string(o);
+      expect_same<float>(tape, random_values<float>(rng, tape->x_dim, kPoints, -10, 10, false),
+                         random_values<float>(rng, tape->s_dim, kPoints, -1, 1, false), what);
+      expect_same<double>(tape, random_values<double>(rng, tape->x_dim, kPoints, -10, 10, false),
+                          random_values<double>(rng, tape->s_dim, kPoints, -1, 1, false), what);
+    }
+  }
+  EXPECT_GT(compiled, 10);  // the corpus's small models are all compiled
+}
+
+TEST(Jit, ProsperoBitIdenticalToLaneLoops) {
+  if (!batch_jit_supported()) GTEST_SKIP() << "no batch JIT in this build or on this CPU";
+  auto tape = prospero_tape();
+  if (!tape) GTEST_SKIP() << "../shared/bench is absent";
+  ASSERT_NE(jit::compile<float>(*tape), nullptr);  // 7,000 ops: the allocator spills
+  std::mt19937 rng(9);
+  expect_same<float>(tape, random_values<float>(rng, 2, kPoints, -1, 1, false), {}, "prospero");
+}
+
+// The box sampler with and without the JIT: every block the same (the leaves run pruned
+// tapes, compiled once they recur).
+TEST(Jit, BoxSamplerBlocksIdentical) {
+  if (!batch_jit_supported()) GTEST_SKIP() << "no batch JIT in this build or on this CPU";
+  Compiled c = compile_text(
+      "m(x[3], a[1]) { array c[3], v[3]; c = [0, 0, 0]; v = [-1, -1, -1]; t = hfTorusZ(x, c, 2, 0.5); "
+      "b = hfBlock(x, v, 2, 2, 2); m = (t | b) \\ hfSphere(x, c, 1.2) & sqrt(x[1] + 2.5); }");
+  ASSERT_TRUE(c.tape) << c.messages;
+  auto sample = [&](bool jit) {
+    set_batch_jit(jit);
+    BoxRequest req = BoxRequest::cube(-3, 3, 96);
+    req.threads = 1;
+    BoxGrid g = sample_box_dense(c.tape, req);
+    set_batch_jit(true);
+    return g;
+  };
+  const BoxGrid a = sample(false), b = sample(true);
+  ASSERT_EQ(a.f.size(), b.f.size());
+  size_t errors = 0, differ = 0;
+  for (size_t q = 0; q < a.f.size(); ++q) {
+    differ += !same_bits(a.f[q], b.f[q]) || a.error[q] != b.error[q];
+    errors += a.error[q];
+  }
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(a.first_error, b.first_error);
+  EXPECT_EQ(a.stats.inside, b.stats.inside);
+  EXPECT_GT(errors, 0u);  // x[3] / 0 fails where the block is reached
+}
