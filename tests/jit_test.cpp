@@ -30,12 +30,15 @@ const Op kCompiledOps[] = {Op::Mov,   Op::Neg,  Op::Abs,    Op::Sqrt,  Op::SqrtR
                            Op::Ne,    Op::And,  Op::Or,     Op::Select, Op::Assert, Op::AssertNotNaN,
                            Op::AssertFinite};
 
-// A random straight-line tape of `length` compiled ops over x[1..3], s[1..s_dim] and
-// constants at the edges of every op's rules (eps, +-0, infinities, NaN, float's range).
-std::shared_ptr<Tape> random_tape(std::mt19937& rng, int length) {
+// A random straight-line tape of `length` compiled ops (with `trig`, also sin and cos, which
+// are compiled in float) over x[1..3], s[1..s_dim] and constants at the edges of every op's
+// rules (eps, +-0, infinities, NaN, float's range, sin/cos's 2^20); with `unwritten`, also
+// registers that are read before the tape writes them.
+std::shared_ptr<Tape> random_tape(std::mt19937& rng, int length, bool trig = false, bool unwritten = true) {
   auto t = std::make_shared<Tape>();
   const std::vector<double> k = {0,    -0.0, 1,    -1,   2,      0.5,     1e-6, 9.9999e-7, 1.00001e-6, -1e-6,
-                                 kInf, -kInf, kNaN, 1e30, -3.25, 1e-40, 3.4e38, 1e300,     0.3,        7};
+                                 kInf, -kInf, kNaN, 1e30, -3.25, 1e-40, 3.4e38, 1e300,     0.3,        7,
+                                 1e6,  -2e5};
   t->constant_pool = std::make_shared<const std::vector<double>>(k);
   const int nk = static_cast<int>(k.size());
   t->x_dim = 3;
@@ -46,8 +49,7 @@ std::shared_ptr<Tape> random_tape(std::mt19937& rng, int length) {
   const int first_work = next;
   // A few registers that are read before anything writes them (zeros, then what the
   // previous batch left there), as a tape that reuses registers can have.
-  const int unwritten = static_cast<int>(rng() % 3);
-  next += unwritten;
+  next += unwritten ? static_cast<int>(rng() % 3) : 0;
   auto operand = [&]() -> int32_t {
     const unsigned pick = rng() % 10;
     if (pick == 0) return static_cast<int32_t>(rng() % nk);
@@ -56,7 +58,7 @@ std::shared_ptr<Tape> random_tape(std::mt19937& rng, int length) {
   };
   for (int i = 0; i < length; ++i) {
     Instr in;
-    in.op = kCompiledOps[rng() % std::size(kCompiledOps)];
+    in.op = trig && rng() % 6 == 0 ? (rng() % 2 ? Op::Sin : Op::Cos) : kCompiledOps[rng() % std::size(kCompiledOps)];
     const int arity = op_info(in.op).arity;
     in.a = operand();
     if (arity >= 2) in.b = operand();
@@ -148,13 +150,18 @@ size_t expect_same(const std::shared_ptr<const Tape>& tape, const std::vector<st
   return failed;
 }
 
+// Uniform values; with `special`, also edge values (one in six) and, rarely (one in 3000),
+// one beyond sin/cos's 2^20, so that some batches go back to the lane loops.
 template <class T>
 std::vector<std::vector<T>> random_values(std::mt19937& rng, int dim, size_t n, double lo, double hi, bool special) {
-  const double edge[] = {0, -0.0, 1e-6, -1e-6, 9.9999e-7, kInf, -kInf, kNaN, 1e30, -1e30, 1, -1, 0.5};
+  const double edge[] = {0, -0.0, 1e-6, -1e-6, 9.9999e-7, kInf, -kInf, kNaN, 1e30, -1e30, 1, -1, 0.5, 1.5e6};
   std::uniform_real_distribution<double> u(lo, hi);
   std::vector<std::vector<T>> v(dim, std::vector<T>(n));
   for (auto& c : v)
-    for (auto& e : c) e = static_cast<T>(special && rng() % 6 == 0 ? edge[rng() % std::size(edge)] : u(rng));
+    for (auto& e : c)
+      e = static_cast<T>(special && rng() % 3000 == 0 ? -3e6
+                         : special && rng() % 6 == 0 ? edge[rng() % (std::size(edge) - 1)]
+                                                     : u(rng));
   return v;
 }
 
@@ -170,11 +177,20 @@ TEST(Jit, CompilesTheOpsItClaims) {
     auto tape = random_tape(rng, 40);
     EXPECT_NE(jit::compile<float>(*tape), nullptr) << disassemble(*tape);
     EXPECT_NE(jit::compile<double>(*tape), nullptr);
+    auto trig = random_tape(rng, 40, true, false);
+    EXPECT_NE(jit::compile<float>(*trig), nullptr) << disassemble(*trig);
   }
-  // Not compiled: transcendental functions, loops (the lane loops run them).
-  Compiled c = compile_text("m(x[3], a[1]) { m = sin(x[1]) - x[2]; }");
+  // sin and cos only in float (the double batch calls libm); not exp, nor loops.
+  Compiled c = compile_text("m(x[3], a[1]) { m = sin(x[1]) - cos(x[2]); }");
   ASSERT_TRUE(c.tape) << c.messages;
-  EXPECT_EQ(jit::compile<float>(*c.tape), nullptr);
+  EXPECT_NE(jit::compile<float>(*c.tape), nullptr);
+  EXPECT_EQ(jit::compile<double>(*c.tape), nullptr);
+  Compiled e = compile_text("m(x[3], a[1]) { m = exp(x[1]) - x[2]; }");
+  ASSERT_TRUE(e.tape) << e.messages;
+  EXPECT_EQ(jit::compile<float>(*e.tape), nullptr);
+  Compiled w = compile_text("m(x[3], a[1]) { i = 0; while (i < x[1]) loop i = i + 1; endloop; m = i - 3; }");
+  ASSERT_TRUE(w.tape) << w.messages;
+  EXPECT_EQ(jit::compile<float>(*w.tape), nullptr);
 }
 
 TEST(Jit, RandomTapesBitIdenticalToLaneLoops) {
@@ -188,10 +204,14 @@ TEST(Jit, RandomTapesBitIdenticalToLaneLoops) {
     auto x = random_values<float>(rng, 3, kPoints, -3, 3, special);
     auto s = random_values<float>(rng, tape->s_dim, kPoints, -2, 2, special);
     failed += expect_same<float>(tape, x, s, "float tape " + std::to_string(i));
+    auto trig = random_tape(rng, length, true, i % 4 == 0);  // read-before-write: not compiled
+    failed += expect_same<float>(trig, random_values<float>(rng, 3, kPoints, -30, 30, special),
+                                 random_values<float>(rng, trig->s_dim, kPoints, -2, 2, special),
+                                 "float tape with sin/cos " + std::to_string(i));
     auto xd = random_values<double>(rng, 3, kPoints, -3, 3, special);
     auto sd = random_values<double>(rng, tape->s_dim, kPoints, -2, 2, special);
     failed += expect_same<double>(tape, xd, sd, "double tape " + std::to_string(i));
-    points += 2 * kPoints;
+    points += 3 * kPoints;
     if (HasFailure()) break;
   }
   // The tapes exercise the error paths too (guards, first error wins).

@@ -3,6 +3,7 @@
 // registers are full, the value used furthest ahead goes back to its register-file slot).
 #include "batch_jit.h"
 
+#include <bit>
 #include <climits>
 #include <cstdlib>
 #include <mutex>
@@ -15,6 +16,13 @@
 #if defined(HFX_HAVE_XBYAK) && defined(__x86_64__)
 #define HFX_JIT 1
 #include <xbyak/xbyak.h>
+
+#include <deque>
+// The float batch's sin/cos (vec_math.h), whose constants the compiled code uses: included
+// in a namespace of its own, as batch_run.h does per level.
+#define HFX_BATCH_NS batch_jit_math
+#include "vec_math.h"
+#undef HFX_BATCH_NS
 #endif
 
 namespace hfx::jit {
@@ -22,8 +30,11 @@ namespace hfx::jit {
 #ifdef HFX_JIT
 namespace {
 
-bool compiled_op(Op op) {
+// Sin and Cos only in float: the double batch calls libm (the reference's bits).
+bool compiled_op(Op op, bool is_float) {
   switch (op) {
+    case Op::Sin: case Op::Cos:
+      return is_float;
     case Op::Mov: case Op::Neg: case Op::Abs: case Op::Sqrt: case Op::SqrtRaw: case Op::Square:
     case Op::Sign: case Op::Ceil: case Op::Floor: case Op::Int: case Op::Frac: case Op::Truth:
     case Op::Not: case Op::Add: case Op::Sub: case Op::Mul: case Op::Div: case Op::DivRaw:
@@ -51,10 +62,11 @@ class Generator : public Xbyak::CodeGenerator {
   static constexpr bool kFloat = std::is_same_v<T, float>;
   static constexpr int kWidth = 64 / sizeof(T);                               // lanes per zmm
   static constexpr int kStride = BatchEvaluator<T>::kLanes * sizeof(T);       // bytes per register
-  static constexpr int kScratch = 2;                                          // zmm0, zmm1
 
   Generator(const Tape& t, size_t bytes)
-      : CodeGenerator(bytes, Xbyak::DontSetProtectRWE), t_(t), nconst_(static_cast<int>(t.constants().size())) {}
+      : CodeGenerator(bytes, Xbyak::DontSetProtectRWE), t_(t), nconst_(static_cast<int>(t.constants().size())) {
+    for (const Instr& in : t.code) trig_ |= is_trig(in.op);
+  }
 
   void generate() {
     plan_uses();
@@ -63,35 +75,53 @@ class Generator : public Xbyak::CodeGenerator {
 
     // rdi: register file, rsi: err, edx: n. r8/r9: this vector's lanes of both;
     // r10d: lanes left; eax: any error; k7: the lanes < n of this vector.
-    Xbyak::Label loop, done;
+    // Runs of sin/cos get loops of their own over the batch (their long dependency chains
+    // overlap only across independent vectors); the ops between them, loops through the
+    // whole run with the values in registers.
     xor_(eax, eax);
-    mov(r8, rdi);
-    mov(r9, rsi);
-    mov(r10d, edx);
-    test(r10d, r10d);
-    jle(done, T_NEAR);
-    L(loop);
-    if (checks) {
-      mov(r11d, kWidth);
-      cmp(r10d, r11d);
-      cmovl(r11d, r10d);
-      mov(ecx, (1u << kWidth) - 1);
-      bzhi(ecx, ecx, r11d);
-      kmovw(k7, ecx);
-    }
-    for (int z = 0; z < 32; ++z) holds_[z] = -1, dirty_[z] = false, pinned_[z] = -1;
-    std::fill(where_.begin(), where_.end(), -1);
     std::fill(cursor_.begin(), cursor_.end(), 0);
-    for (int pc = 0; pc < static_cast<int>(t_.code.size()); ++pc) emit(pc);
-    for (int z = kScratch; z < 32; ++z)  // live-out values still in registers
-      if (holds_[z] >= 0 && dirty_[z]) store(holds_[z], z);
-    add(r8, 64);
-    add(r9, kWidth * 4);
-    sub(r10d, kWidth);
-    jg(loop, T_NEAR);
-    L(done);
+    const int size = static_cast<int>(t_.code.size());
+    for (int b = 0; b < size;) {
+      const bool trig = is_trig(t_.code[b].op);
+      int e = b;
+      while (e < size && is_trig(t_.code[e].op) == trig) ++e;
+      Xbyak::Label loop, done;
+      mov(r8, rdi);
+      mov(r9, rsi);
+      mov(r10d, edx);
+      test(r10d, r10d);
+      jle(done, T_NEAR);
+      L(loop);
+      if (checks || trig) lane_mask();
+      if (trig) {
+        for (int pc = b; pc < e; ++pc) {
+          const Instr& in = t_.code[pc];
+          load(zmm12, in.a);
+          sincos(zmm13, zmm12, in.op == Op::Cos ? 1 : 0);
+          store(in.dst, 13);
+        }
+      } else {
+        for (int z = 0; z < 32; ++z) holds_[z] = -1, dirty_[z] = false, pinned_[z] = -1;
+        std::fill(where_.begin(), where_.end(), -1);
+        for (int pc = b; pc < e; ++pc) emit(pc);
+        for (int z = scratch_; z < 32; ++z)  // values read after the run, still in registers
+          if (holds_[z] >= 0 && dirty_[z]) store(holds_[z], z);
+      }
+      add(r8, 64);
+      add(r9, kWidth * 4);
+      sub(r10d, kWidth);
+      jg(loop, T_NEAR);
+      L(done);
+      b = e;
+    }
     vzeroupper();
     ret();
+    if (trig_) {
+      L(bail_);  // a sin/cos argument beyond 2^20: the lane loops run the batch
+      mov(eax, 2);
+      vzeroupper();
+      ret();
+    }
 
     align(64);
     auto bits = [&](double v) {
@@ -118,6 +148,12 @@ class Generator : public Xbyak::CodeGenerator {
     L(eps_); bits(kEps);                                    // float(1e-6) in float, as the lane loops
     L(dbl_max_); bits(std::numeric_limits<double>::max());  // inf in float, as the lane loops
     L(ok_); dd(static_cast<uint32_t>(kBatchOk));
+    align(8);
+    for (size_t i = 0; i < pool_.size(); ++i) {
+      L(pool_labels_[i]);
+      if (pool_[i].size == 8) dq(pool_[i].bits);
+      else dd(static_cast<uint32_t>(pool_[i].bits));
+    }
   }
 
  private:
@@ -151,6 +187,26 @@ class Generator : public Xbyak::CodeGenerator {
       if (r >= 0 && (uses_[r].empty() || uses_[r].back() != end)) uses_[r].push_back(end);
   }
 
+  static bool is_trig(Op op) { return op == Op::Sin || op == Op::Cos; }
+  void lane_mask() {
+    mov(r11d, kWidth);
+    cmp(r10d, r11d);
+    cmovl(r11d, r10d);
+    mov(ecx, (1u << kWidth) - 1);
+    bzhi(ecx, ecx, r11d);
+    kmovw(k7, ecx);
+  }
+  void load(const Zmm& z, int r) {
+    if (r < nconst_) {  // constants: every lane holds the value; read one
+      if constexpr (kFloat) vbroadcastss(z, ptr[rdi + static_cast<int64_t>(r) * kStride]);
+      else vbroadcastsd(z, ptr[rdi + static_cast<int64_t>(r) * kStride]);
+    } else if constexpr (kFloat) {
+      vmovaps(z, home(r));
+    } else {
+      vmovapd(z, home(r));
+    }
+  }
+
   bool is_input(int r) const {
     for (int x : t_.x_regs) if (x == r) return true;
     for (int s : t_.s_in_regs) if (s == r) return true;
@@ -177,10 +233,10 @@ class Generator : public Xbyak::CodeGenerator {
   }
   // A free zmm, or the one whose value is read furthest ahead (stored first if computed).
   int take(int pc) {
-    for (int z = kScratch; z < 32; ++z)
+    for (int z = scratch_; z < 32; ++z)
       if (holds_[z] < 0) return z;
     int best = -1, far = -1;
-    for (int z = kScratch; z < 32; ++z) {
+    for (int z = scratch_; z < 32; ++z) {
       if (pinned_[z] == pc) continue;
       const int u = next_use(holds_[z], pc);
       if (u > far) best = z, far = u;
@@ -193,14 +249,7 @@ class Generator : public Xbyak::CodeGenerator {
     int z = where_[r];
     if (z < 0) {
       z = take(pc);
-      if (r < nconst_) {  // constants: every lane holds the value; read one
-        if constexpr (kFloat) vbroadcastss(Zmm(z), ptr[rdi + static_cast<int64_t>(r) * kStride]);
-        else vbroadcastsd(Zmm(z), ptr[rdi + static_cast<int64_t>(r) * kStride]);
-      } else if constexpr (kFloat) {
-        vmovaps(Zmm(z), home(r));
-      } else {
-        vmovapd(Zmm(z), home(r));
-      }
+      load(Zmm(z), r);
       holds_[z] = r, where_[r] = z, dirty_[z] = false;
     }
     pinned_[z] = pc;
@@ -367,6 +416,73 @@ class Generator : public Xbyak::CodeGenerator {
     }
     if (next_use(in.dst, pc) == INT_MAX) forget(D.getIdx());  // a result no one reads
   }
+  // Constants of the sin/cos code, one table entry each.
+  const Xbyak::Label& pooled(uint64_t bits, int size) {
+    for (size_t i = 0; i < pool_.size(); ++i)
+      if (pool_[i].bits == bits && pool_[i].size == size) return pool_labels_[i];
+    pool_.push_back({bits, size});
+    return pool_labels_.emplace_back();
+  }
+  Xbyak::Address d64(double v) { return ptr_b[rip + pooled(std::bit_cast<uint64_t>(v), 8)]; }
+  Xbyak::Address i64(uint64_t v) { return ptr_b[rip + pooled(v, 8)]; }
+  Xbyak::Address f32(float v) { return ptr_b[rip + pooled(std::bit_cast<uint32_t>(v), 4)]; }
+
+  // vm::sincos_f on 16 floats: D = sin(A) (quarter 0) or cos(A) (quarter 1), each half
+  // widened to 8 doubles and put through the same double ops in the same order, the two
+  // halves interleaved (Horner's rule is a chain of dependent steps). The per-lane choice
+  // of coefficients is two masked adds (odd and even quadrants), and sel(odd, 1, r) a masked
+  // multiply (u * 1 is u). Uses zmm0-11 and k1-k5; D may be A.
+  void sincos(const Zmm& D, const Zmm& A, uint64_t quarter) {
+    namespace vm = batch_jit_math::vm;
+    // |a| > 2^20 and finite in a lane < n: the batch goes to the lane loops (libm there).
+    vpandd(zmm1, A, cst(abs_));
+    vcmpps(k1 | k7, zmm1, f32(vm::kTrigMax), kGtOQ);
+    vcmpps(k1 | k1, zmm1, f32(__builtin_inff()), kLtOQ);
+    kortestw(k1, k1);
+    jnz(bail_, T_NEAR);
+    struct Half {
+      Zmm x, k, n, r, z, p;
+      Opmask odd, even;
+    };
+    Half halves[2] = {{zmm0, zmm1, zmm2, zmm3, zmm4, zmm5, k2, k3}, {zmm6, zmm7, zmm8, zmm9, zmm10, zmm11, k4, k5}};
+    auto both = [&](auto&& f) {
+      for (Half& h : halves) f(h);
+    };
+    vcvtps2pd(zmm0, Xbyak::Ymm(A.getIdx()));
+    vextractf32x8(ymm6, A, 1);
+    vcvtps2pd(zmm6, ymm6);
+    both([&](Half& h) { vmulpd(h.k, h.x, d64(vm::k2OverPi)); });  // k = x * 2/pi + kRound
+    both([&](Half& h) { vaddpd(h.k, h.k, d64(vm::kRound)); });
+    both([&](Half& h) { vsubpd(h.n, h.k, d64(vm::kRound)); });  // n
+    if (quarter) both([&](Half& h) { vpaddq(h.k, h.k, i64(quarter)); });  // q
+    both([&](Half& h) { vmulpd(h.r, h.n, d64(vm::kPio2a)); });  // r = x - n a - n b - n c
+    both([&](Half& h) { vsubpd(h.r, h.x, h.r); });
+    both([&](Half& h) { vmulpd(h.x, h.n, d64(vm::kPio2b)); });
+    both([&](Half& h) { vsubpd(h.r, h.r, h.x); });
+    both([&](Half& h) { vmulpd(h.x, h.n, d64(vm::kPio2c)); });
+    both([&](Half& h) { vsubpd(h.r, h.r, h.x); });
+    both([&](Half& h) { vptestmq(h.odd, h.k, i64(1)); });  // odd quadrants: the cosine
+    both([&](Half& h) { vptestnmq(h.even, h.k, i64(1)); });
+    both([&](Half& h) { vmulpd(h.z, h.r, h.r); });
+    both([&](Half& h) { vbroadcastsd(h.p, ptr[rip + pooled(std::bit_cast<uint64_t>(vm::kSinCoeffs[0]), 8)]); });
+    both([&](Half& h) {
+      vbroadcastsd(h.p | h.odd, ptr[rip + pooled(std::bit_cast<uint64_t>(vm::kCosCoeffsNegated[0]), 8)]);
+    });
+    for (size_t i = 1; i < std::size(vm::kSinCoeffs); ++i) {
+      both([&](Half& h) { vmulpd(h.p, h.p, h.z); });
+      both([&](Half& h) { vaddpd(h.p | h.even, h.p, d64(vm::kSinCoeffs[i])); });
+      both([&](Half& h) { vaddpd(h.p | h.odd, h.p, d64(vm::kCosCoeffsNegated[i])); });
+    }
+    both([&](Half& h) { vmulpd(h.p, h.z, h.p); });  // u = 1 + z p
+    both([&](Half& h) { vaddpd(h.p, h.p, d64(1.0)); });
+    both([&](Half& h) { vmulpd(h.p | h.even, h.p, h.r); });  // v = u * (odd ? 1 : r)
+    both([&](Half& h) { vpandq(h.k, h.k, i64(2)); });        // quadrants 2 and 3: negated
+    both([&](Half& h) { vpsllq(h.k, h.k, 62); });
+    both([&](Half& h) { vpxorq(h.p, h.p, h.k); });
+    both([&](Half& h) { vcvtpd2ps(Xbyak::Ymm(h.x.getIdx()), h.p); });
+    vinsertf32x8(D, zmm0, ymm6, 1);
+  }
+
   void vset_reg(const Zmm& d, const Zmm& a) { if constexpr (kFloat) vmovaps(d, a); else vmovapd(d, a); }
 
   const Tape& t_;
@@ -378,8 +494,32 @@ class Generator : public Xbyak::CodeGenerator {
   int holds_[32];                       // per zmm: its register, or -1
   bool dirty_[32];                      // computed, not yet in the register file
   int pinned_[32];                      // an operand of the op at this pc
-  Xbyak::Label sign_, abs_, one_, minus_one_, zero_, eps_, dbl_max_, ok_;
+  Xbyak::Label sign_, abs_, one_, minus_one_, zero_, eps_, dbl_max_, ok_, bail_;
+  bool trig_ = false;
+  static constexpr int scratch_ = 2;  // zmm0, zmm1 (the sin/cos loops use zmm0-13)
+  struct Pooled {
+    uint64_t bits;
+    int size;
+  };
+  std::vector<Pooled> pool_;
+  std::deque<Xbyak::Label> pool_labels_;
 };
+
+bool reads_before_writes(const Tape& t) {
+  const int nconst = static_cast<int>(t.constants().size());
+  std::vector<uint8_t> set(static_cast<size_t>(t.num_regs), 0);
+  for (int r : t.x_regs) set[r] = 1;
+  for (int r : t.s_in_regs) set[r] = 1;
+  for (const Instr& in : t.code) {
+    const int arity = op_info(in.op).arity;
+    const int regs[3] = {arity >= 1 ? in.a : -1, arity >= 2 ? in.b : -1, arity >= 3 ? in.c : -1};
+    for (int r : regs)
+      if (r >= nconst && !set[r]) return true;
+    if ((op_info(in.op).flags & kOpErr) && in.guard >= nconst && !set[in.guard]) return true;
+    if (in.dst >= 0 && !is_check(in.op)) set[in.dst] = 1;
+  }
+  return false;
+}
 
 bool cpu_ok() {
   __builtin_cpu_init();
@@ -399,8 +539,15 @@ std::unique_ptr<Kernel> compile(const Tape& t) {
   if (!supported() || !t.straight_line() || t.code.empty()) return nullptr;
   // disp32 addressing of every register
   if (static_cast<int64_t>(t.num_regs) * Generator<T>::kStride >= (int64_t{1} << 31)) return nullptr;
-  for (const Instr& in : t.code)
-    if (!compiled_op(in.op)) return nullptr;
+  bool trig = false;
+  for (const Instr& in : t.code) {
+    if (!compiled_op(in.op, std::is_same_v<T, float>)) return nullptr;
+    trig |= in.op == Op::Sin || in.op == Op::Cos;
+  }
+  // A batch with a sin/cos argument beyond 2^20 goes back to the lane loops, which then read
+  // the registers the compiled code may have written: not with registers read before the
+  // tape writes them (their values would no longer be the previous batch's).
+  if (trig && reads_before_writes(t)) return nullptr;
   try {
     auto gen = std::make_shared<Generator<T>>(t, 4096 + 256 * t.code.size());
     gen->generate();

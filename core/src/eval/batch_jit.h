@@ -9,9 +9,10 @@
 // codes are the same bit for bit (tests/jit_test.cpp compares them on random tapes).
 //
 // Compiled: straight-line tapes of the arithmetic, comparison, select, R-function and check
-// ops (what small models and the samplers' pruned leaf tapes are made of). A tape with any
-// other op (transcendental functions, native calls, array loads, loops) runs in the lane
-// loops as before.
+// ops (what small models and the samplers' pruned leaf tapes are made of), and in float sin
+// and cos (vec_math.h's polynomials, instruction for instruction). A tape with any other op
+// (other transcendental functions, native calls, array loads, loops) runs in the lane loops
+// as before.
 //
 // Usage (batch.cpp):
 //   jit::Cache<float> cache;                          // one per BatchEvaluator (one thread)
@@ -31,7 +32,8 @@ namespace hfx::jit {
 // The machine code of one tape: fn(regs, err, n) runs a batch of n lanes over the register
 // file (x and s already in their registers, constants broadcast in theirs) and writes F and
 // s[] to theirs; err[i] (kBatchOk on entry) gets the pc of the first check that failed in
-// lane i < n. Returns nonzero if any lane failed.
+// lane i < n. Returns 1 (bit 0) if any lane failed; 2 if a sin/cos argument is beyond the
+// vector math's range (2^20) in some lane < n: the batch is then run by the lane loops.
 struct Kernel {
   using Fn = int (*)(void* regs, int32_t* err, int n);
   Fn fn = nullptr;

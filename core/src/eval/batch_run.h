@@ -77,11 +77,15 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
   uint8_t* mask = s.mask;
   for (int i = 0; i < nv; ++i) err[i] = kBatchOk;
   if (s.jit) {  // the whole tape as machine code (batch_jit.h)
-    if (s.jit(R, err, n))
-      for (int i = 0; i < n; ++i)
-        if (err[i] != kBatchOk) msg[i] = check_message(t, err[i]);
-    finish(t, n, s);
-    return;
+    const int outcome = s.jit(R, err, n);
+    if (!(outcome & 2)) {
+      if (outcome & 1)
+        for (int i = 0; i < n; ++i)
+          if (err[i] != kBatchOk) msg[i] = check_message(t, err[i]);
+      finish(t, n, s);
+      return;
+    }
+    for (int i = 0; i < nv; ++i) err[i] = kBatchOk;  // 2: a sin/cos argument beyond 2^20
   }
   for (int i = 0; i < nv; ++i) mask[i] = i < n;
   const T eps = static_cast<T>(kEps);
