@@ -647,25 +647,24 @@ template <class T>
 const Kernel* Cache<T>::find(const Tape& t, size_t n) {
   if (!supported() || !t.straight_line() || t.code.empty()) return nullptr;
   const uint64_t h = hash_of(t);
-  Entry* e = nullptr;
-  for (auto [it, end] = entries_.equal_range(h); it != end; ++it)
-    if (same(it->second.key, t)) {
-      e = &it->second;
-      break;
-    }
-  if (!e) {
-    if (entries_.size() >= kMaxEntries) return nullptr;
-    Entry fresh;
-    fresh.key = key_of<Key>(t);
-    fresh.kernel = Store<T>::get().find(h, t);  // compiled by another evaluator
-    e = &entries_.emplace(h, std::move(fresh))->second;
+  if (auto it = compiled_.find(h); it != compiled_.end())
+    return it->second.kernel && same(*it->second.key, t) ? it->second.kernel.get() : nullptr;
+  // Tapes not compiled yet are only counted, per slot of their hash: a large model prunes
+  // thousands of tapes that are never compiled, and an entry (let alone a copy of the code)
+  // for each of them cost more in page faults than the whole sampling gains.
+  if (counts_.empty()) counts_.assign(kCountSlots, 0);
+  uint32_t& count = counts_[h % kCountSlots];
+  std::shared_ptr<const Kernel> k;
+  if (count == 0) k = Store<T>::get().find(h, t);  // compiled by another evaluator
+  if (!k) {
+    count = static_cast<uint32_t>(std::min<size_t>(size_t(count) + n, UINT32_MAX));
+    if (count < kCompileAfter) return nullptr;
+    k = Store<T>::get().find_or_compile(h, t);
   }
-  if (e->kernel) return e->kernel.get();
-  e->points += n;
-  if (e->tried || e->points < kCompileAfter) return nullptr;
-  e->tried = true;
-  e->kernel = Store<T>::get().find_or_compile(h, t);
-  return e->kernel.get();
+  Compiled& c = compiled_[h];  // nullptr: not compilable, not tried again
+  if (k) c.key = std::make_unique<Key>(key_of<Key>(t));
+  c.kernel = std::move(k);
+  return c.kernel.get();
 }
 
 template class Cache<float>;

@@ -61,7 +61,7 @@ template <class T>
 class Cache {
  public:
   static constexpr size_t kCompileAfter = 4096;
-  static constexpr size_t kMaxEntries = 4096;
+  static constexpr size_t kMaxEntries = 4096;  // kernels kept process-wide (then emptied)
 
   // The kernel for `tape`, about to be run on n points; nullptr: interpret it.
   const Kernel* find(const Tape& tape, size_t n);
@@ -75,13 +75,13 @@ class Cache {
   };
 
  private:
-  struct Entry {
-    Key key;
-    size_t points = 0;  // asked for so far
-    bool tried = false;
-    std::shared_ptr<const Kernel> kernel;
+  static constexpr size_t kCountSlots = 4096;
+  std::vector<uint32_t> counts_;  // points asked for, per hash slot, of tapes not compiled
+  struct Compiled {
+    std::shared_ptr<const Kernel> kernel;  // nullptr: the tape has ops the JIT lacks
+    std::unique_ptr<Key> key;              // the compiled tape (a hash collision runs interpreted)
   };
-  std::unordered_multimap<uint64_t, Entry> entries_;
+  std::unordered_map<uint64_t, Compiled> compiled_;
 };
 
 extern template class Cache<float>;
