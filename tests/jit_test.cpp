@@ -30,11 +30,13 @@ const Op kCompiledOps[] = {Op::Mov,   Op::Neg,  Op::Abs,    Op::Sqrt,  Op::SqrtR
                            Op::Ne,    Op::And,  Op::Or,     Op::Select, Op::Assert, Op::AssertNotNaN,
                            Op::AssertFinite};
 
-// A random straight-line tape of `length` compiled ops (with `trig`, also sin and cos, which
-// are compiled in float) over x[1..3], s[1..s_dim] and constants at the edges of every op's
+// A random straight-line tape of `length` compiled ops (with `trig`, also sin, cos and
+// UnionHypot, which are compiled in float only) over x[1..3], s[1..s_dim] and constants at the edges of every op's
 // rules (eps, +-0, infinities, NaN, float's range, sin/cos's 2^20); with `unwritten`, also
-// registers that are read before the tape writes them.
-std::shared_ptr<Tape> random_tape(std::mt19937& rng, int length, bool trig = false, bool unwritten = true) {
+// registers that are read before the tape writes them; with `ssa`, every register is written
+// once (Tape::single_assignment: the JIT may then reorder ops around sin/cos).
+std::shared_ptr<Tape> random_tape(std::mt19937& rng, int length, bool trig = false, bool unwritten = true,
+                                  bool ssa = false) {
   auto t = std::make_shared<Tape>();
   const std::vector<double> k = {0,    -0.0, 1,    -1,   2,      0.5,     1e-6, 9.9999e-7, 1.00001e-6, -1e-6,
                                  kInf, -kInf, kNaN, 1e30, -3.25, 1e-40, 3.4e38, 1e300,     0.3,        7,
@@ -49,7 +51,7 @@ std::shared_ptr<Tape> random_tape(std::mt19937& rng, int length, bool trig = fal
   const int first_work = next;
   // A few registers that are read before anything writes them (zeros, then what the
   // previous batch left there), as a tape that reuses registers can have.
-  next += unwritten ? static_cast<int>(rng() % 3) : 0;
+  next += unwritten && !ssa ? static_cast<int>(rng() % 3) : 0;
   auto operand = [&]() -> int32_t {
     const unsigned pick = rng() % 10;
     if (pick == 0) return static_cast<int32_t>(rng() % nk);
@@ -58,7 +60,8 @@ std::shared_ptr<Tape> random_tape(std::mt19937& rng, int length, bool trig = fal
   };
   for (int i = 0; i < length; ++i) {
     Instr in;
-    in.op = trig && rng() % 6 == 0 ? (rng() % 2 ? Op::Sin : Op::Cos) : kCompiledOps[rng() % std::size(kCompiledOps)];
+    const Op float_only[] = {Op::Sin, Op::Cos, Op::UnionHypot};
+    in.op = trig && rng() % 6 == 0 ? float_only[rng() % 3] : kCompiledOps[rng() % std::size(kCompiledOps)];
     const int arity = op_info(in.op).arity;
     in.a = operand();
     if (arity >= 2) in.b = operand();
@@ -70,7 +73,7 @@ std::shared_ptr<Tape> random_tape(std::mt19937& rng, int length, bool trig = fal
     if (is_check(in.op)) {
       in.b = static_cast<int32_t>(t->strings.size());
       t->strings.push_back("check " + std::to_string(i));
-    } else if (rng() % 5 == 0 && next > first_work) {
+    } else if (!ssa && rng() % 5 == 0 && next > first_work) {
       in.dst = first_work + static_cast<int32_t>(rng() % (next - first_work));  // written again
     } else {
       in.dst = next++;
@@ -83,6 +86,7 @@ std::shared_ptr<Tape> random_tape(std::mt19937& rng, int length, bool trig = fal
   t->f_reg = last >= 0 ? last : first_work;
   for (int i = 0; i < t->s_dim; ++i) t->s_out_regs.push_back(static_cast<int32_t>(rng() % next));
   t->num_regs = next;
+  t->single_assignment = ssa;
   return t;
 }
 
@@ -177,7 +181,7 @@ TEST(Jit, CompilesTheOpsItClaims) {
     auto tape = random_tape(rng, 40);
     EXPECT_NE(jit::compile<float>(*tape), nullptr) << disassemble(*tape);
     EXPECT_NE(jit::compile<double>(*tape), nullptr);
-    auto trig = random_tape(rng, 40, true, false);
+    auto trig = random_tape(rng, 40, true, false, i % 2 == 0);
     EXPECT_NE(jit::compile<float>(*trig), nullptr) << disassemble(*trig);
   }
   // sin and cos only in float (the double batch calls libm); not exp, nor loops.
@@ -204,7 +208,8 @@ TEST(Jit, RandomTapesBitIdenticalToLaneLoops) {
     auto x = random_values<float>(rng, 3, kPoints, -3, 3, special);
     auto s = random_values<float>(rng, tape->s_dim, kPoints, -2, 2, special);
     failed += expect_same<float>(tape, x, s, "float tape " + std::to_string(i));
-    auto trig = random_tape(rng, length, true, i % 4 == 0);  // read-before-write: not compiled
+    // i % 4 == 0: read before written (not compiled); odd i: single assignment (reordered)
+    auto trig = random_tape(rng, length, true, i % 4 == 0, i % 2 == 1);
     failed += expect_same<float>(trig, random_values<float>(rng, 3, kPoints, -30, 30, special),
                                  random_values<float>(rng, trig->s_dim, kPoints, -2, 2, special),
                                  "float tape with sin/cos " + std::to_string(i));

@@ -33,7 +33,7 @@ namespace {
 // Sin and Cos only in float: the double batch calls libm (the reference's bits).
 bool compiled_op(Op op, bool is_float) {
   switch (op) {
-    case Op::Sin: case Op::Cos:
+    case Op::Sin: case Op::Cos: case Op::UnionHypot:  // (in double: std::hypot)
       return is_float;
     case Op::Mov: case Op::Neg: case Op::Abs: case Op::Sqrt: case Op::SqrtRaw: case Op::Square:
     case Op::Sign: case Op::Ceil: case Op::Floor: case Op::Int: case Op::Frac: case Op::Truth:
@@ -65,10 +65,14 @@ class Generator : public Xbyak::CodeGenerator {
 
   Generator(const Tape& t, size_t bytes)
       : CodeGenerator(bytes, Xbyak::DontSetProtectRWE), t_(t), nconst_(static_cast<int>(t.constants().size())) {
-    for (const Instr& in : t.code) trig_ |= is_trig(in.op);
+    for (const Instr& in : t.code) {
+      trig_ |= is_trig(in.op);
+      if (in.op == Op::UnionHypot) scratch_ = 4;
+    }
   }
 
   void generate() {
+    schedule();
     plan_uses();
     bool checks = false;
     for (const Instr& in : t_.code) checks |= (op_info(in.op).flags & kOpErr) && in.guard != kGuardNever;
@@ -78,47 +82,65 @@ class Generator : public Xbyak::CodeGenerator {
     // Runs of sin/cos get loops of their own over the batch (their long dependency chains
     // overlap only across independent vectors); the ops between them, loops through the
     // whole run with the values in registers.
+    // ebx: lanes left including the padding up to a multiple of 16, which the lane loops
+    // compute too (kPad): in double the last vector would otherwise leave 8 of them, and a
+    // tape that reads a register before writing it would see other stale lanes next batch.
+    push(rbx);
     xor_(eax, eax);
     std::fill(cursor_.begin(), cursor_.end(), 0);
     const int size = static_cast<int>(t_.code.size());
     for (int b = 0; b < size;) {
-      const bool trig = is_trig(t_.code[b].op);
+      const bool trig = is_trig(t_.code[order_[b]].op);
       int e = b;
-      while (e < size && is_trig(t_.code[e].op) == trig) ++e;
+      while (e < size && is_trig(t_.code[order_[e]].op) == trig) ++e;
       Xbyak::Label loop, done;
       mov(r8, rdi);
       mov(r9, rsi);
       mov(r10d, edx);
-      test(r10d, r10d);
+      lea(ebx, ptr[rdx + 15]);
+      and_(ebx, ~15);
+      test(ebx, ebx);
       jle(done, T_NEAR);
       L(loop);
       if (checks || trig) lane_mask();
       if (trig) {
-        for (int pc = b; pc < e; ++pc) {
-          const Instr& in = t_.code[pc];
-          load(zmm12, in.a);
-          sincos(zmm13, zmm12, in.op == Op::Cos ? 1 : 0);
-          store(in.dst, 13);
+        // sin and cos of one operand share its range reduction
+        std::vector<uint8_t> done_op(e - b, 0);
+        for (int p = b; p < e; ++p) {
+          if (done_op[p - b]) continue;
+          const int a = t_.code[order_[p]].a;
+          std::vector<std::pair<int, uint64_t>> outs;  // dst, quarter
+          for (int q = p; q < e; ++q) {
+            const Instr& in = t_.code[order_[q]];
+            if (done_op[q - b] || in.a != a) continue;
+            done_op[q - b] = 1;
+            outs.push_back({in.dst, in.op == Op::Cos ? 1 : 0});
+          }
+          load(zmm14, a);
+          sincos(zmm14, outs);
         }
       } else {
         for (int z = 0; z < 32; ++z) holds_[z] = -1, dirty_[z] = false, pinned_[z] = -1;
         std::fill(where_.begin(), where_.end(), -1);
-        for (int pc = b; pc < e; ++pc) emit(pc);
+        for (int pos = b; pos < e; ++pos) emit(pos);
         for (int z = scratch_; z < 32; ++z)  // values read after the run, still in registers
           if (holds_[z] >= 0 && dirty_[z]) store(holds_[z], z);
       }
       add(r8, 64);
       add(r9, kWidth * 4);
       sub(r10d, kWidth);
+      sub(ebx, kWidth);
       jg(loop, T_NEAR);
       L(done);
       b = e;
     }
+    pop(rbx);
     vzeroupper();
     ret();
     if (trig_) {
       L(bail_);  // a sin/cos argument beyond 2^20: the lane loops run the batch
       mov(eax, 2);
+      pop(rbx);
       vzeroupper();
       ret();
     }
@@ -165,20 +187,20 @@ class Generator : public Xbyak::CodeGenerator {
     cursor_.assign(nregs, 0);
     std::vector<uint8_t> written(nregs, 0);
     const int end = static_cast<int>(t_.code.size());
-    auto read = [&](int r, int pc) {
+    auto read = [&](int r, int pos) {
       if (r < 0) return;
-      uses_[r].push_back(pc);
+      uses_[r].push_back(pos);
       // Read before the tape writes it (not a constant or input): keep the lane loops'
       // effect on the register file, its value for the next batch.
       if (r >= nconst_ && !written[r] && !is_input(r)) live_out_.push_back(r);
     };
-    for (int pc = 0; pc < end; ++pc) {
-      const Instr& in = t_.code[pc];
+    for (int pos = 0; pos < end; ++pos) {
+      const Instr& in = t_.code[order_[pos]];
       const int arity = op_info(in.op).arity;
-      if (arity >= 1) read(in.a, pc);
-      if (arity >= 2) read(in.b, pc);
-      if (arity >= 3) read(in.c, pc);
-      if (has_guard(in)) read(in.guard, pc);
+      if (arity >= 1) read(in.a, pos);
+      if (arity >= 2) read(in.b, pos);
+      if (arity >= 3) read(in.c, pos);
+      if (has_guard(in)) read(in.guard, pos);
       if (in.dst >= 0 && !is_check(in.op)) written[in.dst] = 1;
     }
     live_out_.push_back(t_.f_reg);
@@ -188,10 +210,44 @@ class Generator : public Xbyak::CodeGenerator {
   }
 
   static bool is_trig(Op op) { return op == Op::Sin || op == Op::Cos; }
+
+  // The emission order. In a single-assignment tape with sin/cos, the ops are grouped by
+  // the number of sin/cos on their longest path from the inputs (level): level 0's other
+  // ops, level 1's sin/cos, level 1's other ops, ... each group in tape order. So the
+  // sin/cos of one level share one loop over the batch (and sin x with cos x one range
+  // reduction) and the other ops form long runs. Operands stay before their users; ops
+  // that may raise errors keep their order among themselves (their levels are made
+  // non-decreasing), so the first error of a point is the same one.
+  void schedule() {
+    const int size = static_cast<int>(t_.code.size());
+    order_.resize(size);
+    for (int pc = 0; pc < size; ++pc) order_[pc] = pc;
+    if (!trig_ || !t_.single_assignment) return;
+    std::vector<int> level_of(static_cast<size_t>(t_.num_regs), 0), group(size);
+    int err_level = 0;
+    for (int pc = 0; pc < size; ++pc) {
+      const Instr& in = t_.code[pc];
+      const int arity = op_info(in.op).arity;
+      int level = 0;
+      const int regs[4] = {arity >= 1 ? in.a : -1, arity >= 2 ? in.b : -1, arity >= 3 ? in.c : -1,
+                           has_guard(in) ? in.guard : -1};
+      for (int r : regs)
+        if (r >= 0) level = std::max(level, level_of[r]);
+      if (is_trig(in.op)) ++level;
+      if (op_info(in.op).flags & kOpErr) level = err_level = std::max(level, err_level);
+      if (in.dst >= 0 && !is_check(in.op)) level_of[in.dst] = level;
+      group[pc] = is_trig(in.op) ? 2 * level - 1 : 2 * level;
+    }
+    std::stable_sort(order_.begin(), order_.end(), [&](int x, int y) { return group[x] < group[y]; });
+  }
+  // k7: the lanes of this vector below n (r10d lanes are left; none in the padding).
   void lane_mask() {
     mov(r11d, kWidth);
     cmp(r10d, r11d);
     cmovl(r11d, r10d);
+    xor_(ecx, ecx);
+    test(r11d, r11d);
+    cmovs(r11d, ecx);
     mov(ecx, (1u << kWidth) - 1);
     bzhi(ecx, ecx, r11d);
     kmovw(k7, ecx);
@@ -317,15 +373,18 @@ class Generator : public Xbyak::CodeGenerator {
     (void)in;
   }
 
-  void emit(int pc) {
+  // The op at position pos of the emission order (order_[pos] is its pc, which error codes
+  // record); the allocator counts in positions.
+  void emit(int pos) {
+    const int pc = order_[pos];
     const Instr& in = t_.code[pc];
     const int arity = op_info(in.op).arity;
-    const Zmm A = arity >= 1 ? use(in.a, pc) : zmm0;
-    const Zmm B = arity >= 2 ? use(in.b, pc) : zmm0;
-    const Zmm C = arity >= 3 ? use(in.c, pc) : zmm0;
+    const Zmm A = arity >= 1 ? use(in.a, pos) : zmm0;
+    const Zmm B = arity >= 2 ? use(in.b, pos) : zmm0;
+    const Zmm C = arity >= 3 ? use(in.c, pos) : zmm0;
     const bool armed = (op_info(in.op).flags & kOpErr) && in.guard != kGuardNever;
     Zmm G = zmm0;
-    if (armed && in.guard >= 0) G = use(in.guard, pc);
+    if (armed && in.guard >= 0) G = use(in.guard, pos);
     const Zmm* guard = armed && in.guard >= 0 ? &G : nullptr;
     const Zmm t0 = zmm0, t1 = zmm1;
 
@@ -349,9 +408,9 @@ class Generator : public Xbyak::CodeGenerator {
       default:
         break;
     }
-    drop_dead(in, pc);
+    drop_dead(in, pos);
     if (is_check(in.op)) return;
-    const Zmm D = define(in.dst, pc);
+    const Zmm D = define(in.dst, pos);
 
     // The lane loops' expressions, op for op (batch_run.h).
     switch (in.op) {
@@ -389,6 +448,28 @@ class Generator : public Xbyak::CodeGenerator {
         if (in.op == Op::Union) vadd(D, t1, t0);
         else vsub(D, t1, t0);
         break;
+      case Op::UnionHypot:  // a + b + float(sqrt(double(a)^2 + double(b)^2)), in float only
+        if constexpr (kFloat) {
+          vcvtps2pd(zmm0, Xbyak::Ymm(A.getIdx()));
+          vextractf32x8(ymm1, A, 1);
+          vcvtps2pd(zmm1, ymm1);
+          vcvtps2pd(zmm2, Xbyak::Ymm(B.getIdx()));
+          vextractf32x8(ymm3, B, 1);
+          vcvtps2pd(zmm3, ymm3);
+          for (int h = 0; h < 2; ++h) {
+            const Zmm x(h), y(h + 2);
+            vmulpd(x, x, x);
+            vmulpd(y, y, y);
+            vaddpd(x, x, y);
+            vsqrtpd(x, x);
+          }
+          vcvtpd2ps(ymm0, zmm0);
+          vcvtpd2ps(ymm1, zmm1);
+          vinsertf32x8(zmm0, zmm0, ymm1, 1);
+          vaddps(zmm1, A, B);
+          vaddps(D, zmm1, zmm0);
+        }
+        break;
       case Op::Lt: vcmp(k1, A, B, kLtOQ); one_where(D, k1); break;
       case Op::Gt: vcmp(k1, A, B, kGtOQ); one_where(D, k1); break;
       case Op::Le: vcmp(k1, A, B, kLeOQ); one_where(D, k1); break;
@@ -414,7 +495,7 @@ class Generator : public Xbyak::CodeGenerator {
       case Op::Select: vcmp(k1, A, cst(zero_), kNeqUQ); vblend(D | k1, C, B); break;
       default: throw Xbyak::Error(Xbyak::ERR_INTERNAL);  // compiled_op() admitted it
     }
-    if (next_use(in.dst, pc) == INT_MAX) forget(D.getIdx());  // a result no one reads
+    if (next_use(in.dst, pos) == INT_MAX) forget(D.getIdx());  // a result no one reads
   }
   // Constants of the sin/cos code, one table entry each.
   const Xbyak::Label& pooled(uint64_t bits, int size) {
@@ -427,12 +508,14 @@ class Generator : public Xbyak::CodeGenerator {
   Xbyak::Address i64(uint64_t v) { return ptr_b[rip + pooled(v, 8)]; }
   Xbyak::Address f32(float v) { return ptr_b[rip + pooled(std::bit_cast<uint32_t>(v), 4)]; }
 
-  // vm::sincos_f on 16 floats: D = sin(A) (quarter 0) or cos(A) (quarter 1), each half
-  // widened to 8 doubles and put through the same double ops in the same order, the two
-  // halves interleaved (Horner's rule is a chain of dependent steps). The per-lane choice
-  // of coefficients is two masked adds (odd and even quadrants), and sel(odd, 1, r) a masked
-  // multiply (u * 1 is u). Uses zmm0-11 and k1-k5; D may be A.
-  void sincos(const Zmm& D, const Zmm& A, uint64_t quarter) {
+  // vm::sincos_f on 16 floats of A: for each (dst, quarter) of outs, sin(A) (quarter 0) or
+  // cos(A) (quarter 1) stored to dst's register. Each half is widened to 8 doubles and put
+  // through the same double ops in the same order, the two halves interleaved (Horner's
+  // rule is a chain of dependent steps); the range reduction is shared by the outputs (cos
+  // only adds 1 to the quadrant). The per-lane choice of coefficients is two masked adds
+  // (odd and even quadrants), sel(odd, 1, r) a masked multiply (u * 1 is u). Uses zmm0-15
+  // and k1-k5.
+  void sincos(const Zmm& A, const std::vector<std::pair<int, uint64_t>>& outs) {
     namespace vm = batch_jit_math::vm;
     // |a| > 2^20 and finite in a lane < n: the batch goes to the lane loops (libm there).
     vpandd(zmm1, A, cst(abs_));
@@ -441,46 +524,53 @@ class Generator : public Xbyak::CodeGenerator {
     kortestw(k1, k1);
     jnz(bail_, T_NEAR);
     struct Half {
-      Zmm x, k, n, r, z, p;
+      Zmm x, k, n, r, z, q, p;
       Opmask odd, even;
     };
-    Half halves[2] = {{zmm0, zmm1, zmm2, zmm3, zmm4, zmm5, k2, k3}, {zmm6, zmm7, zmm8, zmm9, zmm10, zmm11, k4, k5}};
+    Half halves[2] = {{zmm0, zmm1, zmm2, zmm3, zmm4, zmm5, zmm6, k2, k3},
+                      {zmm7, zmm8, zmm9, zmm10, zmm11, zmm12, zmm13, k4, k5}};
     auto both = [&](auto&& f) {
       for (Half& h : halves) f(h);
     };
+    auto coefficient = [&](double v) { return ptr[rip + pooled(std::bit_cast<uint64_t>(v), 8)]; };
     vcvtps2pd(zmm0, Xbyak::Ymm(A.getIdx()));
-    vextractf32x8(ymm6, A, 1);
-    vcvtps2pd(zmm6, ymm6);
+    vextractf32x8(ymm7, A, 1);
+    vcvtps2pd(zmm7, ymm7);
     both([&](Half& h) { vmulpd(h.k, h.x, d64(vm::k2OverPi)); });  // k = x * 2/pi + kRound
     both([&](Half& h) { vaddpd(h.k, h.k, d64(vm::kRound)); });
     both([&](Half& h) { vsubpd(h.n, h.k, d64(vm::kRound)); });  // n
-    if (quarter) both([&](Half& h) { vpaddq(h.k, h.k, i64(quarter)); });  // q
     both([&](Half& h) { vmulpd(h.r, h.n, d64(vm::kPio2a)); });  // r = x - n a - n b - n c
     both([&](Half& h) { vsubpd(h.r, h.x, h.r); });
     both([&](Half& h) { vmulpd(h.x, h.n, d64(vm::kPio2b)); });
     both([&](Half& h) { vsubpd(h.r, h.r, h.x); });
     both([&](Half& h) { vmulpd(h.x, h.n, d64(vm::kPio2c)); });
     both([&](Half& h) { vsubpd(h.r, h.r, h.x); });
-    both([&](Half& h) { vptestmq(h.odd, h.k, i64(1)); });  // odd quadrants: the cosine
-    both([&](Half& h) { vptestnmq(h.even, h.k, i64(1)); });
-    both([&](Half& h) { vmulpd(h.z, h.r, h.r); });
-    both([&](Half& h) { vbroadcastsd(h.p, ptr[rip + pooled(std::bit_cast<uint64_t>(vm::kSinCoeffs[0]), 8)]); });
-    both([&](Half& h) {
-      vbroadcastsd(h.p | h.odd, ptr[rip + pooled(std::bit_cast<uint64_t>(vm::kCosCoeffsNegated[0]), 8)]);
-    });
-    for (size_t i = 1; i < std::size(vm::kSinCoeffs); ++i) {
-      both([&](Half& h) { vmulpd(h.p, h.p, h.z); });
-      both([&](Half& h) { vaddpd(h.p | h.even, h.p, d64(vm::kSinCoeffs[i])); });
-      both([&](Half& h) { vaddpd(h.p | h.odd, h.p, d64(vm::kCosCoeffsNegated[i])); });
+    both([&](Half& h) { vmulpd(h.z, h.r, h.r); });  // z
+    for (const auto& [dst, quarter] : outs) {
+      both([&](Half& h) {  // q: the quadrant
+        if (quarter) vpaddq(h.q, h.k, i64(quarter));
+        else vmovdqa64(h.q, h.k);
+      });
+      both([&](Half& h) { vptestmq(h.odd, h.q, i64(1)); });  // odd quadrants: the cosine
+      both([&](Half& h) { vptestnmq(h.even, h.q, i64(1)); });
+      both([&](Half& h) { vbroadcastsd(h.p, coefficient(vm::kSinCoeffs[0])); });
+      both([&](Half& h) { vbroadcastsd(h.p | h.odd, coefficient(vm::kCosCoeffsNegated[0])); });
+      for (size_t i = 1; i < std::size(vm::kSinCoeffs); ++i) {
+        both([&](Half& h) { vmulpd(h.p, h.p, h.z); });
+        both([&](Half& h) { vaddpd(h.p | h.even, h.p, d64(vm::kSinCoeffs[i])); });
+        both([&](Half& h) { vaddpd(h.p | h.odd, h.p, d64(vm::kCosCoeffsNegated[i])); });
+      }
+      both([&](Half& h) { vmulpd(h.p, h.z, h.p); });  // u = 1 + z p
+      both([&](Half& h) { vaddpd(h.p, h.p, d64(1.0)); });
+      both([&](Half& h) { vmulpd(h.p | h.even, h.p, h.r); });  // v = u * (odd ? 1 : r)
+      both([&](Half& h) { vpandq(h.q, h.q, i64(2)); });        // quadrants 2 and 3: negated
+      both([&](Half& h) { vpsllq(h.q, h.q, 62); });
+      both([&](Half& h) { vpxorq(h.p, h.p, h.q); });
+      vcvtpd2ps(ymm14, zmm6);
+      vcvtpd2ps(ymm15, zmm13);
+      vinsertf32x8(zmm15, zmm14, ymm15, 1);
+      store(dst, 15);
     }
-    both([&](Half& h) { vmulpd(h.p, h.z, h.p); });  // u = 1 + z p
-    both([&](Half& h) { vaddpd(h.p, h.p, d64(1.0)); });
-    both([&](Half& h) { vmulpd(h.p | h.even, h.p, h.r); });  // v = u * (odd ? 1 : r)
-    both([&](Half& h) { vpandq(h.k, h.k, i64(2)); });        // quadrants 2 and 3: negated
-    both([&](Half& h) { vpsllq(h.k, h.k, 62); });
-    both([&](Half& h) { vpxorq(h.p, h.p, h.k); });
-    both([&](Half& h) { vcvtpd2ps(Xbyak::Ymm(h.x.getIdx()), h.p); });
-    vinsertf32x8(D, zmm0, ymm6, 1);
   }
 
   void vset_reg(const Zmm& d, const Zmm& a) { if constexpr (kFloat) vmovaps(d, a); else vmovapd(d, a); }
@@ -491,12 +581,13 @@ class Generator : public Xbyak::CodeGenerator {
   std::vector<size_t> cursor_;
   std::vector<int> where_;              // per register: its zmm, or -1
   std::vector<int> live_out_;
+  std::vector<int> order_;              // emission order: position -> pc
   int holds_[32];                       // per zmm: its register, or -1
   bool dirty_[32];                      // computed, not yet in the register file
   int pinned_[32];                      // an operand of the op at this pc
   Xbyak::Label sign_, abs_, one_, minus_one_, zero_, eps_, dbl_max_, ok_, bail_;
   bool trig_ = false;
-  static constexpr int scratch_ = 2;  // zmm0, zmm1 (the sin/cos loops use zmm0-13)
+  int scratch_ = 2;  // zmm0, zmm1; zmm0-3 with UnionHypot (the sin/cos loops use zmm0-15)
   struct Pooled {
     uint64_t bits;
     int size;
