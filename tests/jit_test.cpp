@@ -79,6 +79,12 @@ std::shared_ptr<Tape> random_tape(std::mt19937& rng, int length, bool trig = fal
       in.dst = next++;
     }
     t->code.push_back(in);
+    if ((in.op == Op::Sin || in.op == Op::Cos) && rng() % 2) {  // its partner: sin x and cos x
+      Instr partner = in;
+      partner.op = in.op == Op::Sin ? Op::Cos : Op::Sin;
+      partner.dst = next++;
+      t->code.push_back(partner);
+    }
   }
   int32_t last = -1;
   for (const Instr& in : t->code)

@@ -546,6 +546,42 @@ class Generator : public Xbyak::CodeGenerator {
     both([&](Half& h) { vmulpd(h.x, h.n, d64(vm::kPio2c)); });
     both([&](Half& h) { vsubpd(h.r, h.r, h.x); });
     both([&](Half& h) { vmulpd(h.z, h.r, h.r); });  // z
+    bool quarters[2] = {false, false};
+    for (const auto& o : outs) quarters[o.second & 1] = true;
+    if (quarters[0] && quarters[1]) {
+      // sin x and cos x: every lane needs both polynomials once (the parity of its quadrant
+      // picks which one each result uses), so both are computed unmasked: sine-form
+      // (1 + z S) r into p and cosine-form 1 + z C into q.
+      both([&](Half& h) { vbroadcastsd(h.p, coefficient(vm::kSinCoeffs[0])); });
+      both([&](Half& h) { vbroadcastsd(h.q, coefficient(vm::kCosCoeffsNegated[0])); });
+      for (size_t i = 1; i < std::size(vm::kSinCoeffs); ++i) {
+        both([&](Half& h) { vmulpd(h.p, h.p, h.z); });
+        both([&](Half& h) { vmulpd(h.q, h.q, h.z); });
+        both([&](Half& h) { vaddpd(h.p, h.p, d64(vm::kSinCoeffs[i])); });
+        both([&](Half& h) { vaddpd(h.q, h.q, d64(vm::kCosCoeffsNegated[i])); });
+      }
+      both([&](Half& h) { vmulpd(h.p, h.z, h.p); });
+      both([&](Half& h) { vmulpd(h.q, h.z, h.q); });
+      both([&](Half& h) { vaddpd(h.p, h.p, d64(1.0)); });
+      both([&](Half& h) { vaddpd(h.q, h.q, d64(1.0)); });
+      both([&](Half& h) { vmulpd(h.p, h.p, h.r); });
+      for (const auto& [dst, quarter] : outs) {
+        both([&](Half& h) {  // n: this result's quadrant, x: its value
+          if (quarter) vpaddq(h.n, h.k, i64(quarter));
+          else vmovdqa64(h.n, h.k);
+        });
+        both([&](Half& h) { vptestmq(h.odd, h.n, i64(1)); });
+        both([&](Half& h) { vblendmpd(h.x | h.odd, h.p, h.q); });
+        both([&](Half& h) { vpandq(h.n, h.n, i64(2)); });
+        both([&](Half& h) { vpsllq(h.n, h.n, 62); });
+        both([&](Half& h) { vpxorq(h.x, h.x, h.n); });
+        vcvtpd2ps(ymm14, zmm0);
+        vcvtpd2ps(ymm15, zmm7);
+        vinsertf32x8(zmm15, zmm14, ymm15, 1);
+        store(dst, 15);
+      }
+      return;
+    }
     for (const auto& [dst, quarter] : outs) {
       both([&](Half& h) {  // q: the quadrant
         if (quarter) vpaddq(h.q, h.k, i64(quarter));
