@@ -524,11 +524,11 @@ class Generator : public Xbyak::CodeGenerator {
     kortestw(k1, k1);
     jnz(bail_, T_NEAR);
     struct Half {
-      Zmm x, k, n, r, z, q, p;
+      Zmm x, k, n, r, z, q, p, c;
       Opmask odd, even;
     };
-    Half halves[2] = {{zmm0, zmm1, zmm2, zmm3, zmm4, zmm5, zmm6, k2, k3},
-                      {zmm7, zmm8, zmm9, zmm10, zmm11, zmm12, zmm13, k4, k5}};
+    Half halves[2] = {{zmm0, zmm1, zmm2, zmm3, zmm4, zmm5, zmm6, zmm14, k2, k3},
+                      {zmm7, zmm8, zmm9, zmm10, zmm11, zmm12, zmm13, zmm15, k4, k5}};
     auto both = [&](auto&& f) {
       for (Half& h : halves) f(h);
     };
@@ -591,10 +591,13 @@ class Generator : public Xbyak::CodeGenerator {
       both([&](Half& h) { vptestnmq(h.even, h.q, i64(1)); });
       both([&](Half& h) { vbroadcastsd(h.p, coefficient(vm::kSinCoeffs[0])); });
       both([&](Half& h) { vbroadcastsd(h.p | h.odd, coefficient(vm::kCosCoeffsNegated[0])); });
+      // Each step's coefficient chosen into zmm14/15 off the chain (masked adds into p
+      // would make Horner's chain three dependent ops a step instead of two).
       for (size_t i = 1; i < std::size(vm::kSinCoeffs); ++i) {
+        both([&](Half& h) { vbroadcastsd(h.c, coefficient(vm::kSinCoeffs[i])); });
+        both([&](Half& h) { vbroadcastsd(h.c | h.odd, coefficient(vm::kCosCoeffsNegated[i])); });
         both([&](Half& h) { vmulpd(h.p, h.p, h.z); });
-        both([&](Half& h) { vaddpd(h.p | h.even, h.p, d64(vm::kSinCoeffs[i])); });
-        both([&](Half& h) { vaddpd(h.p | h.odd, h.p, d64(vm::kCosCoeffsNegated[i])); });
+        both([&](Half& h) { vaddpd(h.p, h.p, h.c); });
       }
       both([&](Half& h) { vmulpd(h.p, h.z, h.p); });  // u = 1 + z p
       both([&](Half& h) { vaddpd(h.p, h.p, d64(1.0)); });
