@@ -5,6 +5,7 @@ if(benchmark_FOUND AND HFX_BENCH_SOURCES)
   target_link_libraries(hfx_bench PRIVATE hfx_core benchmark::benchmark benchmark::benchmark_main)
   target_compile_options(hfx_bench PRIVATE ${HFX_WARNINGS})
   target_compile_definitions(hfx_bench PRIVATE HFX_SHARED_DIR="${HFX_SHARED_DIR}")
+  target_include_directories(hfx_bench PRIVATE ${CMAKE_SOURCE_DIR}/core/src)  # jit_bench: the JIT's own header
 endif()
 
 # The OpenVDB bakes: a binary of their own (OpenVDB headers compile slowly).

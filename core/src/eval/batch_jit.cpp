@@ -18,6 +18,10 @@
 #include <xbyak/xbyak.h>
 
 #include <deque>
+
+#include <sys/mman.h>
+#include <sys/syscall.h>
+#include <unistd.h>
 // The float batch's sin/cos (vec_math.h), whose constants the compiled code uses: included
 // in a namespace of its own, as batch_run.h does per level.
 #define HFX_BATCH_NS batch_jit_math
@@ -63,8 +67,9 @@ class Generator : public Xbyak::CodeGenerator {
   static constexpr int kWidth = 64 / sizeof(T);                               // lanes per zmm
   static constexpr int kStride = BatchEvaluator<T>::kLanes * sizeof(T);       // bytes per register
 
-  Generator(const Tape& t, size_t bytes)
-      : CodeGenerator(bytes, Xbyak::DontSetProtectRWE), t_(t), nconst_(static_cast<int>(t.constants().size())) {
+  // Writes into `buffer` (bytes long, ordinary memory; CodeArena makes it executable).
+  Generator(const Tape& t, size_t bytes, uint8_t* buffer)
+      : CodeGenerator(bytes, buffer), t_(t), nconst_(static_cast<int>(t.constants().size())) {
     for (const Instr& in : t.code) {
       trig_ |= is_trig(in.op);
       if (in.op == Op::UnionHypot) scratch_ = 4;
@@ -651,6 +656,59 @@ bool reads_before_writes(const Tape& t) {
   return false;
 }
 
+// Executable memory for the kernels: chunks of a memfd mapped twice, once writable and once
+// executable, so no page is both and no kernel needs an mprotect (mapping and protecting
+// memory per kernel was most of a small tape's 57 us compile on this VM). Kernels are
+// copied in — their code is position-independent: jumps and constants are rip-relative —
+// and never freed; past kLimit bytes tapes stay interpreted.
+class CodeArena {
+ public:
+  static constexpr size_t kChunk = size_t(1) << 20;
+  static constexpr size_t kLimit = size_t(256) << 20;
+
+  static CodeArena& get() {
+    static CodeArena arena;
+    return arena;
+  }
+  // The executable address of a copy of code[0, size), or nullptr.
+  const void* copy(const uint8_t* code, size_t size) {
+    std::lock_guard<std::mutex> g(lock_);
+    const size_t room = (size + 63) & ~size_t(63);
+    if (used_ + room > cap_ && !grow(std::max(kChunk, room))) return nullptr;
+    std::memcpy(rw_ + used_, code, size);
+    const void* p = rx_ + used_;
+    used_ += room;
+    return p;
+  }
+
+ private:
+  bool grow(size_t bytes) {
+    if (total_ + bytes > kLimit) return false;
+    const int fd = static_cast<int>(syscall(SYS_memfd_create, "hfx-jit", MFD_CLOEXEC));
+    if (fd < 0) return false;
+    void* w = MAP_FAILED;
+    void* x = MAP_FAILED;
+    if (ftruncate(fd, static_cast<off_t>(bytes)) == 0) {
+      w = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_SHARED, fd, 0);
+      x = mmap(nullptr, bytes, PROT_READ | PROT_EXEC, MAP_SHARED, fd, 0);
+    }
+    close(fd);
+    if (w == MAP_FAILED || x == MAP_FAILED) {
+      if (w != MAP_FAILED) munmap(w, bytes);
+      if (x != MAP_FAILED) munmap(x, bytes);
+      return false;
+    }
+    rw_ = static_cast<uint8_t*>(w), rx_ = static_cast<uint8_t*>(x);
+    used_ = 0, cap_ = bytes, total_ += bytes;
+    return true;
+  }
+
+  std::mutex lock_;
+  uint8_t* rw_ = nullptr;
+  uint8_t* rx_ = nullptr;
+  size_t used_ = 0, cap_ = 0, total_ = 0;
+};
+
 bool cpu_ok() {
   __builtin_cpu_init();
   return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
@@ -679,13 +737,15 @@ std::unique_ptr<Kernel> compile(const Tape& t) {
   // tape writes them (their values would no longer be the previous batch's).
   if (trig && reads_before_writes(t)) return nullptr;
   try {
-    auto gen = std::make_shared<Generator<T>>(t, 4096 + 256 * t.code.size());
-    gen->generate();
-    gen->setProtectModeRE();
+    thread_local std::vector<uint8_t> buffer;  // reused: no page faults per compile
+    buffer.resize(std::max(buffer.size(), 4096 + 256 * t.code.size()));
+    Generator<T> gen(t, buffer.size(), buffer.data());
+    gen.generate();
+    const void* code = CodeArena::get().copy(gen.getCode(), gen.getSize());
+    if (!code) return nullptr;
     auto k = std::make_unique<Kernel>();
-    k->fn = gen->template getCode<Kernel::Fn>();
-    k->code_bytes = gen->getSize();
-    k->code = gen;
+    k->fn = reinterpret_cast<Kernel::Fn>(const_cast<void*>(code));
+    k->code_bytes = gen.getSize();
     return k;
   } catch (const Xbyak::Error&) {
     return nullptr;  // the lane loops run it

@@ -36,9 +36,8 @@ namespace hfx::jit {
 // vector math's range (2^20) in some lane < n: the batch is then run by the lane loops.
 struct Kernel {
   using Fn = int (*)(void* regs, int32_t* err, int n);
-  Fn fn = nullptr;
+  Fn fn = nullptr;           // in the process's code arena (batch_jit.cpp), never freed
   size_t code_bytes = 0;
-  std::shared_ptr<void> code;  // owns the executable memory
 };
 
 // Whether this build and CPU compile tapes (x86-64 with AVX-512 F/DQ/BW/VL and xbyak).
