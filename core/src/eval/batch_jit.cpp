@@ -513,6 +513,24 @@ class Generator : public Xbyak::CodeGenerator {
   Xbyak::Address i64(uint64_t v) { return ptr_b[rip + pooled(v, 8)]; }
   Xbyak::Address f32(float v) { return ptr_b[rip + pooled(std::bit_cast<uint32_t>(v), 4)]; }
 
+  // The registers of one half (8 doubles) of the sin/cos code.
+  struct Half {
+    Zmm x, k, n, r, z, q, p, c;
+    Opmask odd, even;
+  };
+  // The end of sincos_f: the value (member v of each half) negated in quadrants 2 and 3
+  // (bit 1 of the quadrant, member q, moved to the sign), both halves rounded to float and
+  // joined, stored to dst's register. Clobbers q, zmm14 and zmm15.
+  void store_sincos(Half* halves, Zmm Half::*q, Zmm Half::*v, int dst) {
+    for (int i = 0; i < 2; ++i) vpandq(halves[i].*q, halves[i].*q, i64(2));
+    for (int i = 0; i < 2; ++i) vpsllq(halves[i].*q, halves[i].*q, 62);
+    for (int i = 0; i < 2; ++i) vpxorq(halves[i].*v, halves[i].*v, halves[i].*q);
+    vcvtpd2ps(ymm14, halves[0].*v);
+    vcvtpd2ps(ymm15, halves[1].*v);
+    vinsertf32x8(zmm15, zmm14, ymm15, 1);
+    store(dst, 15);
+  }
+
   // vm::sincos_f on 16 floats of A: for each (dst, quarter) of outs, sin(A) (quarter 0) or
   // cos(A) (quarter 1) stored to dst's register. Each half is widened to 8 doubles and put
   // through the same double ops in the same order, the two halves interleaved (Horner's
@@ -528,10 +546,6 @@ class Generator : public Xbyak::CodeGenerator {
     vcmpps(k1 | k1, zmm1, f32(__builtin_inff()), kLtOQ);
     kortestw(k1, k1);
     jnz(bail_, T_NEAR);
-    struct Half {
-      Zmm x, k, n, r, z, q, p, c;
-      Opmask odd, even;
-    };
     Half halves[2] = {{zmm0, zmm1, zmm2, zmm3, zmm4, zmm5, zmm6, zmm14, k2, k3},
                       {zmm7, zmm8, zmm9, zmm10, zmm11, zmm12, zmm13, zmm15, k4, k5}};
     auto both = [&](auto&& f) {
@@ -577,13 +591,7 @@ class Generator : public Xbyak::CodeGenerator {
         });
         both([&](Half& h) { vptestmq(h.odd, h.n, i64(1)); });
         both([&](Half& h) { vblendmpd(h.x | h.odd, h.p, h.q); });
-        both([&](Half& h) { vpandq(h.n, h.n, i64(2)); });
-        both([&](Half& h) { vpsllq(h.n, h.n, 62); });
-        both([&](Half& h) { vpxorq(h.x, h.x, h.n); });
-        vcvtpd2ps(ymm14, zmm0);
-        vcvtpd2ps(ymm15, zmm7);
-        vinsertf32x8(zmm15, zmm14, ymm15, 1);
-        store(dst, 15);
+        store_sincos(halves, &Half::n, &Half::x, dst);
       }
       return;
     }
@@ -607,13 +615,7 @@ class Generator : public Xbyak::CodeGenerator {
       both([&](Half& h) { vmulpd(h.p, h.z, h.p); });  // u = 1 + z p
       both([&](Half& h) { vaddpd(h.p, h.p, d64(1.0)); });
       both([&](Half& h) { vmulpd(h.p | h.even, h.p, h.r); });  // v = u * (odd ? 1 : r)
-      both([&](Half& h) { vpandq(h.q, h.q, i64(2)); });        // quadrants 2 and 3: negated
-      both([&](Half& h) { vpsllq(h.q, h.q, 62); });
-      both([&](Half& h) { vpxorq(h.p, h.p, h.q); });
-      vcvtpd2ps(ymm14, zmm6);
-      vcvtpd2ps(ymm15, zmm13);
-      vinsertf32x8(zmm15, zmm14, ymm15, 1);
-      store(dst, 15);
+      store_sincos(halves, &Half::q, &Half::p, dst);
     }
   }
 
