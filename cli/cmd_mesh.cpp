@@ -8,6 +8,7 @@
 
 #include "args.h"
 #include "common.h"
+#include "vdb_commands.h"
 #include "hfx/bounds.h"
 #include "hfx/mesh/project.h"
 #include "hfx/vdb/mesh.h"
@@ -180,7 +181,7 @@ int run_mesh(const std::vector<std::string>& words) {
 }  // namespace
 
 const Command kMeshCommand = {
-    "mesh", "polygonise an object's surface, with vertex colours, as PLY or OBJ",
+    "mesh", kMeshSummary,
     "usage: hfx mesh MODEL -o out.ply|out.obj [--object NAME] [--a LIST] [--bbox x0,y0,z0,x1,y1,z1]\n"
     "                (--voxel-size H | --res N) [--adaptivity A] [--map LIST=color] [--colorspace IN]\n"
     "                [--target-colorspace OUT] [--float-colors] [--at k=v,...] [--no-project]\n"

@@ -6,6 +6,7 @@
 
 #include "args.h"
 #include "common.h"
+#include "vdb_commands.h"
 #include "mesh_options.h"
 
 namespace hfx::cli {
@@ -98,7 +99,7 @@ int run_paint(const std::vector<std::string>& words) {
 }  // namespace
 
 const Command kPaintCommand = {
-    "paint", "colour an existing mesh with a model's attributes at its vertices",
+    "paint", kPaintSummary,
     "usage: hfx paint MESH MODEL -o out.ply|out.obj [--object NAME] [--a LIST] [--map LIST=color]\n"
     "                 [--colorspace IN] [--target-colorspace OUT] [--float-colors] [--at k=v,...]\n"
     "                 [--transform M] [--threads N] [--stats]\n\n"

@@ -15,6 +15,7 @@
 
 #include "args.h"
 #include "common.h"
+#include "vdb_commands.h"
 #include "hfx/bounds.h"
 #include "hfx/color.h"
 #include "hfx/sampler.h"
@@ -427,7 +428,7 @@ int run_vdb(const std::vector<std::string>& words) {
 }  // namespace
 
 const Command kVdbCommand = {
-    "vdb", "bake an object into OpenVDB grids (level set, fog, colour, attributes)",
+    "vdb", kVdbSummary,
     "usage: hfx vdb MODEL -o out.vdb (--voxel-size H | --res N) [--bbox x0,y0,z0,x1,y1,z1]\n"
     "               [--object NAME] [--a LIST] [--grids LIST] [--map s1,s2,s3=color --map s4=NAME ...]\n"
     "               [--color-name NAME] [--half] [--colorspace IN] [--target-colorspace OUT]\n"

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "common.h"
+#include "vdb_commands.h"
 #include "hfx/version.h"
 
 using namespace hfx::cli;
@@ -56,7 +57,7 @@ static int run(int argc, char** argv) {
     }
     const Command* c = find_command(argv[2]);
     if (!c) throw usage_error(std::string("unknown command '") + argv[2] + "'; run 'hfx --help' for the list");
-    std::cout << c->usage;
+    std::cout << (c->usage ? c->usage : module_command(c->name).usage);
     return kExitOk;
   }
   const Command* c = find_command(first);
@@ -68,7 +69,7 @@ static int run(int argc, char** argv) {
   std::vector<std::string> words(argv + 2, argv + argc);
   for (const std::string& w : words)
     if (w == "--help" || w == "-h") {
-      std::cout << c->usage;
+      std::cout << (c->usage ? c->usage : module_command(c->name).usage);
       return kExitOk;
     }
   return c->run(words);

@@ -95,4 +95,21 @@ fi
 run "$HFX" check - <"$T/ok.hf"
 expect 0 "check stdin"
 
+# vdb, mesh and paint live in hfx-vdb-commands.so beside the binary (cli/vdb_commands.h):
+# their help comes from the module, and a binary without it says so for those commands
+# only.
+for c in vdb mesh paint; do
+  run "$HFX" help "$c"
+  expect 0 "help $c (from the module)"
+  out_has "usage: hfx $c" "help $c"
+done
+mkdir -p "$T/alone"
+cp "$HFX" "$T/alone/hfx"
+run "$T/alone/hfx" check "$T/ok.hf"
+expect 0 "check without the module"
+run "$T/alone/hfx" vdb "$T/ok.hf" -o "$T/alone/x.vdb" --res 8
+expect 2 "vdb without the module"
+err_has "hfx-vdb-commands.so" "vdb without the module"
+[ -e "$T/alone/x.vdb" ] && fail "vdb without the module wrote a file"
+
 finish
