@@ -30,7 +30,7 @@ const Op kCompiledOps[] = {Op::Mov,   Op::Neg,  Op::Abs,    Op::Sqrt,  Op::SqrtR
                            Op::Ne,    Op::And,  Op::Or,     Op::Select, Op::Assert, Op::AssertNotNaN,
                            Op::AssertFinite};
 
-// A random straight-line tape of `length` compiled ops (with `trig`, also sin, cos and
+// A random straight-line tape of `length` compiled ops (with `trig`, also sin, cos, exp and
 // UnionHypot, which are compiled in float only) over x[1..3], s[1..s_dim] and constants at the edges of every op's
 // rules (eps, +-0, infinities, NaN, float's range, sin/cos's 2^20); with `unwritten`, also
 // registers that are read before the tape writes them; with `ssa`, every register is written
@@ -40,7 +40,7 @@ std::shared_ptr<Tape> random_tape(std::mt19937& rng, int length, bool trig = fal
   auto t = std::make_shared<Tape>();
   const std::vector<double> k = {0,    -0.0, 1,    -1,   2,      0.5,     1e-6, 9.9999e-7, 1.00001e-6, -1e-6,
                                  kInf, -kInf, kNaN, 1e30, -3.25, 1e-40, 3.4e38, 1e300,     0.3,        7,
-                                 1e6,  -2e5};
+                                 1e6,  -2e5, -1500, 1500};
   t->constant_pool = std::make_shared<const std::vector<double>>(k);
   const int nk = static_cast<int>(k.size());
   t->x_dim = 3;
@@ -60,8 +60,8 @@ std::shared_ptr<Tape> random_tape(std::mt19937& rng, int length, bool trig = fal
   };
   for (int i = 0; i < length; ++i) {
     Instr in;
-    const Op float_only[] = {Op::Sin, Op::Cos, Op::UnionHypot};
-    in.op = trig && rng() % 6 == 0 ? float_only[rng() % 3] : kCompiledOps[rng() % std::size(kCompiledOps)];
+    const Op float_only[] = {Op::Sin, Op::Cos, Op::Exp, Op::UnionHypot};
+    in.op = trig && rng() % 6 == 0 ? float_only[rng() % 4] : kCompiledOps[rng() % std::size(kCompiledOps)];
     const int arity = op_info(in.op).arity;
     in.a = operand();
     if (arity >= 2) in.b = operand();
@@ -190,12 +190,12 @@ TEST(Jit, CompilesTheOpsItClaims) {
     auto trig = random_tape(rng, 40, true, false, i % 2 == 0);
     EXPECT_NE(jit::compile<float>(*trig), nullptr) << disassemble(*trig);
   }
-  // sin and cos only in float (the double batch calls libm); not exp, nor loops.
-  Compiled c = compile_text("m(x[3], a[1]) { m = sin(x[1]) - cos(x[2]); }");
+  // sin, cos and exp only in float (the double batch calls libm); not log, nor loops.
+  Compiled c = compile_text("m(x[3], a[1]) { m = sin(x[1]) - cos(x[2]) + exp(x[3]); }");
   ASSERT_TRUE(c.tape) << c.messages;
   EXPECT_NE(jit::compile<float>(*c.tape), nullptr);
   EXPECT_EQ(jit::compile<double>(*c.tape), nullptr);
-  Compiled e = compile_text("m(x[3], a[1]) { m = exp(x[1]) - x[2]; }");
+  Compiled e = compile_text("m(x[3], a[1]) { m = log(x[1] * x[1] + 1) - x[2]; }");
   ASSERT_TRUE(e.tape) << e.messages;
   EXPECT_EQ(jit::compile<float>(*e.tape), nullptr);
   Compiled w = compile_text("m(x[3], a[1]) { i = 0; while (i < x[1]) loop i = i + 1; endloop; m = i - 3; }");
@@ -228,6 +228,21 @@ TEST(Jit, RandomTapesBitIdenticalToLaneLoops) {
   // The tapes exercise the error paths too (guards, first error wins).
   EXPECT_GT(failed, points / 100);
   EXPECT_LT(failed, points);
+}
+
+// The vector math's edges in float: exp's clamp at +-200 and its 2^n, sin/cos beyond 2^20
+// (the batch goes back to the lane loops) and their quadrants, over wide argument ranges.
+TEST(Jit, VectorMathAtItsLimitsBitIdenticalToLaneLoops) {
+  if (!batch_jit_supported()) GTEST_SKIP() << "no batch JIT in this build or on this CPU";
+  std::mt19937 rng(77);
+  for (const char* body : {"m = exp(x[1] * 1000) - exp(x[2] * 30) + exp(-x[3]);",
+                           "m = sin(x[1] * 100) * cos(x[1] * 100) - cos(x[2]) + sin(x[3] * 4e5);",
+                           "m = exp(sin(x[1] * 3)) - cos(exp(x[2]));"}) {
+    Compiled c = compile_text(std::string("m(x[3], a[1]) { ") + body + " }");
+    ASSERT_TRUE(c.tape) << c.messages;
+    ASSERT_NE(jit::compile<float>(*c.tape), nullptr) << body;
+    expect_same<float>(c.tape, random_values<float>(rng, 3, kPoints, -3, 3, true), {}, body);
+  }
 }
 
 TEST(Jit, CorpusModelsBitIdenticalToLaneLoops) {

@@ -37,7 +37,7 @@ namespace {
 // Sin and Cos only in float: the double batch calls libm (the reference's bits).
 bool compiled_op(Op op, bool is_float) {
   switch (op) {
-    case Op::Sin: case Op::Cos: case Op::UnionHypot:  // (in double: std::hypot)
+    case Op::Sin: case Op::Cos: case Op::Exp: case Op::UnionHypot:  // (in double: libm)
       return is_float;
     case Op::Mov: case Op::Neg: case Op::Abs: case Op::Sqrt: case Op::SqrtRaw: case Op::Square:
     case Op::Sign: case Op::Ceil: case Op::Floor: case Op::Int: case Op::Frac: case Op::Truth:
@@ -113,11 +113,17 @@ class Generator : public Xbyak::CodeGenerator {
         std::vector<uint8_t> done_op(e - b, 0);
         for (int p = b; p < e; ++p) {
           if (done_op[p - b]) continue;
+          if (t_.code[order_[p]].op == Op::Exp) {
+            load(zmm14, t_.code[order_[p]].a);
+            exp_f(zmm14, t_.code[order_[p]].dst);
+            done_op[p - b] = 1;
+            continue;
+          }
           const int a = t_.code[order_[p]].a;
           std::vector<std::pair<int, uint64_t>> outs;  // dst, quarter
           for (int q = p; q < e; ++q) {
             const Instr& in = t_.code[order_[q]];
-            if (done_op[q - b] || in.a != a) continue;
+            if (done_op[q - b] || in.a != a || in.op == Op::Exp) continue;
             done_op[q - b] = 1;
             outs.push_back({in.dst, in.op == Op::Cos ? 1 : 0});
           }
@@ -214,7 +220,8 @@ class Generator : public Xbyak::CodeGenerator {
       if (r >= 0 && (uses_[r].empty() || uses_[r].back() != end)) uses_[r].push_back(end);
   }
 
-  static bool is_trig(Op op) { return op == Op::Sin || op == Op::Cos; }
+  // The ops with loops of their own (vector math: long chains of dependent steps).
+  static bool is_trig(Op op) { return op == Op::Sin || op == Op::Cos || op == Op::Exp; }
 
   // The emission order. In a single-assignment tape with sin/cos, the ops are grouped by
   // the number of sin/cos on their longest path from the inputs (level): level 0's other
@@ -531,6 +538,47 @@ class Generator : public Xbyak::CodeGenerator {
     store(dst, 15);
   }
 
+  // vm::exp_f on 16 floats of A (clobbered): the argument clamped to +-200 as the float
+  // selects do (NaN stays), each half widened to 8 doubles for exp_d (Cody-Waite reduction,
+  // degree-9 Horner, 2^n from the integer bits), the halves interleaved; stored to dst's
+  // register. Uses zmm0-15 and k1.
+  void exp_f(const Zmm& A, int dst) {
+    namespace vm = batch_jit_math::vm;
+    vcmpps(k1, A, f32(-200.0f), kLtOQ);
+    vbroadcastss(A | k1, ptr[rip + pooled(std::bit_cast<uint32_t>(-200.0f), 4)]);
+    vcmpps(k1, A, f32(200.0f), kGtOQ);
+    vbroadcastss(A | k1, ptr[rip + pooled(std::bit_cast<uint32_t>(200.0f), 4)]);
+    Half halves[2] = {{zmm0, zmm1, zmm2, zmm3, zmm4, zmm5, zmm6, zmm14, k2, k3},
+                      {zmm7, zmm8, zmm9, zmm10, zmm11, zmm12, zmm13, zmm15, k4, k5}};
+    auto both = [&](auto&& f) {
+      for (Half& h : halves) f(h);
+    };
+    vcvtps2pd(zmm0, Xbyak::Ymm(A.getIdx()));
+    vextractf32x8(ymm7, A, 1);
+    vcvtps2pd(zmm7, ymm7);
+    both([&](Half& h) { vmulpd(h.k, h.x, d64(vm::kLog2e)); });  // k = x log2(e) + kRound
+    both([&](Half& h) { vaddpd(h.k, h.k, d64(vm::kRound)); });
+    both([&](Half& h) { vsubpd(h.n, h.k, d64(vm::kRound)); });  // n
+    both([&](Half& h) { vmulpd(h.r, h.n, d64(vm::kLn2a)); });   // r = x - n a - n b - n c
+    both([&](Half& h) { vsubpd(h.r, h.x, h.r); });
+    both([&](Half& h) { vmulpd(h.x, h.n, d64(vm::kLn2b)); });
+    both([&](Half& h) { vsubpd(h.r, h.r, h.x); });
+    both([&](Half& h) { vmulpd(h.x, h.n, d64(vm::kLn2c)); });
+    both([&](Half& h) { vsubpd(h.r, h.r, h.x); });
+    both([&](Half& h) { vbroadcastsd(h.p, ptr[rip + pooled(std::bit_cast<uint64_t>(vm::kExpCoeffs[0]), 8)]); });
+    for (size_t i = 1; i < std::size(vm::kExpCoeffs); ++i) {
+      both([&](Half& h) { vmulpd(h.p, h.p, h.r); });
+      both([&](Half& h) { vaddpd(h.p, h.p, d64(vm::kExpCoeffs[i])); });
+    }
+    both([&](Half& h) { vpaddq(h.k, h.k, i64(1023)); });  // 2^n: (bits(k) + 1023) << 52
+    both([&](Half& h) { vpsllq(h.k, h.k, 52); });
+    both([&](Half& h) { vmulpd(h.p, h.p, h.k); });
+    vcvtpd2ps(ymm14, halves[0].p);
+    vcvtpd2ps(ymm15, halves[1].p);
+    vinsertf32x8(zmm15, zmm14, ymm15, 1);
+    store(dst, 15);
+  }
+
   // vm::sincos_f on 16 floats of A: for each (dst, quarter) of outs, sin(A) (quarter 0) or
   // cos(A) (quarter 1) stored to dst's register. Each half is widened to 8 doubles and put
   // through the same double ops in the same order, the two halves interleaved (Horner's
@@ -732,7 +780,7 @@ std::unique_ptr<Kernel> compile(const Tape& t) {
   bool trig = false;
   for (const Instr& in : t.code) {
     if (!compiled_op(in.op, std::is_same_v<T, float>)) return nullptr;
-    trig |= in.op == Op::Sin || in.op == Op::Cos;
+    trig |= in.op == Op::Sin || in.op == Op::Cos;  // (exp never goes back to the lane loops)
   }
   // A batch with a sin/cos argument beyond 2^20 goes back to the lane loops, which then read
   // the registers the compiled code may have written: not with registers read before the

@@ -9,8 +9,8 @@
 // codes are the same bit for bit (tests/jit_test.cpp compares them on random tapes).
 //
 // Compiled: straight-line tapes of the arithmetic, comparison, select, R-function and check
-// ops (what small models and the samplers' pruned leaf tapes are made of), and in float sin
-// and cos (vec_math.h's polynomials, instruction for instruction). A tape with any other op
+// ops (what small models and the samplers' pruned leaf tapes are made of), and in float sin,
+// cos and exp (vec_math.h's polynomials, instruction for instruction) and UnionHypot. A tape with any other op
 // (other transcendental functions, native calls, array loads, loops) runs in the lane loops
 // as before.
 //
