@@ -528,7 +528,7 @@ class Generator : public Xbyak::CodeGenerator {
   // The end of sincos_f: the value (member v of each half) negated in quadrants 2 and 3
   // (bit 1 of the quadrant, member q, moved to the sign), both halves rounded to float and
   // joined, stored to dst's register. Clobbers q, zmm14 and zmm15.
-  void store_sincos(Half* halves, Zmm Half::*q, Zmm Half::*v, int dst) {
+  void store_sincos(Zmm Half::*q, Zmm Half::*v, int dst) {
     for (int i = 0; i < 2; ++i) vpandq(halves[i].*q, halves[i].*q, i64(2));
     for (int i = 0; i < 2; ++i) vpsllq(halves[i].*q, halves[i].*q, 62);
     for (int i = 0; i < 2; ++i) vpxorq(halves[i].*v, halves[i].*v, halves[i].*q);
@@ -536,6 +536,32 @@ class Generator : public Xbyak::CodeGenerator {
     vcvtpd2ps(ymm15, halves[1].*v);
     vinsertf32x8(zmm15, zmm14, ymm15, 1);
     store(dst, 15);
+  }
+
+  // The two halves' registers (zmm0-13 and zmm14/15 as c; k2-k5).
+  Half halves[2] = {{zmm0, zmm1, zmm2, zmm3, zmm4, zmm5, zmm6, zmm14, k2, k3},
+                    {zmm7, zmm8, zmm9, zmm10, zmm11, zmm12, zmm13, zmm15, k4, k5}};
+  // f(h) for each half, one instruction at a time: the two chains interleave.
+  template <class F>
+  void both(F&& f) {
+    for (Half& h : halves) f(h);
+  }
+  // The start of sincos_f and exp_d: each half of A widened to doubles (x), k = x inv +
+  // kRound, n = k - kRound, and the Cody-Waite reduction r = x - n c1 - n c2 - n c3
+  // (x is scratch afterwards).
+  void widen_and_reduce(const Zmm& A, double inv, double c1, double c2, double c3) {
+    vcvtps2pd(zmm0, Xbyak::Ymm(A.getIdx()));
+    vextractf32x8(ymm7, A, 1);
+    vcvtps2pd(zmm7, ymm7);
+    both([&](Half& h) { vmulpd(h.k, h.x, d64(inv)); });
+    both([&](Half& h) { vaddpd(h.k, h.k, d64(batch_jit_math::vm::kRound)); });
+    both([&](Half& h) { vsubpd(h.n, h.k, d64(batch_jit_math::vm::kRound)); });
+    both([&](Half& h) { vmulpd(h.r, h.n, d64(c1)); });
+    both([&](Half& h) { vsubpd(h.r, h.x, h.r); });
+    both([&](Half& h) { vmulpd(h.x, h.n, d64(c2)); });
+    both([&](Half& h) { vsubpd(h.r, h.r, h.x); });
+    both([&](Half& h) { vmulpd(h.x, h.n, d64(c3)); });
+    both([&](Half& h) { vsubpd(h.r, h.r, h.x); });
   }
 
   // vm::exp_f on 16 floats of A (clobbered): the argument clamped to +-200 as the float
@@ -548,23 +574,7 @@ class Generator : public Xbyak::CodeGenerator {
     vbroadcastss(A | k1, ptr[rip + pooled(std::bit_cast<uint32_t>(-200.0f), 4)]);
     vcmpps(k1, A, f32(200.0f), kGtOQ);
     vbroadcastss(A | k1, ptr[rip + pooled(std::bit_cast<uint32_t>(200.0f), 4)]);
-    Half halves[2] = {{zmm0, zmm1, zmm2, zmm3, zmm4, zmm5, zmm6, zmm14, k2, k3},
-                      {zmm7, zmm8, zmm9, zmm10, zmm11, zmm12, zmm13, zmm15, k4, k5}};
-    auto both = [&](auto&& f) {
-      for (Half& h : halves) f(h);
-    };
-    vcvtps2pd(zmm0, Xbyak::Ymm(A.getIdx()));
-    vextractf32x8(ymm7, A, 1);
-    vcvtps2pd(zmm7, ymm7);
-    both([&](Half& h) { vmulpd(h.k, h.x, d64(vm::kLog2e)); });  // k = x log2(e) + kRound
-    both([&](Half& h) { vaddpd(h.k, h.k, d64(vm::kRound)); });
-    both([&](Half& h) { vsubpd(h.n, h.k, d64(vm::kRound)); });  // n
-    both([&](Half& h) { vmulpd(h.r, h.n, d64(vm::kLn2a)); });   // r = x - n a - n b - n c
-    both([&](Half& h) { vsubpd(h.r, h.x, h.r); });
-    both([&](Half& h) { vmulpd(h.x, h.n, d64(vm::kLn2b)); });
-    both([&](Half& h) { vsubpd(h.r, h.r, h.x); });
-    both([&](Half& h) { vmulpd(h.x, h.n, d64(vm::kLn2c)); });
-    both([&](Half& h) { vsubpd(h.r, h.r, h.x); });
+    widen_and_reduce(A, vm::kLog2e, vm::kLn2a, vm::kLn2b, vm::kLn2c);
     both([&](Half& h) { vbroadcastsd(h.p, ptr[rip + pooled(std::bit_cast<uint64_t>(vm::kExpCoeffs[0]), 8)]); });
     for (size_t i = 1; i < std::size(vm::kExpCoeffs); ++i) {
       both([&](Half& h) { vmulpd(h.p, h.p, h.r); });
@@ -594,24 +604,8 @@ class Generator : public Xbyak::CodeGenerator {
     vcmpps(k1 | k1, zmm1, f32(__builtin_inff()), kLtOQ);
     kortestw(k1, k1);
     jnz(bail_, T_NEAR);
-    Half halves[2] = {{zmm0, zmm1, zmm2, zmm3, zmm4, zmm5, zmm6, zmm14, k2, k3},
-                      {zmm7, zmm8, zmm9, zmm10, zmm11, zmm12, zmm13, zmm15, k4, k5}};
-    auto both = [&](auto&& f) {
-      for (Half& h : halves) f(h);
-    };
     auto coefficient = [&](double v) { return ptr[rip + pooled(std::bit_cast<uint64_t>(v), 8)]; };
-    vcvtps2pd(zmm0, Xbyak::Ymm(A.getIdx()));
-    vextractf32x8(ymm7, A, 1);
-    vcvtps2pd(zmm7, ymm7);
-    both([&](Half& h) { vmulpd(h.k, h.x, d64(vm::k2OverPi)); });  // k = x * 2/pi + kRound
-    both([&](Half& h) { vaddpd(h.k, h.k, d64(vm::kRound)); });
-    both([&](Half& h) { vsubpd(h.n, h.k, d64(vm::kRound)); });  // n
-    both([&](Half& h) { vmulpd(h.r, h.n, d64(vm::kPio2a)); });  // r = x - n a - n b - n c
-    both([&](Half& h) { vsubpd(h.r, h.x, h.r); });
-    both([&](Half& h) { vmulpd(h.x, h.n, d64(vm::kPio2b)); });
-    both([&](Half& h) { vsubpd(h.r, h.r, h.x); });
-    both([&](Half& h) { vmulpd(h.x, h.n, d64(vm::kPio2c)); });
-    both([&](Half& h) { vsubpd(h.r, h.r, h.x); });
+    widen_and_reduce(A, vm::k2OverPi, vm::kPio2a, vm::kPio2b, vm::kPio2c);
     both([&](Half& h) { vmulpd(h.z, h.r, h.r); });  // z
     bool quarters[2] = {false, false};
     for (const auto& o : outs) quarters[o.second & 1] = true;
@@ -639,7 +633,7 @@ class Generator : public Xbyak::CodeGenerator {
         });
         both([&](Half& h) { vptestmq(h.odd, h.n, i64(1)); });
         both([&](Half& h) { vblendmpd(h.x | h.odd, h.p, h.q); });
-        store_sincos(halves, &Half::n, &Half::x, dst);
+        store_sincos(&Half::n, &Half::x, dst);
       }
       return;
     }
@@ -663,7 +657,7 @@ class Generator : public Xbyak::CodeGenerator {
       both([&](Half& h) { vmulpd(h.p, h.z, h.p); });  // u = 1 + z p
       both([&](Half& h) { vaddpd(h.p, h.p, d64(1.0)); });
       both([&](Half& h) { vmulpd(h.p | h.even, h.p, h.r); });  // v = u * (odd ? 1 : r)
-      store_sincos(halves, &Half::q, &Half::p, dst);
+      store_sincos(&Half::q, &Half::p, dst);
     }
   }
 
