@@ -96,32 +96,19 @@ std::shared_ptr<Tape> random_tape(std::mt19937& rng, int length, bool trig = fal
   return t;
 }
 
-template <class T>
-struct Run {
-  std::vector<T> f;
-  std::vector<std::vector<T>> s;
-  std::vector<int32_t> err;
-  std::vector<const char*> msg;
-};
-
 // Two calls (the second batch sees what the first left in the registers).
 template <class T>
-Run<T> run(const std::shared_ptr<const Tape>& tape, bool jit, const std::vector<std::vector<T>>& x,
+BatchOutcome<T> run(const std::shared_ptr<const Tape>& tape, bool jit, const std::vector<std::vector<T>>& x,
            const std::vector<std::vector<T>>& s_in) {
   set_batch_jit(jit);
   BatchEvaluator<T> ev(tape);
   set_batch_jit(true);
   const size_t n = x.empty() ? 0 : x[0].size();
-  Run<T> r;
-  r.f.assign(n, T(0));
-  r.s.assign(tape->s_dim, std::vector<T>(n));
-  r.err.assign(n, 0);
-  r.msg.assign(n, nullptr);
+  BatchOutcome<T> r(n, tape->s_dim);
   std::vector<const T*> xp, sp;
-  std::vector<T*> op;
+  const std::vector<T*> op = r.s_pointers();
   for (auto& c : x) xp.push_back(c.data());
   for (auto& c : s_in) sp.push_back(c.data());
-  for (auto& c : r.s) op.push_back(c.data());
   const size_t half = n / 2;
   for (size_t start : {size_t(0), half}) {
     const size_t m = start == 0 ? half : n - half;
@@ -131,7 +118,7 @@ Run<T> run(const std::shared_ptr<const Tape>& tape, bool jit, const std::vector<
     for (auto* p : sp) ss.push_back(p + start);
     for (auto* p : op) os.push_back(p + start);
     ev.eval(m, xs.data(), ss.empty() ? nullptr : ss.data(), r.f.data() + start, os.empty() ? nullptr : os.data(),
-            r.err.data() + start, r.msg.data() + start);
+            r.errors.data() + start, r.messages.data() + start);
   }
   return r;
 }
@@ -145,16 +132,17 @@ bool same_bits(T a, T b) {
 template <class T>
 size_t expect_same(const std::shared_ptr<const Tape>& tape, const std::vector<std::vector<T>>& x,
                    const std::vector<std::vector<T>>& s_in, const std::string& what) {
-  const Run<T> a = run<T>(tape, false, x, s_in), b = run<T>(tape, true, x, s_in);
+  const BatchOutcome<T> a = run<T>(tape, false, x, s_in), b = run<T>(tape, true, x, s_in);
   size_t failed = 0, shown = 0;
   for (size_t i = 0; i < a.f.size(); ++i) {
-    failed += a.err[i] != kBatchOk;
-    bool ok = a.err[i] == b.err[i] && same_bits(a.f[i], b.f[i]) &&
-              (a.msg[i] == b.msg[i] || (a.msg[i] && b.msg[i] && !std::strcmp(a.msg[i], b.msg[i])));
+    failed += a.errors[i] != kBatchOk;
+    const char *ma = a.messages[i], *mb = b.messages[i];
+    bool ok = a.errors[i] == b.errors[i] && same_bits(a.f[i], b.f[i]) &&
+              (ma == mb || (ma && mb && !std::strcmp(ma, mb)));
     for (int m = 0; m < tape->s_dim; ++m) ok = ok && same_bits(a.s[m][i], b.s[m][i]);
     if (!ok && shown++ < 3)
-      ADD_FAILURE() << what << " point " << i << ": lanes f=" << a.f[i] << " err=" << a.err[i] << ", jit f=" << b.f[i]
-                    << " err=" << b.err[i] << "\n"
+      ADD_FAILURE() << what << " point " << i << ": lanes f=" << a.f[i] << " err=" << a.errors[i] << ", jit f=" << b.f[i]
+                    << " err=" << b.errors[i] << "\n"
                     << disassemble(*tape);
   }
   return failed;

@@ -23,12 +23,7 @@ struct LevelGuard {
 };
 
 template <class T>
-struct Outcome {
-  std::vector<T> f;
-  std::vector<std::vector<T>> s;
-  std::vector<int32_t> errors;
-  std::vector<const char*> messages;
-};
+using Outcome = BatchOutcome<T>;
 
 // Evaluates `tape` at the SoA points `xs` with the lane loops of `level`.
 template <class T>
@@ -41,13 +36,8 @@ Outcome<T> run_at(SimdLevel level, const std::shared_ptr<const Tape>& tape, cons
     xt[k].assign(xs[k].begin(), xs[k].end());
     xp.push_back(xt[k].data());
   }
-  Outcome<T> o;
-  o.f.resize(n);
-  o.s.assign(tape->s_dim, std::vector<T>(n));
-  std::vector<T*> sp;
-  for (auto& col : o.s) sp.push_back(col.data());
-  o.errors.resize(n);
-  o.messages.resize(n);
+  Outcome<T> o(n, tape->s_dim);
+  std::vector<T*> sp = o.s_pointers();
   BatchEvaluator<T> batch(tape);
   batch.eval(n, xp.data(), nullptr, o.f.data(), sp.empty() ? nullptr : sp.data(), o.errors.data(), o.messages.data());
   return o;

@@ -2,6 +2,7 @@
 #pragma once
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -59,5 +60,21 @@ inline std::shared_ptr<const Tape> prospero_tape() {
   auto p = Program::parse_file(std::string(HFX_SHARED_DIR) + "/bench/prospero.vm", d);
   return p ? compile(*p, 0, {}, d) : nullptr;
 }
+
+// What a batch evaluation gave at n points: F, s[1..s_dim], error codes and messages (the
+// arrays BatchEvaluator::eval fills), for tests that compare two batch paths.
+template <class T>
+struct BatchOutcome {
+  std::vector<T> f;
+  std::vector<std::vector<T>> s;
+  std::vector<int32_t> errors;
+  std::vector<const char*> messages;
+  BatchOutcome(size_t n, int s_dim) : f(n), s(s_dim, std::vector<T>(n)), errors(n), messages(n) {}
+  std::vector<T*> s_pointers() {
+    std::vector<T*> p;
+    for (auto& col : s) p.push_back(col.data());
+    return p;
+  }
+};
 
 }  // namespace hfx::test
