@@ -30,9 +30,11 @@ const Op kCompiledOps[] = {Op::Mov,   Op::Neg,  Op::Abs,    Op::Sqrt,  Op::SqrtR
                            Op::Ne,    Op::And,  Op::Or,     Op::Select, Op::Assert, Op::AssertNotNaN,
                            Op::AssertFinite};
 
-// A random straight-line tape of `length` compiled ops (with `trig`, also sin, cos, exp and
-// UnionHypot, which are compiled in float only) over x[1..3], s[1..s_dim] and constants at the edges of every op's
-// rules (eps, +-0, infinities, NaN, float's range, sin/cos's 2^20); with `unwritten`, also
+// A random straight-line tape of `length` compiled ops (with `trig`, also sin, cos, exp,
+// UnionHypot and pow with a constant exponent, which are compiled in float only) over
+// x[1..3], s[1..s_dim] and constants at the edges of every op's rules (eps, +-0,
+// infinities, NaN, float's range, sin/cos's 2^20, pow's integer exponents and its clamp
+// beyond 6.5); with `unwritten`, also
 // registers that are read before the tape writes them; with `ssa`, every register is written
 // once (Tape::single_assignment: the JIT may then reorder ops around sin/cos).
 std::shared_ptr<Tape> random_tape(std::mt19937& rng, int length, bool trig = false, bool unwritten = true,
@@ -40,7 +42,11 @@ std::shared_ptr<Tape> random_tape(std::mt19937& rng, int length, bool trig = fal
   auto t = std::make_shared<Tape>();
   const std::vector<double> k = {0,    -0.0, 1,    -1,   2,      0.5,     1e-6, 9.9999e-7, 1.00001e-6, -1e-6,
                                  kInf, -kInf, kNaN, 1e30, -3.25, 1e-40, 3.4e38, 1e300,     0.3,        7,
-                                 1e6,  -2e5, -1500, 1500};
+                                 1e6,  -2e5, -1500, 1500, 3, 4, 8, -8, -5, 9, 4.0 / 3, 6.5, 6.50001, -6.75};
+  // pow's exponents: the finite ones (an Inf or NaN exponent is not compiled)
+  std::vector<int32_t> exponents;
+  for (size_t i = 0; i < k.size(); ++i)
+    if (std::isfinite(static_cast<float>(k[i]))) exponents.push_back(static_cast<int32_t>(i));
   t->constant_pool = std::make_shared<const std::vector<double>>(k);
   const int nk = static_cast<int>(k.size());
   t->x_dim = 3;
@@ -60,11 +66,16 @@ std::shared_ptr<Tape> random_tape(std::mt19937& rng, int length, bool trig = fal
   };
   for (int i = 0; i < length; ++i) {
     Instr in;
-    const Op float_only[] = {Op::Sin, Op::Cos, Op::Exp, Op::UnionHypot};
-    in.op = trig && rng() % 6 == 0 ? float_only[rng() % 4] : kCompiledOps[rng() % std::size(kCompiledOps)];
+    const Op float_only[] = {Op::Sin, Op::Cos, Op::Exp, Op::UnionHypot, Op::PowRaw};
+    in.op = trig && rng() % 6 == 0 ? float_only[rng() % std::size(float_only)]
+                                   : kCompiledOps[rng() % std::size(kCompiledOps)];
     const int arity = op_info(in.op).arity;
     in.a = operand();
-    if (arity >= 2) in.b = operand();
+    if (in.op == Op::PowRaw && rng() % 4 != 0) {  // mostly of |a|: a negative base sends the batch back
+      t->code.push_back({Op::Abs, next, in.a});
+      in.a = next++;
+    }
+    if (arity >= 2) in.b = in.op == Op::PowRaw ? exponents[rng() % exponents.size()] : operand();
     if (arity >= 3) in.c = operand();
     if (op_info(in.op).flags & kOpErr) {
       const unsigned g = rng() % 6;
@@ -178,11 +189,19 @@ TEST(Jit, CompilesTheOpsItClaims) {
     auto trig = random_tape(rng, 40, true, false, i % 2 == 0);
     EXPECT_NE(jit::compile<float>(*trig), nullptr) << disassemble(*trig);
   }
-  // sin, cos and exp only in float (the double batch calls libm); not log, nor loops.
+  // sin, cos, exp and pow only in float (the double batch calls libm); not log, nor loops,
+  // nor a pow whose exponent is not a constant.
   Compiled c = compile_text("m(x[3], a[1]) { m = sin(x[1]) - cos(x[2]) + exp(x[3]); }");
   ASSERT_TRUE(c.tape) << c.messages;
   EXPECT_NE(jit::compile<float>(*c.tape), nullptr);
   EXPECT_EQ(jit::compile<double>(*c.tape), nullptr);
+  Compiled p = compile_text("m(x[3], a[1]) { array c[3]; c = [0, 0, 0]; m = hfSuperell(x, c, 1, 2, 3, 0.5, 1.5); }");
+  ASSERT_TRUE(p.tape) << p.messages;
+  EXPECT_NE(jit::compile<float>(*p.tape), nullptr) << disassemble(*p.tape);
+  EXPECT_EQ(jit::compile<double>(*p.tape), nullptr);
+  Compiled v = compile_text("m(x[3], a[1]) { array c[3]; c = [0, 0, 0]; m = hfSuperell(x, c, 1, 2, 3, 0.5, x[1]); }");
+  ASSERT_TRUE(v.tape) << v.messages;
+  EXPECT_EQ(jit::compile<float>(*v.tape), nullptr);
   Compiled e = compile_text("m(x[3], a[1]) { m = log(x[1] * x[1] + 1) - x[2]; }");
   ASSERT_TRUE(e.tape) << e.messages;
   EXPECT_EQ(jit::compile<float>(*e.tape), nullptr);
@@ -219,17 +238,29 @@ TEST(Jit, RandomTapesBitIdenticalToLaneLoops) {
 }
 
 // The vector math's edges in float: exp's clamp at +-200 and its 2^n, sin/cos beyond 2^20
-// (the batch goes back to the lane loops) and their quadrants, over wide argument ranges.
+// (the batch goes back to the lane loops) and their quadrants, pow's integer, small and
+// clamped exponents with bases of 0, Inf and NaN (back to the lane loops), over wide
+// argument ranges.
 TEST(Jit, VectorMathAtItsLimitsBitIdenticalToLaneLoops) {
   if (!batch_jit_supported()) GTEST_SKIP() << "no batch JIT in this build or on this CPU";
   std::mt19937 rng(77);
   for (const char* body : {"m = exp(x[1] * 1000) - exp(x[2] * 30) + exp(-x[3]);",
                            "m = sin(x[1] * 100) * cos(x[1] * 100) - cos(x[2]) + sin(x[3] * 4e5);",
-                           "m = exp(sin(x[1] * 3)) - cos(exp(x[2]));"}) {
+                           "m = exp(sin(x[1] * 3)) - cos(exp(x[2]));",
+                           // exponents 4/3, 4, 3; 1, 8, 8; 1, 40, 40 twice (beyond e^200 and e^-200: the clamp);
+                           // 0.8, 10, 12.5; -4, -8, 2
+                           "array c[3]; c = [0.5, 0, 0]; m = hfSuperell(x, c, 1, 2, 3, 0.5, 1.5);",
+                           "array c[3]; c = [0.5, 0, 0]; m = hfSuperell(x, c, 0.1, 2, 30, 0.25, 2);",
+                           "array c[3]; c = [0.5, 0, 0]; m = hfSuperell(x, c, 1e-3, 1e3, 3, 0.05, 2);",
+                           "array c[3]; c = [0.5, 0, 0]; m = hfSuperell(x, c, 1e3, 1e3, 3, 0.05, 2);",
+                           "array c[3]; c = [0, 0, 0]; m = hfSuperell(x, c, 1e-3, 2, 3, 0.2, 2.5);",
+                           "array c[3]; c = [0, 0, 0]; m = hfSuperell(x, c, 1, 2, 3, -0.25, -0.5);"}) {
     Compiled c = compile_text(std::string("m(x[3], a[1]) { ") + body + " }");
     ASSERT_TRUE(c.tape) << c.messages;
     ASSERT_NE(jit::compile<float>(*c.tape), nullptr) << body;
-    expect_same<float>(c.tape, random_values<float>(rng, 3, kPoints, -3, 3, true), {}, body);
+    // with edge values in every vector (pow's bases of 0, Inf, NaN send them back), and without
+    for (bool special : {true, false})
+      expect_same<float>(c.tape, random_values<float>(rng, 3, kPoints, -3, 3, special), {}, body);
   }
 }
 

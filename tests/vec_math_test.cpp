@@ -155,6 +155,49 @@ TEST(VecMath, PowAndAtan2WithinAnUlpOfLibm) {
   EXPECT_GT(an, xs.size() / 2);
 }
 
+// A batch whose exponents are all one small integer: products in double, within an ULP of
+// libm everywhere (overflow to Inf and underflow to 0 included) and closer than e^(k ln x).
+TEST(VecMath, PowOfAUniformSmallIntegerExponentMultiplies) {
+  const std::vector<float> xs = sweep(20000, 7);
+  constexpr int nv = 256;
+  std::vector<float> a(nv), b(nv), d(nv);
+  size_t n_values = 0, differ = 0;
+  for (int k = -vm::kPowIntMax; k <= vm::kPowIntMax; ++k) {
+    if (k == 0) continue;
+    for (size_t start = 0; start < xs.size(); start += nv) {
+      const int n = static_cast<int>(std::min<size_t>(nv, xs.size() - start));
+      for (int i = 0; i < nv; ++i) a[i] = i < n ? xs[start + i] : 1.0f, b[i] = static_cast<float>(k);
+      int got_k = 0;
+      ASSERT_TRUE(vm::uniform_small_int(b.data(), n, got_k));
+      ASSERT_EQ(got_k, k);
+      vm::pow_lanes(a.data(), b.data(), d.data(), n, nv, [](float p, float q) { return std::pow(p, q); });
+      for (int i = 0; i < n; ++i) {
+        if (!vm::log_regular(a[i])) {  // negative, zero, Inf, NaN: powf's value
+          EXPECT_EQ(ulps(d[i], std::pow(a[i], static_cast<float>(k))), 0) << "pow(" << a[i] << ", " << k << ")";
+          continue;
+        }
+        const float want = static_cast<float>(std::pow(double(a[i]), double(k)));
+        const int64_t u = ulps(d[i], want);
+        EXPECT_LE(u, 1) << "pow(" << a[i] << ", " << k << ") = " << d[i] << ", libm " << want;
+        ++n_values, differ += u != 0;
+      }
+    }
+  }
+  std::cout << "pow with integer exponents: " << n_values << " values, " << differ
+            << " differ from libm's double result rounded to float\n";
+  EXPECT_LT(differ, n_values / 10000);
+  // not uniform, not an integer, too large, zero: the general path (e^(y ln x))
+  int k = 0;
+  b.assign(nv, 3.0f);
+  b[5] = 3.5f;
+  EXPECT_FALSE(vm::uniform_small_int(b.data(), nv, k));
+  EXPECT_TRUE(vm::uniform_small_int(b.data(), 5, k));  // lanes past n do not count
+  for (float e : {2.5f, 9.0f, -9.0f, 0.0f, -0.0f, kNaN, kInf}) {
+    b.assign(nv, e);
+    EXPECT_FALSE(vm::uniform_small_int(b.data(), nv, k)) << e;
+  }
+}
+
 // The loops: libm where the fast path does not apply, results correct when d is an operand.
 TEST(VecMath, LanesFallBackToLibmAndAllowInPlace) {
   constexpr int n = 37, nv = 48;

@@ -5,6 +5,7 @@
 
 #include <bit>
 #include <climits>
+#include <cmath>
 #include <cstdlib>
 #include <mutex>
 #include <cstring>
@@ -38,6 +39,7 @@ namespace {
 bool compiled_op(Op op, bool is_float) {
   switch (op) {
     case Op::Sin: case Op::Cos: case Op::Exp: case Op::UnionHypot:  // (in double: libm)
+    case Op::PowRaw:  // with a constant exponent (compile() checks)
       return is_float;
     case Op::Mov: case Op::Neg: case Op::Abs: case Op::Sqrt: case Op::SqrtRaw: case Op::Square:
     case Op::Sign: case Op::Ceil: case Op::Floor: case Op::Int: case Op::Frac: case Op::Truth:
@@ -113,9 +115,11 @@ class Generator : public Xbyak::CodeGenerator {
         std::vector<uint8_t> done_op(e - b, 0);
         for (int p = b; p < e; ++p) {
           if (done_op[p - b]) continue;
-          if (t_.code[order_[p]].op == Op::Exp) {
-            load(zmm14, t_.code[order_[p]].a);
-            exp_f(zmm14, t_.code[order_[p]].dst);
+          const Instr& math = t_.code[order_[p]];
+          if (math.op == Op::Exp || math.op == Op::PowRaw) {
+            load(zmm14, math.a);
+            if (math.op == Op::Exp) exp_f(zmm14, math.dst);
+            else pow_f(zmm14, math.dst, static_cast<float>(t_.constants()[math.b]));
             done_op[p - b] = 1;
             continue;
           }
@@ -123,7 +127,7 @@ class Generator : public Xbyak::CodeGenerator {
           std::vector<std::pair<int, uint64_t>> outs;  // dst, quarter
           for (int q = p; q < e; ++q) {
             const Instr& in = t_.code[order_[q]];
-            if (done_op[q - b] || in.a != a || in.op == Op::Exp) continue;
+            if (done_op[q - b] || in.a != a || in.op == Op::Exp || in.op == Op::PowRaw) continue;
             done_op[q - b] = 1;
             outs.push_back({in.dst, in.op == Op::Cos ? 1 : 0});
           }
@@ -221,7 +225,7 @@ class Generator : public Xbyak::CodeGenerator {
   }
 
   // The ops with loops of their own (vector math: long chains of dependent steps).
-  static bool is_trig(Op op) { return op == Op::Sin || op == Op::Cos || op == Op::Exp; }
+  static bool is_trig(Op op) { return op == Op::Sin || op == Op::Cos || op == Op::Exp || op == Op::PowRaw; }
 
   // The emission order. In a single-assignment tape with sin/cos, the ops are grouped by
   // the number of sin/cos on their longest path from the inputs (level): level 0's other
@@ -519,6 +523,7 @@ class Generator : public Xbyak::CodeGenerator {
   Xbyak::Address d64(double v) { return ptr_b[rip + pooled(std::bit_cast<uint64_t>(v), 8)]; }
   Xbyak::Address i64(uint64_t v) { return ptr_b[rip + pooled(v, 8)]; }
   Xbyak::Address f32(float v) { return ptr_b[rip + pooled(std::bit_cast<uint32_t>(v), 4)]; }
+  Xbyak::Address m64(double v) { return ptr[rip + pooled(std::bit_cast<uint64_t>(v), 8)]; }  // (for vbroadcastsd)
 
   // The registers of one half (8 doubles) of the sin/cos code.
   struct Half {
@@ -532,10 +537,7 @@ class Generator : public Xbyak::CodeGenerator {
     for (int i = 0; i < 2; ++i) vpandq(halves[i].*q, halves[i].*q, i64(2));
     for (int i = 0; i < 2; ++i) vpsllq(halves[i].*q, halves[i].*q, 62);
     for (int i = 0; i < 2; ++i) vpxorq(halves[i].*v, halves[i].*v, halves[i].*q);
-    vcvtpd2ps(ymm14, halves[0].*v);
-    vcvtpd2ps(ymm15, halves[1].*v);
-    vinsertf32x8(zmm15, zmm14, ymm15, 1);
-    store(dst, 15);
+    store_halves(v, dst);
   }
 
   // The two halves' registers (zmm0-13 and zmm14/15 as c; k2-k5).
@@ -546,13 +548,15 @@ class Generator : public Xbyak::CodeGenerator {
   void both(F&& f) {
     for (Half& h : halves) f(h);
   }
-  // The start of sincos_f and exp_d: each half of A widened to doubles (x), k = x inv +
-  // kRound, n = k - kRound, and the Cody-Waite reduction r = x - n c1 - n c2 - n c3
-  // (x is scratch afterwards).
-  void widen_and_reduce(const Zmm& A, double inv, double c1, double c2, double c3) {
+  // Each half of the 16 floats of A widened to 8 doubles, into x (A is free afterwards).
+  void widen(const Zmm& A) {
     vcvtps2pd(zmm0, Xbyak::Ymm(A.getIdx()));
     vextractf32x8(ymm7, A, 1);
     vcvtps2pd(zmm7, ymm7);
+  }
+  // The start of sincos_f and exp_d on x: k = x inv + kRound, n = k - kRound, and the
+  // Cody-Waite reduction r = x - n c1 - n c2 - n c3 (x is scratch afterwards).
+  void reduce(double inv, double c1, double c2, double c3) {
     both([&](Half& h) { vmulpd(h.k, h.x, d64(inv)); });
     both([&](Half& h) { vaddpd(h.k, h.k, d64(batch_jit_math::vm::kRound)); });
     both([&](Half& h) { vsubpd(h.n, h.k, d64(batch_jit_math::vm::kRound)); });
@@ -563,19 +567,19 @@ class Generator : public Xbyak::CodeGenerator {
     both([&](Half& h) { vmulpd(h.x, h.n, d64(c3)); });
     both([&](Half& h) { vsubpd(h.r, h.r, h.x); });
   }
+  // Member v of both halves rounded to float, joined and stored to dst's register.
+  void store_halves(Zmm Half::*v, int dst) {
+    vcvtpd2ps(ymm14, halves[0].*v);
+    vcvtpd2ps(ymm15, halves[1].*v);
+    vinsertf32x8(zmm15, zmm14, ymm15, 1);
+    store(dst, 15);
+  }
 
-  // vm::exp_f on 16 floats of A (clobbered): the argument clamped to +-200 as the float
-  // selects do (NaN stays), each half widened to 8 doubles for exp_d (Cody-Waite reduction,
-  // degree-9 Horner, 2^n from the integer bits), the halves interleaved; stored to dst's
-  // register. Uses zmm0-15 and k1.
-  void exp_f(const Zmm& A, int dst) {
+  // vm::exp_d on x of both halves, into p.
+  void exp_d() {
     namespace vm = batch_jit_math::vm;
-    vcmpps(k1, A, f32(-200.0f), kLtOQ);
-    vbroadcastss(A | k1, ptr[rip + pooled(std::bit_cast<uint32_t>(-200.0f), 4)]);
-    vcmpps(k1, A, f32(200.0f), kGtOQ);
-    vbroadcastss(A | k1, ptr[rip + pooled(std::bit_cast<uint32_t>(200.0f), 4)]);
-    widen_and_reduce(A, vm::kLog2e, vm::kLn2a, vm::kLn2b, vm::kLn2c);
-    both([&](Half& h) { vbroadcastsd(h.p, ptr[rip + pooled(std::bit_cast<uint64_t>(vm::kExpCoeffs[0]), 8)]); });
+    reduce(vm::kLog2e, vm::kLn2a, vm::kLn2b, vm::kLn2c);
+    both([&](Half& h) { vbroadcastsd(h.p, m64(vm::kExpCoeffs[0])); });
     for (size_t i = 1; i < std::size(vm::kExpCoeffs); ++i) {
       both([&](Half& h) { vmulpd(h.p, h.p, h.r); });
       both([&](Half& h) { vaddpd(h.p, h.p, d64(vm::kExpCoeffs[i])); });
@@ -583,10 +587,108 @@ class Generator : public Xbyak::CodeGenerator {
     both([&](Half& h) { vpaddq(h.k, h.k, i64(1023)); });  // 2^n: (bits(k) + 1023) << 52
     both([&](Half& h) { vpsllq(h.k, h.k, 52); });
     both([&](Half& h) { vmulpd(h.p, h.p, h.k); });
-    vcvtpd2ps(ymm14, halves[0].p);
-    vcvtpd2ps(ymm15, halves[1].p);
-    vinsertf32x8(zmm15, zmm14, ymm15, 1);
-    store(dst, 15);
+  }
+
+  // vm::exp_f on 16 floats of A (clobbered): the argument clamped to +-200 as the float
+  // selects do (NaN stays), each half widened to 8 doubles for exp_d (Cody-Waite reduction,
+  // degree-9 Horner, 2^n from the integer bits), the halves interleaved; stored to dst's
+  // register. Uses zmm0-15 and k1.
+  void exp_f(const Zmm& A, int dst) {
+    vcmpps(k1, A, f32(-200.0f), kLtOQ);
+    vbroadcastss(A | k1, ptr[rip + pooled(std::bit_cast<uint32_t>(-200.0f), 4)]);
+    vcmpps(k1, A, f32(200.0f), kGtOQ);
+    vbroadcastss(A | k1, ptr[rip + pooled(std::bit_cast<uint32_t>(200.0f), 4)]);
+    widen(A);
+    exp_d();
+    store_halves(&Half::p, dst);
+  }
+
+  // vm::log_d on x of both halves (positive normal doubles), into x: the exponent and
+  // mantissa split by integer arithmetic, then 2 atanh((m - 1) / (m + 1)) as a polynomial.
+  void log_d() {
+    namespace vm = batch_jit_math::vm;
+    constexpr uint64_t kOff = 0x3fe6a09e667f3bcdull;  // vm::log_d's offset, sqrt(1/2)
+    both([&](Half& h) { vpaddq(h.k, h.x, i64((uint64_t{1} << 62) - kOff)); });  // u - kOff + 2^62
+    both([&](Half& h) { vpsrlq(h.k, h.k, 52); });                              // eb = e + 1024
+    both([&](Half& h) { vpsubq(h.n, h.k, i64(1024)); });
+    both([&](Half& h) { vpsllq(h.n, h.n, 52); });
+    both([&](Half& h) { vpsubq(h.r, h.x, h.n); });                              // m
+    both([&](Half& h) { vporq(h.n, h.k, i64(0x4330000000000000ull)); });
+    both([&](Half& h) { vsubpd(h.n, h.n, d64(0x1p52)); });
+    both([&](Half& h) { vsubpd(h.n, h.n, d64(1024.0)); });                      // e
+    both([&](Half& h) { vsubpd(h.r, h.r, d64(1.0)); });                         // f = m - 1
+    both([&](Half& h) { vaddpd(h.z, h.r, d64(2.0)); });
+    both([&](Half& h) { vdivpd(h.z, h.r, h.z); });                              // s = f / (2 + f)
+    both([&](Half& h) { vmulpd(h.q, h.z, h.z); });                              // z = s^2
+    both([&](Half& h) { vbroadcastsd(h.p, m64(vm::kLogCoeffs[0])); });
+    for (size_t i = 1; i < std::size(vm::kLogCoeffs); ++i) {
+      both([&](Half& h) { vmulpd(h.p, h.p, h.q); });
+      both([&](Half& h) { vaddpd(h.p, h.p, d64(vm::kLogCoeffs[i])); });
+    }
+    both([&](Half& h) { vmulpd(h.z, h.z, d64(2.0)); });
+    both([&](Half& h) { vmulpd(h.z, h.z, h.p); });                              // ln m = 2 s p
+    both([&](Half& h) { vmulpd(h.c, h.n, d64(vm::kLn2b + vm::kLn2c)); });
+    both([&](Half& h) { vaddpd(h.c, h.z, h.c); });
+    both([&](Half& h) { vmulpd(h.p, h.n, d64(vm::kLn2a)); });
+    both([&](Half& h) { vaddpd(h.x, h.p, h.c); });                              // e ln2a + (ln m + e ln2bc)
+  }
+
+  // vm::pow_lanes on 16 floats of A (clobbered) with a constant exponent y, stored to dst's
+  // register: a lane < n whose base is not positive and finite sends the batch to the lane
+  // loops (powf there). Integer y, 1 <= |y| <= kPowIntMax: pow_int_d's products (and the
+  // reciprocal); otherwise e^(y ln x), clamped as pow_f when |y| > kPowSmallY. (Lanes past
+  // n compute on whatever they hold: no one reads them.) Uses zmm0-15 and k1-k5.
+  void pow_f(const Zmm& A, int dst, float y) {
+    namespace vm = batch_jit_math::vm;
+    vcmpps(k1, A, cst(zero_), kGtOQ);
+    vcmpps(k1 | k1, A, f32(__builtin_inff()), kLtOQ);  // k1: log_regular
+    kandnw(k2, k1, k7);
+    kortestw(k2, k2);
+    jnz(bail_, T_NEAR);
+    widen(A);
+    if (std::fabs(y) <= vm::kPowIntMax && y == std::trunc(y) && y != 0) {
+      const int m = static_cast<int>(std::fabs(y));
+      bool first = true;  // r (member k) = the product so far, base (member x) squared
+      for (int e = m; e != 0; e >>= 1) {
+        if (e & 1) {
+          if (first) both([&](Half& h) { vmovapd(h.k, h.x); });
+          else both([&](Half& h) { vmulpd(h.k, h.k, h.x); });
+          first = false;
+        }
+        if (e > 1) both([&](Half& h) { vmulpd(h.x, h.x, h.x); });
+      }
+      if (y < 0) {
+        both([&](Half& h) { vbroadcastsd(h.p, m64(1.0)); });
+        both([&](Half& h) { vdivpd(h.k, h.p, h.k); });
+      }
+      store_halves(&Half::k, dst);
+      return;
+    }
+    log_d();
+    both([&](Half& h) { vmulpd(h.x, h.x, d64(static_cast<double>(y))); });  // v = y ln x
+    if (std::fabs(y) > vm::kPowSmallY) {
+      // pow_f's clamp of v to +-200, with its float decisions and 0/1 factors:
+      // v inside + limit (1 - inside), inside = |float(v)| <= 200, limit = +-200 by sign
+      for (int i = 0; i < 2; ++i) {
+        Half& h = halves[i];
+        const Xbyak::Ymm vf(h.z.getIdx());
+        vcvtpd2ps(vf, h.x);
+        vandps(Xbyak::Ymm(h.q.getIdx()), vf, ptr_b[rip + abs_]);
+        vcmpps(h.odd, Xbyak::Ymm(h.q.getIdx()), ptr_b[rip + pooled(std::bit_cast<uint32_t>(200.0f), 4)], kLeOQ);
+        vcmpps(h.even, vf, ptr_b[rip + zero_], kGtOQ);
+      }
+      both([&](Half& h) { vbroadcastsd(h.p, m64(0.0)); });
+      both([&](Half& h) { vbroadcastsd(h.p | h.odd, m64(1.0)); });  // inside
+      both([&](Half& h) { vbroadcastsd(h.q, m64(1.0)); });
+      both([&](Half& h) { vsubpd(h.q, h.q, h.p); });  // 1 - inside
+      both([&](Half& h) { vbroadcastsd(h.r, m64(-200.0)); });
+      both([&](Half& h) { vbroadcastsd(h.r | h.even, m64(200.0)); });  // limit
+      both([&](Half& h) { vmulpd(h.x, h.x, h.p); });
+      both([&](Half& h) { vmulpd(h.r, h.r, h.q); });
+      both([&](Half& h) { vaddpd(h.x, h.x, h.r); });
+    }
+    exp_d();
+    store_halves(&Half::p, dst);
   }
 
   // vm::sincos_f on 16 floats of A: for each (dst, quarter) of outs, sin(A) (quarter 0) or
@@ -604,8 +706,8 @@ class Generator : public Xbyak::CodeGenerator {
     vcmpps(k1 | k1, zmm1, f32(__builtin_inff()), kLtOQ);
     kortestw(k1, k1);
     jnz(bail_, T_NEAR);
-    auto coefficient = [&](double v) { return ptr[rip + pooled(std::bit_cast<uint64_t>(v), 8)]; };
-    widen_and_reduce(A, vm::k2OverPi, vm::kPio2a, vm::kPio2b, vm::kPio2c);
+    widen(A);
+    reduce(vm::k2OverPi, vm::kPio2a, vm::kPio2b, vm::kPio2c);
     both([&](Half& h) { vmulpd(h.z, h.r, h.r); });  // z
     bool quarters[2] = {false, false};
     for (const auto& o : outs) quarters[o.second & 1] = true;
@@ -613,8 +715,8 @@ class Generator : public Xbyak::CodeGenerator {
       // sin x and cos x: every lane needs both polynomials once (the parity of its quadrant
       // picks which one each result uses), so both are computed unmasked: sine-form
       // (1 + z S) r into p and cosine-form 1 + z C into q.
-      both([&](Half& h) { vbroadcastsd(h.p, coefficient(vm::kSinCoeffs[0])); });
-      both([&](Half& h) { vbroadcastsd(h.q, coefficient(vm::kCosCoeffsNegated[0])); });
+      both([&](Half& h) { vbroadcastsd(h.p, m64(vm::kSinCoeffs[0])); });
+      both([&](Half& h) { vbroadcastsd(h.q, m64(vm::kCosCoeffsNegated[0])); });
       for (size_t i = 1; i < std::size(vm::kSinCoeffs); ++i) {
         both([&](Half& h) { vmulpd(h.p, h.p, h.z); });
         both([&](Half& h) { vmulpd(h.q, h.q, h.z); });
@@ -644,13 +746,13 @@ class Generator : public Xbyak::CodeGenerator {
       });
       both([&](Half& h) { vptestmq(h.odd, h.q, i64(1)); });  // odd quadrants: the cosine
       both([&](Half& h) { vptestnmq(h.even, h.q, i64(1)); });
-      both([&](Half& h) { vbroadcastsd(h.p, coefficient(vm::kSinCoeffs[0])); });
-      both([&](Half& h) { vbroadcastsd(h.p | h.odd, coefficient(vm::kCosCoeffsNegated[0])); });
+      both([&](Half& h) { vbroadcastsd(h.p, m64(vm::kSinCoeffs[0])); });
+      both([&](Half& h) { vbroadcastsd(h.p | h.odd, m64(vm::kCosCoeffsNegated[0])); });
       // Each step's coefficient chosen into zmm14/15 off the chain (masked adds into p
       // would make Horner's chain three dependent ops a step instead of two).
       for (size_t i = 1; i < std::size(vm::kSinCoeffs); ++i) {
-        both([&](Half& h) { vbroadcastsd(h.c, coefficient(vm::kSinCoeffs[i])); });
-        both([&](Half& h) { vbroadcastsd(h.c | h.odd, coefficient(vm::kCosCoeffsNegated[i])); });
+        both([&](Half& h) { vbroadcastsd(h.c, m64(vm::kSinCoeffs[i])); });
+        both([&](Half& h) { vbroadcastsd(h.c | h.odd, m64(vm::kCosCoeffsNegated[i])); });
         both([&](Half& h) { vmulpd(h.p, h.p, h.z); });
         both([&](Half& h) { vaddpd(h.p, h.p, h.c); });
       }
@@ -683,6 +785,13 @@ class Generator : public Xbyak::CodeGenerator {
   std::vector<Pooled> pool_;
   std::deque<Xbyak::Label> pool_labels_;
 };
+
+// pow's exponent register when it is a constant with a finite float value: the kernel
+// bakes the value in (and Cache's key holds it).
+bool baked_exponent(const Tape& t, const Instr& in) {
+  return in.b >= 0 && in.b < static_cast<int>(t.constants().size()) &&
+         std::isfinite(static_cast<float>(t.constants()[in.b]));
+}
 
 bool reads_before_writes(const Tape& t) {
   const int nconst = static_cast<int>(t.constants().size());
@@ -774,7 +883,9 @@ std::unique_ptr<Kernel> compile(const Tape& t) {
   bool trig = false;
   for (const Instr& in : t.code) {
     if (!compiled_op(in.op, std::is_same_v<T, float>)) return nullptr;
-    trig |= in.op == Op::Sin || in.op == Op::Cos;  // (exp never goes back to the lane loops)
+    if (in.op == Op::PowRaw && !baked_exponent(t, in)) return nullptr;
+    // (exp never goes back to the lane loops; pow does for bases <= 0, Inf and NaN)
+    trig |= in.op == Op::Sin || in.op == Op::Cos || in.op == Op::PowRaw;
   }
   // A batch with a sin/cos argument beyond 2^20 goes back to the lane loops, which then read
   // the registers the compiled code may have written: not with registers read before the
@@ -811,6 +922,13 @@ template std::unique_ptr<Kernel> compile<double>(const Tape&);
 
 namespace {
 
+// The value of a constant register that a kernel bakes in: pow's exponent.
+bool baked(const Tape& t, const Instr& in, double& value) {
+  if (in.op != Op::PowRaw || in.b < 0 || in.b >= static_cast<int>(t.constants().size())) return false;
+  value = t.constants()[in.b];
+  return true;
+}
+
 // CRC32-C of the code's fields in three independent chains (the samplers hash every leaf's
 // pruned tape: this is a few cycles per instruction). Only called where supported(), i.e.
 // on CPUs with SSE4.2.
@@ -823,6 +941,7 @@ __attribute__((target("sse4.2"))) uint64_t hash_of(const Tape& t) {
     h0 = __builtin_ia32_crc32di(h0, pack(static_cast<int32_t>(in.op), in.dst));
     h1 = __builtin_ia32_crc32di(h1, pack(in.a, in.b));
     h2 = __builtin_ia32_crc32di(h2, pack(in.c, in.guard));
+    if (double e; baked(t, in, e)) h0 = __builtin_ia32_crc32di(h0, std::bit_cast<uint64_t>(e));
   }
   for (int32_t r : t.x_regs) h0 = __builtin_ia32_crc32di(h0, static_cast<uint32_t>(r));
   for (int32_t r : t.s_in_regs) h1 = __builtin_ia32_crc32di(h1, static_cast<uint32_t>(r));
@@ -835,16 +954,22 @@ bool same(const Key& k, const Tape& t) {
   if (k.code.size() != t.code.size() || k.f_reg != t.f_reg || k.num_regs != t.num_regs || k.x_regs != t.x_regs ||
       k.s_in_regs != t.s_in_regs || k.s_out_regs != t.s_out_regs)
     return false;
+  size_t j = 0;
   for (size_t i = 0; i < k.code.size(); ++i) {
     const Instr &x = k.code[i], &y = t.code[i];
     if (x.op != y.op || x.dst != y.dst || x.a != y.a || x.b != y.b || x.c != y.c || x.guard != y.guard) return false;
+    if (double e; baked(t, y, e) && !(j < k.baked.size() && std::bit_cast<uint64_t>(k.baked[j++]) == std::bit_cast<uint64_t>(e)))
+      return false;
   }
-  return true;
+  return j == k.baked.size();
 }
 
 template <class Key>
 Key key_of(const Tape& t) {
-  return {t.code, t.x_regs, t.s_in_regs, t.s_out_regs, t.f_reg, t.num_regs};
+  Key k{t.code, t.x_regs, t.s_in_regs, t.s_out_regs, t.f_reg, t.num_regs, {}};
+  for (const Instr& in : t.code)
+    if (double e; baked(t, in, e)) k.baked.push_back(e);
+  return k;
 }
 
 // The kernels compiled so far in this process, for each T. Emptied when it reaches

@@ -10,7 +10,8 @@
 //
 // Compiled: straight-line tapes of the arithmetic, comparison, select, R-function and check
 // ops (what small models and the samplers' pruned leaf tapes are made of), and in float sin,
-// cos and exp (vec_math.h's polynomials, instruction for instruction) and UnionHypot. A tape with any other op
+// cos, exp and pow with a constant exponent (vec_math.h's polynomials and products,
+// instruction for instruction) and UnionHypot. A tape with any other op
 // (other transcendental functions, native calls, array loads, loops) runs in the lane loops
 // as before.
 //
@@ -54,8 +55,8 @@ std::unique_ptr<Kernel> compile(const Tape& tape);
 // points in all (compiling costs about as much as interpreting a few thousand points), so
 // one-off evaluations and the many short-lived tapes of a large model's tiles stay
 // interpreted. Compiled kernels are also kept process-wide (they read constants from the
-// register file, so they depend on the code only): the evaluators of other threads and of
-// later samplings of the same model take them from there.
+// register file, so they depend on the code and the few constants they bake in): the
+// evaluators of other threads and of later samplings of the same model take them from there.
 template <class T>
 class Cache {
  public:
@@ -65,12 +66,14 @@ class Cache {
   // The kernel for `tape`, about to be run on n points; nullptr: interpret it.
   const Kernel* find(const Tape& tape, size_t n);
 
-  // What a kernel depends on: the code and the registers it reads and writes.
+  // What a kernel depends on: the code, the registers it reads and writes, and the
+  // constants it bakes in (pow's exponents: the code for x^3 is three products).
   struct Key {
     std::vector<Instr> code;
     std::vector<int32_t> x_regs, s_in_regs, s_out_regs;
     int32_t f_reg = -1;
     int num_regs = 0;
+    std::vector<double> baked;
   };
 
  private:

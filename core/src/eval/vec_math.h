@@ -322,6 +322,62 @@ HFX_VM void log_lanes(const float* a, float* d, int n, int nv, bool decimal, Sca
   p.apply(d);
 }
 
+// A small integer exponent shared by the lanes of a batch (a superellipsoid's x^4, a
+// blend's x^3: pow's exponent is usually a constant): x^k as products in double by the
+// binary method (x^2 exact, each further product one rounding), at most kPowIntMax so that
+// every positive float's power stays within double's normal range. Its error is below
+// e^(k ln x)'s and it costs a few multiplications instead of a log and an exp.
+constexpr int kPowIntMax = 8;
+
+// Whether b[i] is the same integer k, 1 <= |k| <= kPowIntMax, for every i < n.
+HFX_VM bool uniform_small_int(const float* b, int n, int& k) {
+  if (n <= 0) return false;
+  const uint32_t first = bits(b[0]);
+  uint32_t differ = 0;
+  for (int i = 0; i < n; ++i) differ |= bits(b[i]) ^ first;
+  const float e = b[0];
+  if (differ != 0 || !(__builtin_fabsf(e) <= kPowIntMax) || e != __builtin_truncf(e) || e == 0.0f) return false;
+  k = static_cast<int>(e);
+  return true;
+}
+
+// x^M by the binary method in double, 1 <= M <= kPowIntMax.
+template <int M>
+HFX_VM double pow_int_d(double x) {
+  double r = 1.0, base = x;
+  bool first = true;
+#pragma GCC unroll 8
+  for (int e = M; e != 0; e >>= 1) {
+    if (e & 1) r = first ? base : r * base, first = false;
+    if (e > 1) base = base * base;
+  }
+  return r;
+}
+
+// d[i] = a[i]^k (1/a[i]^|k| for k < 0) for the uniform_small_int exponent k.
+template <int M>
+HFX_VM void pow_int_loop(const float* a, float* d, int nv, bool reciprocal) {
+  if (reciprocal) {
+    for (int i = 0; i < nv; ++i) d[i] = to_float(1.0 / pow_int_d<M>(a[i]));
+  } else {
+    for (int i = 0; i < nv; ++i) d[i] = to_float(pow_int_d<M>(a[i]));
+  }
+}
+HFX_VM void pow_int_lanes(const float* a, float* d, int nv, int k) {
+  const bool reciprocal = k < 0;
+  switch (reciprocal ? -k : k) {
+    case 1: pow_int_loop<1>(a, d, nv, reciprocal); break;
+    case 2: pow_int_loop<2>(a, d, nv, reciprocal); break;
+    case 3: pow_int_loop<3>(a, d, nv, reciprocal); break;
+    case 4: pow_int_loop<4>(a, d, nv, reciprocal); break;
+    case 5: pow_int_loop<5>(a, d, nv, reciprocal); break;
+    case 6: pow_int_loop<6>(a, d, nv, reciprocal); break;
+    case 7: pow_int_loop<7>(a, d, nv, reciprocal); break;
+    default: pow_int_loop<8>(a, d, nv, reciprocal); break;
+  }
+}
+static_assert(kPowIntMax == 8, "pow_int_lanes has a case for each exponent");
+
 // d[i] = pow(a[i], b[i]), and `scalar(a[i], b[i])` (powf, with its special values) where
 // the base is not log_regular or the exponent not finite.
 template <class Scalar>
@@ -331,7 +387,9 @@ HFX_VM void pow_lanes(const float* a, const float* b, float* d, int n, int nv, S
   if (count_irregular(n, regular) != 0)
     for (int i = 0; i < n; ++i)
       if (!regular(i)) p.value[p.count] = scalar(a[i], b[i]), p.lane[p.count++] = i;
-  if (count_beyond(b, n, kPowSmallY) == 0) {  // the usual exponents: no clamp needed
+  if (int k = 0; uniform_small_int(b, n, k)) {
+    pow_int_lanes(a, d, nv, k);
+  } else if (count_beyond(b, n, kPowSmallY) == 0) {  // the usual exponents: no clamp needed
     for (int i = 0; i < nv; ++i) d[i] = pow_small_f(a[i], b[i]);
   } else {
     for (int i = 0; i < nv; ++i) d[i] = pow_f(a[i], b[i]);
