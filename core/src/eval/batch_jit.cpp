@@ -108,6 +108,11 @@ class Generator : public Xbyak::CodeGenerator {
       and_(ebx, ~15);
       test(ebx, ebx);
       jle(done, T_NEAR);
+      if (trig) {
+        bool sincos_op = false;
+        for (int p = b; p < e; ++p) sincos_op |= t_.code[order_[p]].op == Op::Sin || t_.code[order_[p]].op == Op::Cos;
+        if (sincos_op) load_sincos_coefficients();
+      }
       L(loop);
       if (checks || trig) lane_mask();
       if (trig) {
@@ -746,13 +751,12 @@ class Generator : public Xbyak::CodeGenerator {
       });
       both([&](Half& h) { vptestmq(h.odd, h.q, i64(1)); });  // odd quadrants: the cosine
       both([&](Half& h) { vptestnmq(h.even, h.q, i64(1)); });
-      both([&](Half& h) { vbroadcastsd(h.p, m64(vm::kSinCoeffs[0])); });
-      both([&](Half& h) { vbroadcastsd(h.p | h.odd, m64(vm::kCosCoeffsNegated[0])); });
-      // Each step's coefficient chosen into zmm14/15 off the chain (masked adds into p
-      // would make Horner's chain three dependent ops a step instead of two).
+      // Each step's coefficient chosen by one blend of the two held in registers
+      // (load_sincos_coefficients), into zmm14/15 off the chain (masked adds into p would
+      // make Horner's chain three dependent ops a step instead of two).
+      both([&](Half& h) { vblendmpd(h.p | h.odd, sin_coefficient(0), cos_coefficient(0)); });
       for (size_t i = 1; i < std::size(vm::kSinCoeffs); ++i) {
-        both([&](Half& h) { vbroadcastsd(h.c, m64(vm::kSinCoeffs[i])); });
-        both([&](Half& h) { vbroadcastsd(h.c | h.odd, m64(vm::kCosCoeffsNegated[i])); });
+        both([&](Half& h) { vblendmpd(h.c | h.odd, sin_coefficient(i), cos_coefficient(i)); });
         both([&](Half& h) { vmulpd(h.p, h.p, h.z); });
         both([&](Half& h) { vaddpd(h.p, h.p, h.c); });
       }
@@ -760,6 +764,21 @@ class Generator : public Xbyak::CodeGenerator {
       both([&](Half& h) { vaddpd(h.p, h.p, d64(1.0)); });
       both([&](Half& h) { vmulpd(h.p | h.even, h.p, h.r); });  // v = u * (odd ? 1 : r)
       store_sincos(&Half::q, &Half::p, dst);
+    }
+  }
+
+  // The lone sin/cos polynomials' coefficients, both sets, in zmm16-29 (free in the vector
+  // math's loops, which keep no tape values in registers): a blend picks a lane's, where
+  // two broadcasts from memory (one masked) cost a third of the time of a sine.
+  static constexpr int kCoefficientRegs = 16;
+  Zmm sin_coefficient(size_t i) const { return Zmm(kCoefficientRegs + 2 * static_cast<int>(i)); }
+  Zmm cos_coefficient(size_t i) const { return Zmm(kCoefficientRegs + 2 * static_cast<int>(i) + 1); }
+  void load_sincos_coefficients() {
+    namespace vm = batch_jit_math::vm;
+    static_assert(kCoefficientRegs + 2 * std::size(vm::kSinCoeffs) <= 32);
+    for (size_t i = 0; i < std::size(vm::kSinCoeffs); ++i) {
+      vbroadcastsd(sin_coefficient(i), m64(vm::kSinCoeffs[i]));
+      vbroadcastsd(cos_coefficient(i), m64(vm::kCosCoeffsNegated[i]));
     }
   }
 
