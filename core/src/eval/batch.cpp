@@ -113,11 +113,18 @@ void BatchEvaluator<T>::eval_pruned(const Tape& t, size_t n, const T* const* x, 
     ready_regs_ = t.num_regs;
   }
   const jit::Kernel* kernel = jit_ ? jit_->find(t, n) : nullptr;
+  const bool direct_x = kernel && kernel->direct_x;
+  x_batch_.resize(static_cast<size_t>(t.x_dim));
   BatchLanes<T> lanes{regs_, err_.data(), msg_.data(), mask_.data(), loop_pc_.data(), loop_saved_.data(),
-                      call_.get(), kernel ? kernel->fn : nullptr, f, s_out, errors, messages, 0};
+                      call_.get(), kernel ? kernel->fn : nullptr, direct_x ? x_batch_.data() : nullptr,
+                      f, s_out, errors, messages, 0};
   for (size_t start = 0; start < n; start += kLanes) {
     int m = static_cast<int>(std::min<size_t>(kLanes, n - start));
-    for (int i = 0; i < t.x_dim; ++i) std::copy_n(x[i] + start, m, &regs_[t.x_regs[i] * kLanes]);
+    if (direct_x) {  // the kernel reads them (and copies them in if it hands the batch back)
+      for (int i = 0; i < t.x_dim; ++i) x_batch_[i] = x[i] + start;
+    } else {
+      for (int i = 0; i < t.x_dim; ++i) std::copy_n(x[i] + start, m, &regs_[t.x_regs[i] * kLanes]);
+    }
     for (int i = 0; i < t.s_dim; ++i) {
       T* r = &regs_[t.s_in_regs[i] * kLanes];
       if (s_in) std::copy_n(s_in[i] + start, m, r);

@@ -62,6 +62,8 @@ enum : uint8_t {
 using Xbyak::Opmask;
 using Xbyak::Zmm;
 
+bool reads_before_writes(const Tape& t);
+
 template <class T>
 class Generator : public Xbyak::CodeGenerator {
  public:
@@ -72,11 +74,22 @@ class Generator : public Xbyak::CodeGenerator {
   // Writes into `buffer` (bytes long, ordinary memory; CodeArena makes it executable).
   Generator(const Tape& t, size_t bytes, uint8_t* buffer)
       : CodeGenerator(bytes, buffer), t_(t), nconst_(static_cast<int>(t.constants().size())) {
+    direct_x_ = true;
     for (const Instr& in : t.code) {
       trig_ |= is_trig(in.op);
       if (in.op == Op::UnionHypot) scratch_ = 4;
+      if (in.dst >= 0 && !is_check(in.op) && x_index(in.dst) >= 0) direct_x_ = false;
     }
+    if (x_index(t.f_reg) >= 0) direct_x_ = false;
+    for (int r : t.s_out_regs)
+      if (x_index(r) >= 0) direct_x_ = false;
+    // The padding lanes past n read zeros from the caller's arrays, where the lane loops
+    // compute on what the x registers held: seen next batch through a register read before
+    // the tape writes it.
+    if (reads_before_writes(t)) direct_x_ = false;
   }
+  // Whether the code reads x from the caller's arrays (Kernel::direct_x).
+  bool direct_x() const { return direct_x_; }
 
   void generate() {
     schedule();
@@ -84,7 +97,8 @@ class Generator : public Xbyak::CodeGenerator {
     bool checks = false;
     for (const Instr& in : t_.code) checks |= (op_info(in.op).flags & kOpErr) && in.guard != kGuardNever;
 
-    // rdi: register file, rsi: err, edx: n. r8/r9: this vector's lanes of both;
+    // rdi: register file, rsi: err, edx: n, rcx (then r12): the x arrays. r8/r9: this
+    // vector's lanes of the register file and err; r13: its byte offset in the x arrays;
     // r10d: lanes left; eax: any error; k7: the lanes < n of this vector.
     // Runs of sin/cos get loops of their own over the batch (their long dependency chains
     // overlap only across independent vectors); the ops between them, loops through the
@@ -93,6 +107,10 @@ class Generator : public Xbyak::CodeGenerator {
     // compute too (kPad): in double the last vector would otherwise leave 8 of them, and a
     // tape that reads a register before writing it would see other stale lanes next batch.
     push(rbx);
+    push(r12);
+    push(r13);
+    push(r14);
+    mov(r12, rcx);
     xor_(eax, eax);
     std::fill(cursor_.begin(), cursor_.end(), 0);
     const int size = static_cast<int>(t_.code.size());
@@ -104,6 +122,7 @@ class Generator : public Xbyak::CodeGenerator {
       mov(r8, rdi);
       mov(r9, rsi);
       mov(r10d, edx);
+      xor_(r13d, r13d);
       lea(ebx, ptr[rdx + 15]);
       and_(ebx, ~15);
       test(ebx, ebx);
@@ -114,7 +133,7 @@ class Generator : public Xbyak::CodeGenerator {
         if (sincos_op) load_sincos_coefficients();
       }
       L(loop);
-      if (checks || trig) lane_mask();
+      if (checks || trig || direct_x_) lane_mask();
       if (trig) {
         // sin and cos of one operand share its range reduction
         std::vector<uint8_t> done_op(e - b, 0);
@@ -147,6 +166,7 @@ class Generator : public Xbyak::CodeGenerator {
           if (holds_[z] >= 0 && dirty_[z]) store(holds_[z], z);
       }
       add(r8, 64);
+      add(r13, 64);
       add(r9, kWidth * 4);
       sub(r10d, kWidth);
       sub(ebx, kWidth);
@@ -154,15 +174,11 @@ class Generator : public Xbyak::CodeGenerator {
       L(done);
       b = e;
     }
-    pop(rbx);
-    vzeroupper();
-    ret();
+    epilogue();
     if (trig_) {
-      L(bail_);  // a sin/cos argument beyond 2^20: the lane loops run the batch
+      L(bail_);  // a sin/cos argument beyond 2^20, ...: the lane loops run the batch
       mov(eax, 2);
-      pop(rbx);
-      vzeroupper();
-      ret();
+      epilogue();
     }
 
     align(64);
@@ -261,6 +277,19 @@ class Generator : public Xbyak::CodeGenerator {
     }
     std::stable_sort(order_.begin(), order_.end(), [&](int x, int y) { return group[x] < group[y]; });
   }
+  void epilogue() {
+    pop(r14);
+    pop(r13);
+    pop(r12);
+    pop(rbx);
+    vzeroupper();
+    ret();
+  }
+  int x_index(int r) const {
+    for (size_t i = 0; i < t_.x_regs.size(); ++i)
+      if (t_.x_regs[i] == r) return static_cast<int>(i);
+    return -1;
+  }
   // k7: the lanes of this vector below n (r10d lanes are left; none in the padding).
   void lane_mask() {
     mov(r11d, kWidth);
@@ -274,7 +303,12 @@ class Generator : public Xbyak::CodeGenerator {
     kmovw(k7, ecx);
   }
   void load(const Zmm& z, int r) {
-    if (r < nconst_) {  // constants: every lane holds the value; read one
+    if (const int i = direct_x_ ? x_index(r) : -1; i >= 0) {
+      // from the caller's array: lanes past n masked off (zeros, and no fault past its end)
+      mov(r14, ptr[r12 + static_cast<int64_t>(i) * 8]);
+      if constexpr (kFloat) vmovups(z | k7 | T_z, ptr[r14 + r13]);
+      else vmovupd(z | k7 | T_z, ptr[r14 + r13]);
+    } else if (r < nconst_) {  // constants: every lane holds the value; read one
       if constexpr (kFloat) vbroadcastss(z, ptr[rdi + static_cast<int64_t>(r) * kStride]);
       else vbroadcastsd(z, ptr[rdi + static_cast<int64_t>(r) * kStride]);
     } else if constexpr (kFloat) {
@@ -796,6 +830,7 @@ class Generator : public Xbyak::CodeGenerator {
   int pinned_[32];                      // an operand of the op at this pc
   Xbyak::Label sign_, abs_, one_, minus_one_, zero_, eps_, dbl_max_, ok_, bail_;
   bool trig_ = false;
+  bool direct_x_ = false;
   int scratch_ = 2;  // zmm0, zmm1; zmm0-3 with UnionHypot (the sin/cos loops use zmm0-15)
   struct Pooled {
     uint64_t bits;
@@ -920,6 +955,7 @@ std::unique_ptr<Kernel> compile(const Tape& t) {
     auto k = std::make_unique<Kernel>();
     k->fn = reinterpret_cast<Kernel::Fn>(const_cast<void*>(code));
     k->code_bytes = gen.getSize();
+    k->direct_x = gen.direct_x();
     return k;
   } catch (const Xbyak::Error&) {
     return nullptr;  // the lane loops run it

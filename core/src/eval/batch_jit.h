@@ -30,15 +30,21 @@
 
 namespace hfx::jit {
 
-// The machine code of one tape: fn(regs, err, n) runs a batch of n lanes over the register
-// file (x and s already in their registers, constants broadcast in theirs) and writes F and
-// s[] to theirs; err[i] (kBatchOk on entry) gets the pc of the first check that failed in
-// lane i < n. Returns 1 (bit 0) if any lane failed; 2 if a sin/cos argument is beyond the
-// vector math's range (2^20) in some lane < n: the batch is then run by the lane loops.
+// The machine code of one tape: fn(regs, err, n, x) runs a batch of n lanes over the
+// register file (s already in their registers, constants broadcast in theirs; x too unless
+// direct_x) and writes F and s[] to theirs; err[i] (kBatchOk on entry) gets the pc of the
+// first check that failed in lane i < n. Returns 1 (bit 0) if any lane failed; 2 if a
+// sin/cos argument is beyond the vector math's range (2^20) or a pow base is not positive
+// and finite in some lane < n: the batch is then run by the lane loops.
+// direct_x: the kernel reads x[i][0, n) from x (the batch's coordinate arrays) instead of
+// the x registers, which then need not be filled (but must be, for the lane loops, when it
+// returns 2); true when the tape never writes an x register nor returns one as F or s[],
+// and reads no register before writing it.
 struct Kernel {
-  using Fn = int (*)(void* regs, int32_t* err, int n);
+  using Fn = int (*)(void* regs, int32_t* err, int n, const void* const* x);
   Fn fn = nullptr;           // in the process's code arena (batch_jit.cpp), never freed
   size_t code_bytes = 0;
+  bool direct_x = false;
 };
 
 // Whether this build and CPU compile tapes (x86-64 with AVX-512 F/DQ/BW/VL and xbyak).

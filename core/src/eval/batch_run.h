@@ -9,6 +9,7 @@
 // baseline callers too (tests/simd_symbols.sh checks the objects define none). Hence plain
 // loops, no std::vector, and the lane-by-lane ops called out of line in batch.cpp.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
 
@@ -77,7 +78,7 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
   uint8_t* mask = s.mask;
   for (int i = 0; i < nv; ++i) err[i] = kBatchOk;
   if (s.jit) {  // the whole tape as machine code (batch_jit.h)
-    const int outcome = s.jit(R, err, n);
+    const int outcome = s.jit(R, err, n, reinterpret_cast<const void* const*>(s.x));
     if (!(outcome & 2)) {
       if (outcome & 1)
         for (int i = 0; i < n; ++i)
@@ -85,7 +86,9 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
       finish(t, n, s);
       return;
     }
-    for (int i = 0; i < nv; ++i) err[i] = kBatchOk;  // 2: a sin/cos argument beyond 2^20
+    for (int i = 0; i < nv; ++i) err[i] = kBatchOk;  // 2: a sin/cos argument beyond 2^20, ...
+    if (s.x)  // the lane loops read x from the registers
+      for (int i = 0; i < t.x_dim; ++i) std::copy_n(s.x[i], n, R + t.x_regs[i] * kLanes);
   }
   for (int i = 0; i < nv; ++i) mask[i] = i < n;
   const T eps = static_cast<T>(kEps);
