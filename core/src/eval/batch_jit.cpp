@@ -3,6 +3,7 @@
 // registers are full, the value used furthest ahead goes back to its register-file slot).
 #include "batch_jit.h"
 
+#include <algorithm>
 #include <bit>
 #include <climits>
 #include <cmath>
@@ -112,9 +113,15 @@ class Generator : public Xbyak::CodeGenerator {
     push(r14);
     mov(r12, rcx);
     xor_(eax, eax);
+    kxorw(k6, k6, k6);  // the lanes < n with a NaN in F or s[]
     std::fill(cursor_.begin(), cursor_.end(), 0);
     const int size = static_cast<int>(t_.code.size());
-    for (int b = 0; b < size;) {
+    const bool ends_in_math = is_trig(t_.code[order_[size - 1]].op);
+    for (int b = 0; b < size + ends_in_math;) {
+      if (b == size) {  // a loop of its own for the NaN test of the outputs
+        emit_output_check_loop();
+        break;
+      }
       const bool trig = is_trig(t_.code[order_[b]].op);
       int e = b;
       while (e < size && is_trig(t_.code[order_[e]].op) == trig) ++e;
@@ -133,7 +140,7 @@ class Generator : public Xbyak::CodeGenerator {
         if (sincos_op) load_sincos_coefficients();
       }
       L(loop);
-      if (checks || trig || direct_x_) lane_mask();
+      if (checks || trig || direct_x_ || e == size) lane_mask();
       if (trig) {
         // sin and cos of one operand share its range reduction
         std::vector<uint8_t> done_op(e - b, 0);
@@ -164,6 +171,7 @@ class Generator : public Xbyak::CodeGenerator {
         for (int pos = b; pos < e; ++pos) emit(pos);
         for (int z = scratch_; z < 32; ++z)  // values read after the run, still in registers
           if (holds_[z] >= 0 && dirty_[z]) store(holds_[z], z);
+        if (e == size) check_outputs();
       }
       add(r8, 64);
       add(r13, 64);
@@ -174,6 +182,11 @@ class Generator : public Xbyak::CodeGenerator {
       L(done);
       b = e;
     }
+    Xbyak::Label clean;
+    kortestw(k6, k6);
+    jz(clean);
+    or_(eax, 4);
+    L(clean);
     epilogue();
     if (trig_) {
       L(bail_);  // a sin/cos argument beyond 2^20, ...: the lane loops run the batch
@@ -276,6 +289,39 @@ class Generator : public Xbyak::CodeGenerator {
       group[pc] = is_trig(in.op) ? 2 * level - 1 : 2 * level;
     }
     std::stable_sort(order_.begin(), order_.end(), [&](int x, int y) { return group[x] < group[y]; });
+  }
+  // k6 |= the lanes < n (k7) where F or an s[] is NaN, from the zmm holding each or its
+  // register (zmm0 as scratch): finish() then skips its own scan when none is.
+  void check_outputs() {
+    std::vector<int> outs = {t_.f_reg};
+    outs.insert(outs.end(), t_.s_out_regs.begin(), t_.s_out_regs.end());
+    for (size_t i = 0; i < outs.size(); ++i) {
+      const int r = outs[i];
+      if (r < 0 || std::find(outs.begin(), outs.begin() + i, r) != outs.begin() + i) continue;
+      Zmm z = zmm0;
+      if (where_.empty() || where_[r] < 0) load(zmm0, r);
+      else z = Zmm(where_[r]);
+      vcmp(k1 | k7, z, z, kUnordQ);
+      korw(k6, k6, k1);
+    }
+  }
+  // The output check as a loop over the batch (when the tape ends in a vector-math run).
+  void emit_output_check_loop() {
+    std::fill(where_.begin(), where_.end(), -1);
+    Xbyak::Label loop, done;
+    mov(r8, rdi);
+    mov(r10d, edx);
+    xor_(r13d, r13d);
+    test(r10d, r10d);
+    jle(done, T_NEAR);
+    L(loop);
+    lane_mask();
+    check_outputs();
+    add(r8, 64);
+    add(r13, 64);
+    sub(r10d, kWidth);
+    jg(loop, T_NEAR);
+    L(done);
   }
   void epilogue() {
     pop(r14);

@@ -33,9 +33,10 @@ namespace hfx::jit {
 // The machine code of one tape: fn(regs, err, n, x) runs a batch of n lanes over the
 // register file (s already in their registers, constants broadcast in theirs; x too unless
 // direct_x) and writes F and s[] to theirs; err[i] (kBatchOk on entry) gets the pc of the
-// first check that failed in lane i < n. Returns 1 (bit 0) if any lane failed; 2 if a
-// sin/cos argument is beyond the vector math's range (2^20) or a pow base is not positive
-// and finite in some lane < n: the batch is then run by the lane loops.
+// first check that failed in lane i < n. Returns bit 0 (1) if any lane failed, bit 2 (4)
+// if F or an s[] is NaN in some lane < n; 2 if a sin/cos argument is beyond the vector
+// math's range (2^20) or a pow base is not positive and finite in some lane < n: the batch
+// is then run by the lane loops.
 // direct_x: the kernel reads x[i][0, n) from x (the batch's coordinate arrays) instead of
 // the x registers, which then need not be filled (but must be, for the lane loops, when it
 // returns 2); true when the tape never writes an x register nor returns one as F or s[],

@@ -58,7 +58,7 @@ namespace hfx::HFX_BATCH_NS {
   }
 
 template <class T>
-void finish(const Tape& t, int n, BatchLanes<T>& s);
+void finish(const Tape& t, int n, BatchLanes<T>& s, bool clean = false);
 
 // The elementwise loops run over nv = n rounded up to a multiple of kPad lanes, so that
 // they have no remainder loop at any vector width; the padding lanes compute on stale
@@ -83,7 +83,7 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
       if (outcome & 1)
         for (int i = 0; i < n; ++i)
           if (err[i] != kBatchOk) msg[i] = check_message(t, err[i]);
-      finish(t, n, s);
+      finish(t, n, s, (outcome & 5) == 0);  // neither an error nor a NaN output: copy
       return;
     }
     for (int i = 0; i < nv; ++i) err[i] = kBatchOk;  // 2: a sin/cos argument beyond 2^20, ...
@@ -295,18 +295,21 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
 
 // The batch's results: a point whose F or s[] is NaN gets kBatchNaN, an error point F = 0
 // and s = 0. Whole-array passes with selects (no per-lane branches), so they vectorise; a
-// batch without any error or NaN (the usual case) is copied out plainly.
+// batch without any error or NaN (the usual case) is copied out plainly. `clean`: the
+// caller knows there is none (a compiled kernel tests its outputs as it computes them).
 template <class T>
-void finish(const Tape& t, int n, BatchLanes<T>& s) {
+void finish(const Tape& t, int n, BatchLanes<T>& s, bool clean) {
   constexpr int kLanes = BatchLanes<T>::kLanes;
   const T* R = s.regs;
   int32_t* e = s.err;
   const T* fr = R + t.f_reg * kLanes;
   int bad = 0;  // an int: see fail_where
-  for (int k = 0; k < n; ++k) bad |= (e[k] != kBatchOk || std::isnan(fr[k])) ? 1 : 0;
-  for (int i = 0; i < t.s_dim; ++i) {
-    const T* sr = R + t.s_out_regs[i] * kLanes;
-    for (int k = 0; k < n; ++k) bad |= std::isnan(sr[k]) ? 1 : 0;
+  if (!clean) {
+    for (int k = 0; k < n; ++k) bad |= (e[k] != kBatchOk || std::isnan(fr[k])) ? 1 : 0;
+    for (int i = 0; i < t.s_dim; ++i) {
+      const T* sr = R + t.s_out_regs[i] * kLanes;
+      for (int k = 0; k < n; ++k) bad |= std::isnan(sr[k]) ? 1 : 0;
+    }
   }
   T* f = s.f + s.start;
   if (!bad) {
