@@ -247,6 +247,11 @@ TEST(Jit, VectorMathAtItsLimitsBitIdenticalToLaneLoops) {
   for (const char* body : {"m = exp(x[1] * 1000) - exp(x[2] * 30) + exp(-x[3]);",
                            "m = sin(x[1] * 100) * cos(x[1] * 100) - cos(x[2]) + sin(x[3] * 4e5);",
                            "m = exp(sin(x[1] * 3)) - cos(exp(x[2]));",
+                           // lone sin/cos in twos (mixed kinds), an odd one out, and one that
+                           // reads the result of the one before it in the same loop
+                           "m = sin(x[1] * 3) + cos(x[2] * 5) - sin(x[3] * 0.5) * cos(sin(x[1]));",
+                           "m = cos(sin(x[1] * 2)) * x[2] + sin(x[3]) - cos(x[3] * 9) + cos(x[2] * 4e4);",
+                           "m = cos(sin(x[1] * 2)) * x[2];",
                            // exponents 4/3, 4, 3; 1, 8, 8; 1, 40, 40 twice (beyond e^200 and e^-200: the clamp);
                            // 0.8, 10, 12.5; -4, -8, 2
                            "array c[3]; c = [0.5, 0, 0]; m = hfSuperell(x, c, 1, 2, 3, 0.5, 1.5);",

@@ -11,6 +11,7 @@
 #include <mutex>
 #include <cstring>
 #include <limits>
+#include <span>
 #include <type_traits>
 
 #include "hfx/batch.h"
@@ -142,12 +143,18 @@ class Generator : public Xbyak::CodeGenerator {
       L(loop);
       if (checks || trig || direct_x_ || e == size) lane_mask();
       if (trig) {
-        // sin and cos of one operand share its range reduction
+        // sin and cos of one operand share its range reduction; lone ones go in twos
         std::vector<uint8_t> done_op(e - b, 0);
+        std::vector<Lone> lone;  // at most one waiting for a partner
+        auto flush = [&]() {
+          if (!lone.empty()) lone_sincos(lone);
+          lone.clear();
+        };
         for (int p = b; p < e; ++p) {
           if (done_op[p - b]) continue;
           const Instr& math = t_.code[order_[p]];
           if (math.op == Op::Exp || math.op == Op::PowRaw) {
+            flush();
             load(zmm14, math.a);
             if (math.op == Op::Exp) exp_f(zmm14, math.dst);
             else pow_f(zmm14, math.dst, static_cast<float>(t_.constants()[math.b]));
@@ -162,9 +169,18 @@ class Generator : public Xbyak::CodeGenerator {
             done_op[q - b] = 1;
             outs.push_back({in.dst, in.op == Op::Cos ? 1 : 0});
           }
+          if (outs.size() == 1) {
+            // with the waiting one, unless it computes this one's operand
+            if (!lone.empty() && lone[0].dst == a) flush();
+            lone.push_back({a, outs[0].first, outs[0].second});
+            if (lone.size() == 2) flush();
+            continue;
+          }
+          flush();
           load(zmm14, a);
           sincos(zmm14, outs);
         }
+        flush();
       } else {
         for (int z = 0; z < 32; ++z) holds_[z] = -1, dirty_[z] = false, pinned_[z] = -1;
         std::fill(where_.begin(), where_.end(), -1);
@@ -641,16 +657,17 @@ class Generator : public Xbyak::CodeGenerator {
   }
   // The start of sincos_f and exp_d on x: k = x inv + kRound, n = k - kRound, and the
   // Cody-Waite reduction r = x - n c1 - n c2 - n c3 (x is scratch afterwards).
-  void reduce(double inv, double c1, double c2, double c3) {
-    both([&](Half& h) { vmulpd(h.k, h.x, d64(inv)); });
-    both([&](Half& h) { vaddpd(h.k, h.k, d64(batch_jit_math::vm::kRound)); });
-    both([&](Half& h) { vsubpd(h.n, h.k, d64(batch_jit_math::vm::kRound)); });
-    both([&](Half& h) { vmulpd(h.r, h.n, d64(c1)); });
-    both([&](Half& h) { vsubpd(h.r, h.x, h.r); });
-    both([&](Half& h) { vmulpd(h.x, h.n, d64(c2)); });
-    both([&](Half& h) { vsubpd(h.r, h.r, h.x); });
-    both([&](Half& h) { vmulpd(h.x, h.n, d64(c3)); });
-    both([&](Half& h) { vsubpd(h.r, h.r, h.x); });
+  void reduce(double inv, double c1, double c2, double c3) { reduce(inv, c1, c2, c3, halves); }
+  void reduce(double inv, double c1, double c2, double c3, std::span<Half> hs) {
+    each(hs, [&](Half& h) { vmulpd(h.k, h.x, d64(inv)); });
+    each(hs, [&](Half& h) { vaddpd(h.k, h.k, d64(batch_jit_math::vm::kRound)); });
+    each(hs, [&](Half& h) { vsubpd(h.n, h.k, d64(batch_jit_math::vm::kRound)); });
+    each(hs, [&](Half& h) { vmulpd(h.r, h.n, d64(c1)); });
+    each(hs, [&](Half& h) { vsubpd(h.r, h.x, h.r); });
+    each(hs, [&](Half& h) { vmulpd(h.x, h.n, d64(c2)); });
+    each(hs, [&](Half& h) { vsubpd(h.r, h.r, h.x); });
+    each(hs, [&](Half& h) { vmulpd(h.x, h.n, d64(c3)); });
+    each(hs, [&](Half& h) { vsubpd(h.r, h.r, h.x); });
   }
   // Member v of both halves rounded to float, joined and stored to dst's register.
   void store_halves(Zmm Half::*v, int dst) {
@@ -779,10 +796,9 @@ class Generator : public Xbyak::CodeGenerator {
   // vm::sincos_f on 16 floats of A: for each (dst, quarter) of outs, sin(A) (quarter 0) or
   // cos(A) (quarter 1) stored to dst's register. Each half is widened to 8 doubles and put
   // through the same double ops in the same order, the two halves interleaved (Horner's
-  // rule is a chain of dependent steps); the range reduction is shared by the outputs (cos
-  // only adds 1 to the quadrant). The per-lane choice of coefficients is two masked adds
-  // (odd and even quadrants), sel(odd, 1, r) a masked multiply (u * 1 is u). Uses zmm0-15
-  // and k1-k5.
+  // rule is a chain of dependent steps); sin A and cos A share the range reduction (cos
+  // only adds 1 to the quadrant) and both polynomials. Outputs of one kind only go through
+  // lone_polynomials one by one. Uses zmm0-15 and k1-k5.
   void sincos(const Zmm& A, const std::vector<std::pair<int, uint64_t>>& outs) {
     namespace vm = batch_jit_math::vm;
     // |a| > 2^20 and finite in a lane < n: the batch goes to the lane loops (libm there).
@@ -791,12 +807,19 @@ class Generator : public Xbyak::CodeGenerator {
     vcmpps(k1 | k1, zmm1, f32(__builtin_inff()), kLtOQ);
     kortestw(k1, k1);
     jnz(bail_, T_NEAR);
+    bool quarters[2] = {false, false};
+    for (const auto& o : outs) quarters[o.second & 1] = true;
+    if (!(quarters[0] && quarters[1])) {
+      for (const auto& [dst, quarter] : outs) {  // one operand's sines (or cosines) twice
+        const std::vector<Lone> one = {{-1, dst, quarter}};
+        lone_polynomials(one);
+      }
+      return;
+    }
     widen(A);
     reduce(vm::k2OverPi, vm::kPio2a, vm::kPio2b, vm::kPio2c);
     both([&](Half& h) { vmulpd(h.z, h.r, h.r); });  // z
-    bool quarters[2] = {false, false};
-    for (const auto& o : outs) quarters[o.second & 1] = true;
-    if (quarters[0] && quarters[1]) {
+    {
       // sin x and cos x: every lane needs both polynomials once (the parity of its quadrant
       // picks which one each result uses), so both are computed unmasked: sine-form
       // (1 + z S) r into p and cosine-form 1 + z C into q.
@@ -822,43 +845,94 @@ class Generator : public Xbyak::CodeGenerator {
         both([&](Half& h) { vblendmpd(h.x | h.odd, h.p, h.q); });
         store_sincos(&Half::n, &Half::x, dst);
       }
-      return;
-    }
-    for (const auto& [dst, quarter] : outs) {
-      both([&](Half& h) {  // q: the quadrant
-        if (quarter) vpaddq(h.q, h.k, i64(quarter));
-        else vmovdqa64(h.q, h.k);
-      });
-      both([&](Half& h) { vptestmq(h.odd, h.q, i64(1)); });  // odd quadrants: the cosine
-      both([&](Half& h) { vptestnmq(h.even, h.q, i64(1)); });
-      // Each step's coefficient chosen by one blend of the two held in registers
-      // (load_sincos_coefficients), into zmm14/15 off the chain (masked adds into p would
-      // make Horner's chain three dependent ops a step instead of two).
-      both([&](Half& h) { vblendmpd(h.p | h.odd, sin_coefficient(0), cos_coefficient(0)); });
-      for (size_t i = 1; i < std::size(vm::kSinCoeffs); ++i) {
-        both([&](Half& h) { vblendmpd(h.c | h.odd, sin_coefficient(i), cos_coefficient(i)); });
-        both([&](Half& h) { vmulpd(h.p, h.p, h.z); });
-        both([&](Half& h) { vaddpd(h.p, h.p, h.c); });
-      }
-      both([&](Half& h) { vmulpd(h.p, h.z, h.p); });  // u = 1 + z p
-      both([&](Half& h) { vaddpd(h.p, h.p, d64(1.0)); });
-      both([&](Half& h) { vmulpd(h.p | h.even, h.p, h.r); });  // v = u * (odd ? 1 : r)
-      store_sincos(&Half::q, &Half::p, dst);
     }
   }
 
-  // The lone sin/cos polynomials' coefficients, both sets, in zmm16-29 (free in the vector
-  // math's loops, which keep no tape values in registers): a blend picks a lane's, where
-  // two broadcasts from memory (one masked) cost a third of the time of a sine.
-  static constexpr int kCoefficientRegs = 16;
-  Zmm sin_coefficient(size_t i) const { return Zmm(kCoefficientRegs + 2 * static_cast<int>(i)); }
-  Zmm cos_coefficient(size_t i) const { return Zmm(kCoefficientRegs + 2 * static_cast<int>(i) + 1); }
+  // The lone sin/cos polynomials' coefficients after the first, both sets, in zmm20-31
+  // (free in the vector math's loops, which keep no tape values in registers): a blend
+  // picks a lane's, where two broadcasts from memory (one masked) take longer.
+  static constexpr int kCoefficientRegs = 20;
+  static constexpr int kSteps = static_cast<int>(std::size(batch_jit_math::vm::kSinCoeffs)) - 1;
+  Zmm sin_coefficient(int i) const { return Zmm(kCoefficientRegs + i - 1); }
+  Zmm cos_coefficient(int i) const { return Zmm(kCoefficientRegs + kSteps + i - 1); }
   void load_sincos_coefficients() {
     namespace vm = batch_jit_math::vm;
-    static_assert(kCoefficientRegs + 2 * std::size(vm::kSinCoeffs) <= 32);
-    for (size_t i = 0; i < std::size(vm::kSinCoeffs); ++i) {
+    static_assert(kCoefficientRegs + 2 * kSteps <= 32);
+    for (int i = 1; i <= kSteps; ++i) {
       vbroadcastsd(sin_coefficient(i), m64(vm::kSinCoeffs[i]));
       vbroadcastsd(cos_coefficient(i), m64(vm::kCosCoeffsNegated[i]));
+    }
+  }
+
+  // A sin (quarter 0) or cos (quarter 1) that is its operand's only one.
+  struct Lone {
+    int a, dst;
+    uint64_t quarter;
+  };
+  // The halves of up to two lone ops, five zmm each (zmm0-19): after the reduction the
+  // polynomial p takes n's register, the coefficient c x's and the quadrant q is k itself.
+  Half lone_halves_[4] = {{zmm0, zmm1, zmm2, zmm3, zmm4, zmm1, zmm2, zmm0, k2, k0},
+                          {zmm5, zmm6, zmm7, zmm8, zmm9, zmm6, zmm7, zmm5, k3, k0},
+                          {zmm10, zmm11, zmm12, zmm13, zmm14, zmm11, zmm12, zmm10, k4, k0},
+                          {zmm15, zmm16, zmm17, zmm18, zmm19, zmm16, zmm17, zmm15, k5, k0}};
+  template <class F>
+  void each(std::span<Half> hs, F&& f) {
+    for (Half& h : hs) f(h);
+  }
+  // vm::sincos_f for one or two lone sin/cos: their four (or two) halves' chains
+  // interleaved, one instruction at a time — a lone sine alone leaves the FP units idle
+  // while its Horner chain waits. The range limit checked for both operands first (so
+  // nothing is stored before a batch goes back), then each result stored in order.
+  void lone_sincos(const std::vector<Lone>& ops) {
+    namespace vm = batch_jit_math::vm;
+    for (size_t o = 0; o < ops.size(); ++o) {  // each operand into its first half's x
+      const Zmm& A = lone_halves_[2 * o].x;
+      load(A, ops[o].a);
+      vpandd(lone_halves_[2 * o].k, A, cst(abs_));
+      vcmpps(k1 | k7, lone_halves_[2 * o].k, f32(vm::kTrigMax), kGtOQ);
+      vcmpps(k1 | k1, lone_halves_[2 * o].k, f32(__builtin_inff()), kLtOQ);
+      kortestw(k1, k1);
+      jnz(bail_, T_NEAR);
+    }
+    lone_polynomials(ops);
+  }
+  // The rest of lone_sincos, from the operands in the first halves' x; with a == -1 (one
+  // op), from zmm14 into halves[]-free registers as well.
+  void lone_polynomials(const std::vector<Lone>& ops) {
+    namespace vm = batch_jit_math::vm;
+    if (ops[0].a < 0) vmovaps(lone_halves_[0].x, zmm14);  // sincos()'s operand
+    const std::span<Half> hs(lone_halves_, 2 * ops.size());
+    for (size_t o = 0; o < ops.size(); ++o) {  // widen: the upper half first (A is x of the lower)
+      Half &lo = lone_halves_[2 * o], &hi = lone_halves_[2 * o + 1];
+      vextractf32x8(Xbyak::Ymm(hi.x.getIdx()), lo.x, 1);
+      vcvtps2pd(hi.x, Xbyak::Ymm(hi.x.getIdx()));
+      vcvtps2pd(lo.x, Xbyak::Ymm(lo.x.getIdx()));
+    }
+    reduce(vm::k2OverPi, vm::kPio2a, vm::kPio2b, vm::kPio2c, hs);
+    each(hs, [&](Half& h) { vmulpd(h.z, h.r, h.r); });
+    for (size_t o = 0; o < ops.size(); ++o)
+      if (ops[o].quarter) each(hs.subspan(2 * o, 2), [&](Half& h) { vpaddq(h.q, h.k, i64(ops[o].quarter)); });
+    each(hs, [&](Half& h) { vptestmq(h.odd, h.q, i64(1)); });  // odd quadrants: the cosine
+    each(hs, [&](Half& h) { vpxorq(h.p, h.p, h.p); });          // sel(odd, C0, 0)
+    each(hs, [&](Half& h) { vbroadcastsd(h.p | h.odd, m64(vm::kCosCoeffsNegated[0])); });
+    for (int i = 1; i <= kSteps; ++i) {
+      each(hs, [&](Half& h) { vblendmpd(h.c | h.odd, sin_coefficient(i), cos_coefficient(i)); });
+      each(hs, [&](Half& h) { vmulpd(h.p, h.p, h.z); });
+      each(hs, [&](Half& h) { vaddpd(h.p, h.p, h.c); });
+    }
+    each(hs, [&](Half& h) { vmulpd(h.p, h.z, h.p); });  // u = 1 + z p
+    each(hs, [&](Half& h) { vaddpd(h.p, h.p, d64(1.0)); });
+    each(hs, [&](Half& h) { vblendmpd(h.c | h.odd, h.r, d64(1.0)); });  // v = u * (odd ? 1 : r)
+    each(hs, [&](Half& h) { vmulpd(h.p, h.p, h.c); });
+    each(hs, [&](Half& h) { vpandq(h.q, h.q, i64(2)); });  // quadrants 2 and 3: negated
+    each(hs, [&](Half& h) { vpsllq(h.q, h.q, 62); });
+    each(hs, [&](Half& h) { vpxorq(h.p, h.p, h.q); });
+    for (size_t o = 0; o < ops.size(); ++o) {
+      const Half &lo = lone_halves_[2 * o], &hi = lone_halves_[2 * o + 1];
+      vcvtpd2ps(Xbyak::Ymm(lo.p.getIdx()), lo.p);
+      vcvtpd2ps(Xbyak::Ymm(hi.p.getIdx()), hi.p);
+      vinsertf32x8(lo.p, lo.p, Xbyak::Ymm(hi.p.getIdx()), 1);
+      store(ops[o].dst, lo.p.getIdx());
     }
   }
 
