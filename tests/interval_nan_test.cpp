@@ -4,6 +4,7 @@
 // them 0, and boxes where F may be NaN are not culled. Random tapes full of infinities: a
 // NaN point value implies the register's flag, other values lie in its range, and the pruned
 // tape's outcome (value bits or error message) is the full tape's at every point.
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -174,13 +175,16 @@ TEST(IntervalNaN, SamplerDoesNotCullNaN) {
   // The box sampler: the same points fail.
   BoxRequest b = BoxRequest::cube(-1, 3, 17);
   b.threads = 2;
-  long box_errors = 0, expected = 0;
+  std::atomic<long> box_errors = 0;  // the callback runs on both threads at once
+  long expected = 0;
   sample_box(c.tape, b, [&](const BoxBlock& blk) {
     if (blk.kind != BoxBlockKind::Evaluated) return;
     size_t p = 0;
+    long here = 0;
     for (int k = blk.k0; k < blk.k0 + blk.nk; ++k)
       for (int jj = blk.j0; jj < blk.j0 + blk.nj; ++jj)
-        for (int ii = blk.i0; ii < blk.i0 + blk.ni; ++ii, ++p) box_errors += blk.error[p] != 0;
+        for (int ii = blk.i0; ii < blk.i0 + blk.ni; ++ii, ++p) here += blk.error[p] != 0;
+    box_errors += here;
   });
   for (int k = 0; k < 17; ++k)
     for (int jj = 0; jj < 17; ++jj)

@@ -221,6 +221,10 @@ TEST(Jit, RandomTapesBitIdenticalToLaneLoops) {
     auto x = random_values<float>(rng, 3, kPoints, -3, 3, special);
     auto s = random_values<float>(rng, tape->s_dim, kPoints, -2, 2, special);
     failed += expect_same<float>(tape, x, s, "float tape " + std::to_string(i));
+    if (tape->s_dim > 0) {  // no s[] given: zeros (a kernel reads a zero array for them)
+      failed += expect_same<float>(tape, x, {}, "float tape without s " + std::to_string(i));
+      points += kPoints;
+    }
     // i % 4 == 0: read before written (not compiled); odd i: single assignment (reordered)
     auto trig = random_tape(rng, length, true, i % 4 == 0, i % 2 == 1);
     failed += expect_same<float>(trig, random_values<float>(rng, 3, kPoints, -30, 30, special),
@@ -287,6 +291,8 @@ TEST(Jit, CorpusModelsBitIdenticalToLaneLoops) {
       const std::string what = e.path().filename().string() + " object " + std::to_string(o);
       expect_same<float>(tape, random_values<float>(rng, tape->x_dim, kPoints, -10, 10, false),
                          random_values<float>(rng, tape->s_dim, kPoints, -1, 1, false), what);
+      if (tape->s_dim > 0)  // no s[] given: zeros (a kernel reads a zero array for them)
+        expect_same<float>(tape, random_values<float>(rng, tape->x_dim, kPoints, -10, 10, false), {}, what + ", s = 0");
       expect_same<double>(tape, random_values<double>(rng, tape->x_dim, kPoints, -10, 10, false),
                           random_values<double>(rng, tape->s_dim, kPoints, -1, 1, false), what);
     }

@@ -87,7 +87,7 @@ class BatchEvaluator {
   T* regs_ = nullptr;         // num_regs * kLanes, 64-byte aligned
   int ready_regs_ = 0;        // registers [0, ready_regs_) are constants, 0 or written by a run
   std::vector<int32_t> err_;  // kLanes
-  std::vector<const T*> x_batch_;  // the current batch's coordinates (x[i] + start)
+  std::vector<const T*> inputs_;  // the current batch's x and s arrays (+ start), for kernels
   std::vector<const char*> msg_;
   std::vector<uint8_t> mask_;
   std::vector<int> loop_pc_;        // the loops being executed (see batch_lanes.h)

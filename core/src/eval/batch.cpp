@@ -113,22 +113,25 @@ void BatchEvaluator<T>::eval_pruned(const Tape& t, size_t n, const T* const* x, 
     ready_regs_ = t.num_regs;
   }
   const jit::Kernel* kernel = jit_ ? jit_->find(t, n) : nullptr;
-  const bool direct_x = kernel && kernel->direct_x;
-  x_batch_.resize(static_cast<size_t>(t.x_dim));
+  const bool direct = kernel && kernel->direct_inputs;
+  inputs_.resize(static_cast<size_t>(t.x_dim + t.s_dim));
   BatchLanes<T> lanes{regs_, err_.data(), msg_.data(), mask_.data(), loop_pc_.data(), loop_saved_.data(),
-                      call_.get(), kernel ? kernel->fn : nullptr, direct_x ? x_batch_.data() : nullptr,
+                      call_.get(), kernel ? kernel->fn : nullptr, direct ? inputs_.data() : nullptr,
                       f, s_out, errors, messages, 0};
+  // The s[] of a batch without them: zeros (read by a kernel in place of s_in arrays).
+  alignas(64) static const T kZeros[kLanes] = {};
   for (size_t start = 0; start < n; start += kLanes) {
     int m = static_cast<int>(std::min<size_t>(kLanes, n - start));
-    if (direct_x) {  // the kernel reads them (and copies them in if it hands the batch back)
-      for (int i = 0; i < t.x_dim; ++i) x_batch_[i] = x[i] + start;
+    if (direct) {  // the kernel reads them (and copies them in if it hands the batch back)
+      for (int i = 0; i < t.x_dim; ++i) inputs_[i] = x[i] + start;
+      for (int i = 0; i < t.s_dim; ++i) inputs_[t.x_dim + i] = s_in ? s_in[i] + start : kZeros;
     } else {
       for (int i = 0; i < t.x_dim; ++i) std::copy_n(x[i] + start, m, &regs_[t.x_regs[i] * kLanes]);
-    }
-    for (int i = 0; i < t.s_dim; ++i) {
-      T* r = &regs_[t.s_in_regs[i] * kLanes];
-      if (s_in) std::copy_n(s_in[i] + start, m, r);
-      else std::fill_n(r, m, T(0));
+      for (int i = 0; i < t.s_dim; ++i) {
+        T* r = &regs_[t.s_in_regs[i] * kLanes];
+        if (s_in) std::copy_n(s_in[i] + start, m, r);
+        else std::fill_n(r, m, T(0));
+      }
     }
     lanes.start = start;
     run_(t, m, lanes);

@@ -76,22 +76,22 @@ class Generator : public Xbyak::CodeGenerator {
   // Writes into `buffer` (bytes long, ordinary memory; CodeArena makes it executable).
   Generator(const Tape& t, size_t bytes, uint8_t* buffer)
       : CodeGenerator(bytes, buffer), t_(t), nconst_(static_cast<int>(t.constants().size())) {
-    direct_x_ = true;
+    direct_in_ = true;
     for (const Instr& in : t.code) {
       trig_ |= is_trig(in.op);
       if (in.op == Op::UnionHypot) scratch_ = 4;
-      if (in.dst >= 0 && !is_check(in.op) && x_index(in.dst) >= 0) direct_x_ = false;
+      if (in.dst >= 0 && !is_check(in.op) && input_index(in.dst) >= 0) direct_in_ = false;
     }
-    if (x_index(t.f_reg) >= 0) direct_x_ = false;
+    if (input_index(t.f_reg) >= 0) direct_in_ = false;
     for (int r : t.s_out_regs)
-      if (x_index(r) >= 0) direct_x_ = false;
+      if (input_index(r) >= 0) direct_in_ = false;
     // The padding lanes past n read zeros from the caller's arrays, where the lane loops
-    // compute on what the x registers held: seen next batch through a register read before
+    // compute on what the input registers held: seen next batch through a register read before
     // the tape writes it.
-    if (reads_before_writes(t)) direct_x_ = false;
+    if (reads_before_writes(t)) direct_in_ = false;
   }
-  // Whether the code reads x from the caller's arrays (Kernel::direct_x).
-  bool direct_x() const { return direct_x_; }
+  // Whether the code reads x and s from the caller's arrays (Kernel::direct_inputs).
+  bool direct_inputs() const { return direct_in_; }
 
   void generate() {
     schedule();
@@ -99,7 +99,7 @@ class Generator : public Xbyak::CodeGenerator {
     bool checks = false;
     for (const Instr& in : t_.code) checks |= (op_info(in.op).flags & kOpErr) && in.guard != kGuardNever;
 
-    // rdi: register file, rsi: err, edx: n, rcx (then r12): the x arrays. r8/r9: this
+    // rdi: register file, rsi: err, edx: n, rcx (then r12): the input arrays. r8/r9: this
     // vector's lanes of the register file and err; r13: its byte offset in the x arrays;
     // r10d: lanes left; eax: any error; k7: the lanes < n of this vector.
     // Runs of sin/cos get loops of their own over the batch (their long dependency chains
@@ -141,7 +141,7 @@ class Generator : public Xbyak::CodeGenerator {
         if (sincos_op) load_sincos_coefficients();
       }
       L(loop);
-      if (checks || trig || direct_x_ || e == size) lane_mask();
+      if (checks || trig || direct_in_ || e == size) lane_mask();
       if (trig) {
         // sin and cos of one operand share its range reduction; lone ones go in twos
         std::vector<uint8_t> done_op(e - b, 0);
@@ -347,9 +347,12 @@ class Generator : public Xbyak::CodeGenerator {
     vzeroupper();
     ret();
   }
-  int x_index(int r) const {
+  // r's place in the kernel's input arrays: x[0..x_dim), then s_in[0..s_dim); or -1.
+  int input_index(int r) const {
     for (size_t i = 0; i < t_.x_regs.size(); ++i)
       if (t_.x_regs[i] == r) return static_cast<int>(i);
+    for (size_t i = 0; i < t_.s_in_regs.size(); ++i)
+      if (t_.s_in_regs[i] == r) return static_cast<int>(t_.x_regs.size() + i);
     return -1;
   }
   // k7: the lanes of this vector below n (r10d lanes are left; none in the padding).
@@ -365,7 +368,7 @@ class Generator : public Xbyak::CodeGenerator {
     kmovw(k7, ecx);
   }
   void load(const Zmm& z, int r) {
-    if (const int i = direct_x_ ? x_index(r) : -1; i >= 0) {
+    if (const int i = direct_in_ ? input_index(r) : -1; i >= 0) {
       // from the caller's array: lanes past n masked off (zeros, and no fault past its end)
       mov(r14, ptr[r12 + static_cast<int64_t>(i) * 8]);
       if constexpr (kFloat) vmovups(z | k7 | T_z, ptr[r14 + r13]);
@@ -950,7 +953,7 @@ class Generator : public Xbyak::CodeGenerator {
   int pinned_[32];                      // an operand of the op at this pc
   Xbyak::Label sign_, abs_, one_, minus_one_, zero_, eps_, dbl_max_, ok_, bail_;
   bool trig_ = false;
-  bool direct_x_ = false;
+  bool direct_in_ = false;
   int scratch_ = 2;  // zmm0, zmm1; zmm0-3 with UnionHypot (the sin/cos loops use zmm0-15)
   struct Pooled {
     uint64_t bits;
@@ -1075,7 +1078,7 @@ std::unique_ptr<Kernel> compile(const Tape& t) {
     auto k = std::make_unique<Kernel>();
     k->fn = reinterpret_cast<Kernel::Fn>(const_cast<void*>(code));
     k->code_bytes = gen.getSize();
-    k->direct_x = gen.direct_x();
+    k->direct_inputs = gen.direct_inputs();
     return k;
   } catch (const Xbyak::Error&) {
     return nullptr;  // the lane loops run it

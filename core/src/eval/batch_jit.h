@@ -30,22 +30,23 @@
 
 namespace hfx::jit {
 
-// The machine code of one tape: fn(regs, err, n, x) runs a batch of n lanes over the
-// register file (s already in their registers, constants broadcast in theirs; x too unless
-// direct_x) and writes F and s[] to theirs; err[i] (kBatchOk on entry) gets the pc of the
+// The machine code of one tape: fn(regs, err, n, in) runs a batch of n lanes over the
+// register file (constants broadcast in theirs; x and s too unless direct_inputs) and
+// writes F and s[] to theirs; err[i] (kBatchOk on entry) gets the pc of the
 // first check that failed in lane i < n. Returns bit 0 (1) if any lane failed, bit 2 (4)
 // if F or an s[] is NaN in some lane < n; 2 if a sin/cos argument is beyond the vector
 // math's range (2^20) or a pow base is not positive and finite in some lane < n: the batch
 // is then run by the lane loops.
-// direct_x: the kernel reads x[i][0, n) from x (the batch's coordinate arrays) instead of
-// the x registers, which then need not be filled (but must be, for the lane loops, when it
-// returns 2); true when the tape never writes an x register nor returns one as F or s[],
-// and reads no register before writing it.
+// direct_inputs: the kernel reads x[i] and s[i] from in[0, x_dim + s_dim) (the batch's
+// coordinate and attribute arrays, n values each) instead of their registers, which then
+// need not be filled (but must be, for the lane loops, when it returns 2); true when the
+// tape never writes an input register nor returns one as F or s[], and reads no register
+// before writing it.
 struct Kernel {
-  using Fn = int (*)(void* regs, int32_t* err, int n, const void* const* x);
+  using Fn = int (*)(void* regs, int32_t* err, int n, const void* const* in);
   Fn fn = nullptr;           // in the process's code arena (batch_jit.cpp), never freed
   size_t code_bytes = 0;
-  bool direct_x = false;
+  bool direct_inputs = false;
 };
 
 // Whether this build and CPU compile tapes (x86-64 with AVX-512 F/DQ/BW/VL and xbyak).

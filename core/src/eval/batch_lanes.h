@@ -22,10 +22,10 @@ struct BatchLanes {
   uint8_t* loop_saved;  // the mask on entry of each of them, kLanes each
   BatchCallPlan* call;  // scratch of the Call path
   // The tape compiled to machine code (batch_jit.h), or nullptr: run() then only calls it.
-  int (*jit)(void* regs, int32_t* err, int n, const void* const* x);
-  // The batch's coordinate arrays when the kernel reads them itself (Kernel::direct_x) and
-  // the x registers are not filled yet; nullptr otherwise.
-  const T* const* x;
+  int (*jit)(void* regs, int32_t* err, int n, const void* const* in);
+  // The batch's x and then s arrays when the kernel reads them itself
+  // (Kernel::direct_inputs) and their registers are not filled; nullptr otherwise.
+  const T* const* in;
   // Where the batch's results go (eval()'s arrays, offset by the batch's first point);
   // s_out, errors and messages may be nullptr.
   T* f;

@@ -78,7 +78,7 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
   uint8_t* mask = s.mask;
   for (int i = 0; i < nv; ++i) err[i] = kBatchOk;
   if (s.jit) {  // the whole tape as machine code (batch_jit.h)
-    const int outcome = s.jit(R, err, n, reinterpret_cast<const void* const*>(s.x));
+    const int outcome = s.jit(R, err, n, reinterpret_cast<const void* const*>(s.in));
     if (!(outcome & 2)) {
       if (outcome & 1)
         for (int i = 0; i < n; ++i)
@@ -87,8 +87,10 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
       return;
     }
     for (int i = 0; i < nv; ++i) err[i] = kBatchOk;  // 2: a sin/cos argument beyond 2^20, ...
-    if (s.x)  // the lane loops read x from the registers
-      for (int i = 0; i < t.x_dim; ++i) std::copy_n(s.x[i], n, R + t.x_regs[i] * kLanes);
+    if (s.in) {  // the lane loops read x and s from the registers
+      for (int i = 0; i < t.x_dim; ++i) std::copy_n(s.in[i], n, R + t.x_regs[i] * kLanes);
+      for (int i = 0; i < t.s_dim; ++i) std::copy_n(s.in[t.x_dim + i], n, R + t.s_in_regs[i] * kLanes);
+    }
   }
   for (int i = 0; i < nv; ++i) mask[i] = i < n;
   const T eps = static_cast<T>(kEps);
