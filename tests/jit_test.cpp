@@ -31,7 +31,7 @@ const Op kCompiledOps[] = {Op::Mov,   Op::Neg,  Op::Abs,    Op::Sqrt,  Op::SqrtR
                            Op::AssertFinite};
 
 // A random straight-line tape of `length` compiled ops (with `trig`, also sin, cos, exp,
-// UnionHypot and pow with a constant exponent, which are compiled in float only) over
+// UnionHypot, atan and pow with a constant exponent, which are compiled in float only) over
 // x[1..3], s[1..s_dim] and constants at the edges of every op's rules (eps, +-0,
 // infinities, NaN, float's range, sin/cos's 2^20, pow's integer exponents and its clamp
 // beyond 6.5); with `unwritten`, also
@@ -66,7 +66,7 @@ std::shared_ptr<Tape> random_tape(std::mt19937& rng, int length, bool trig = fal
   };
   for (int i = 0; i < length; ++i) {
     Instr in;
-    const Op float_only[] = {Op::Sin, Op::Cos, Op::Exp, Op::UnionHypot, Op::PowRaw};
+    const Op float_only[] = {Op::Sin, Op::Cos, Op::Exp, Op::UnionHypot, Op::PowRaw, Op::Atan};
     in.op = trig && rng() % 6 == 0 ? float_only[rng() % std::size(float_only)]
                                    : kCompiledOps[rng() % std::size(kCompiledOps)];
     const int arity = op_info(in.op).arity;
@@ -189,7 +189,7 @@ TEST(Jit, CompilesTheOpsItClaims) {
     auto trig = random_tape(rng, 40, true, false, i % 2 == 0);
     EXPECT_NE(jit::compile<float>(*trig), nullptr) << disassemble(*trig);
   }
-  // sin, cos, exp and pow only in float (the double batch calls libm); not log, nor loops,
+  // sin, cos, exp, atan and pow only in float (the double batch calls libm); not log, nor loops,
   // nor a pow whose exponent is not a constant.
   Compiled c = compile_text("m(x[3], a[1]) { m = sin(x[1]) - cos(x[2]) + exp(x[3]); }");
   ASSERT_TRUE(c.tape) << c.messages;
@@ -256,6 +256,8 @@ TEST(Jit, VectorMathAtItsLimitsBitIdenticalToLaneLoops) {
                            "m = sin(x[1] * 3) + cos(x[2] * 5) - sin(x[3] * 0.5) * cos(sin(x[1]));",
                            "m = cos(sin(x[1] * 2)) * x[2] + sin(x[3]) - cos(x[3] * 9) + cos(x[2] * 4e4);",
                            "m = cos(sin(x[1] * 2)) * x[2];",
+                           // atan's three cases around tan(pi/8) and tan(3pi/8), its clamp at 1e30
+                           "m = atan(x[1] * 1e31) - atan(x[2] * 0.41421356) * atan(x[3] * 2.41421356) + atan(x[1]);",
                            // exponents 4/3, 4, 3; 1, 8, 8; 1, 40, 40 twice (beyond e^200 and e^-200: the clamp);
                            // 0.8, 10, 12.5; -4, -8, 2
                            "array c[3]; c = [0.5, 0, 0]; m = hfSuperell(x, c, 1, 2, 3, 0.5, 1.5);",

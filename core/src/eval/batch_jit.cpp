@@ -42,6 +42,7 @@ bool compiled_op(Op op, bool is_float) {
   switch (op) {
     case Op::Sin: case Op::Cos: case Op::Exp: case Op::UnionHypot:  // (in double: libm)
     case Op::PowRaw:  // with a constant exponent (compile() checks)
+    case Op::Atan:
       return is_float;
     case Op::Mov: case Op::Neg: case Op::Abs: case Op::Sqrt: case Op::SqrtRaw: case Op::Square:
     case Op::Sign: case Op::Ceil: case Op::Floor: case Op::Int: case Op::Frac: case Op::Truth:
@@ -153,10 +154,11 @@ class Generator : public Xbyak::CodeGenerator {
         for (int p = b; p < e; ++p) {
           if (done_op[p - b]) continue;
           const Instr& math = t_.code[order_[p]];
-          if (math.op == Op::Exp || math.op == Op::PowRaw) {
+          if (math.op == Op::Exp || math.op == Op::PowRaw || math.op == Op::Atan) {
             flush();
             load(zmm14, math.a);
             if (math.op == Op::Exp) exp_f(zmm14, math.dst);
+            else if (math.op == Op::Atan) atan_f(zmm14, math.a, math.dst);
             else pow_f(zmm14, math.dst, static_cast<float>(t_.constants()[math.b]));
             done_op[p - b] = 1;
             continue;
@@ -165,7 +167,7 @@ class Generator : public Xbyak::CodeGenerator {
           std::vector<std::pair<int, uint64_t>> outs;  // dst, quarter
           for (int q = p; q < e; ++q) {
             const Instr& in = t_.code[order_[q]];
-            if (done_op[q - b] || in.a != a || in.op == Op::Exp || in.op == Op::PowRaw) continue;
+            if (done_op[q - b] || in.a != a || (in.op != Op::Sin && in.op != Op::Cos)) continue;
             done_op[q - b] = 1;
             outs.push_back({in.dst, in.op == Op::Cos ? 1 : 0});
           }
@@ -275,7 +277,9 @@ class Generator : public Xbyak::CodeGenerator {
   }
 
   // The ops with loops of their own (vector math: long chains of dependent steps).
-  static bool is_trig(Op op) { return op == Op::Sin || op == Op::Cos || op == Op::Exp || op == Op::PowRaw; }
+  static bool is_trig(Op op) {
+    return op == Op::Sin || op == Op::Cos || op == Op::Exp || op == Op::PowRaw || op == Op::Atan;
+  }
 
   // The emission order. In a single-assignment tape with sin/cos, the ops are grouped by
   // the number of sin/cos on their longest path from the inputs (level): level 0's other
@@ -706,6 +710,53 @@ class Generator : public Xbyak::CodeGenerator {
     widen(A);
     exp_d();
     store_halves(&Half::p, dst);
+  }
+
+  // vm::atan_f on 16 floats of A (register a; clobbered): |A| clamped to 1e30 and the case
+  // decided in float (t <= tan(pi/8), <= tan(3pi/8), beyond), each half widened for
+  // atan_pos's 0/1 factors, one division and atan_poly's Horner, the sign of A put back;
+  // stored to dst's register. Uses zmm0-15 and k1-k5.
+  void atan_f(const Zmm& A, int a, int dst) {
+    namespace vm = batch_jit_math::vm;
+    vpandd(A, A, cst(abs_));
+    vcmpps(k1, A, f32(1e30f), kGtOQ);
+    vbroadcastss(A | k1, ptr[rip + pooled(std::bit_cast<uint32_t>(1e30f), 4)]);
+    vcmpps(k2, A, f32(0.41421356f), kGtOQ);  // mid, halves[0].odd (low 8 lanes)
+    vcmpps(k3, A, f32(2.41421356f), kGtOQ);  // high, halves[0].even
+    kshiftrw(k4, k2, 8);                      // the upper 8 lanes': halves[1]
+    kshiftrw(k5, k3, 8);
+    widen(A);  // t in x
+    auto factor = [&](Zmm Half::*m, Opmask Half::*when, double yes, double no) {
+      both([&](Half& h) { vbroadcastsd(h.*m, m64(no)); });
+      both([&](Half& h) { vbroadcastsd(h.*m | h.*when, m64(yes)); });
+    };
+    factor(&Half::k, &Half::even, 0.0, 1.0);   // num_t = high ? 0 : 1
+    factor(&Half::n, &Half::odd, -1.0, 0.0);   // num_1 = mid ? -1 : 0
+    factor(&Half::r, &Half::odd, 1.0, 0.0);    // den_t = mid ? 1 : 0
+    factor(&Half::z, &Half::even, 0.0, 1.0);   // den_1 = high ? 0 : 1
+    factor(&Half::q, &Half::odd, 1.0, 0.0);    // eighths = mid + high
+    both([&](Half& h) { vaddpd(h.q | h.even, h.q, d64(1.0)); });
+    both([&](Half& h) { vmulpd(h.k, h.k, h.x); });  // num = num_t t + num_1
+    both([&](Half& h) { vaddpd(h.k, h.k, h.n); });
+    both([&](Half& h) { vmulpd(h.r, h.r, h.x); });  // den = den_t t + den_1
+    both([&](Half& h) { vaddpd(h.r, h.r, h.z); });
+    both([&](Half& h) { vdivpd(h.c, h.k, h.r); });  // u
+    both([&](Half& h) { vmulpd(h.z, h.c, h.c); });
+    both([&](Half& h) { vbroadcastsd(h.p, m64(vm::kAtanCoeffs[0])); });
+    for (size_t i = 1; i < std::size(vm::kAtanCoeffs); ++i) {
+      both([&](Half& h) { vmulpd(h.p, h.p, h.z); });
+      both([&](Half& h) { vaddpd(h.p, h.p, d64(vm::kAtanCoeffs[i])); });
+    }
+    both([&](Half& h) { vmulpd(h.p, h.c, h.p); });  // atan_poly = u p
+    both([&](Half& h) { vmulpd(h.q, h.q, d64(vm::kPio4)); });
+    both([&](Half& h) { vaddpd(h.p, h.q, h.p); });  // eighths pi/4 + atan_poly
+    vcvtpd2ps(ymm14, halves[0].p);
+    vcvtpd2ps(ymm15, halves[1].p);
+    vinsertf32x8(zmm15, zmm14, ymm15, 1);
+    load(zmm14, a);  // with_sign_of(result, A)
+    vpandd(zmm14, zmm14, cst(sign_));
+    vpxord(zmm15, zmm15, zmm14);
+    store(dst, 15);
   }
 
   // vm::log_d on x of both halves (positive normal doubles), into x: the exponent and
