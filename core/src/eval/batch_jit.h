@@ -10,7 +10,7 @@
 //
 // Compiled: straight-line tapes of the arithmetic, comparison, select, R-function and check
 // ops (what small models and the samplers' pruned leaf tapes are made of), and in float sin,
-// cos, exp and pow with a constant exponent (vec_math.h's polynomials and products,
+// cos, exp, atan and pow with a constant exponent (vec_math.h's polynomials and products,
 // instruction for instruction) and UnionHypot. A tape with any other op
 // (other transcendental functions, native calls, array loads, loops) runs in the lane loops
 // as before.
