@@ -114,6 +114,7 @@ int run_pov(const std::vector<std::string>& words) {
              {"--bbox"},
              {"--res"},
              {"--gradient-res"},
+             {"--gradient-band"},
              {"--map"},
              {"--colorspace"},
              {"--ocio-config"},
@@ -140,6 +141,7 @@ int run_pov(const std::vector<std::string>& words) {
   }
   if (auto r = args.get("--res")) opt.df3_res = parse_whole("--res", *r, 8, 1024);
   if (auto r = args.get("--gradient-res")) opt.gradient_res = parse_whole("--gradient-res", *r, 8, 512);
+  if (auto b = args.get("--gradient-band")) opt.gradient_band_cells = parse_whole("--gradient-band", *b, 1, 512);
   if (auto t = args.get("--threads")) opt.threads = parse_whole("--threads", *t, 1, 1024);
 
   Model model = load_model(args.positionals()[0]);
@@ -317,7 +319,9 @@ const Command kPovCommand = {
     "                     sdl when the model has an SDL form, else df3 (the reason on stderr)\n"
     "  --bbox LIST        the isosurface's contained_by box (default: found by interval culling)\n"
     "  --res N            df3 points along the box's longest side (default 128)\n"
-    "  --gradient-res N   grid for measuring max_gradient (default 64)\n"
+    "  --gradient-res N   grid for measuring max_gradient (default 128)\n"
+    "  --gradient-band N  sdl: the isosurface function is flat beyond N cells of that grid from\n"
+    "                     the surface (default 8); max_gradient holds for it in the whole box\n"
     "  --map GROUPS       attributes as colour and opacity (default: s1,s2,s3=color when the\n"
     "                     object has three or more attributes)\n"
     "  --colorspace NAME  the colour space of the model's colours (default: the model's\n"

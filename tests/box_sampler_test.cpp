@@ -313,3 +313,35 @@ TEST(BoxSampler, MarginAndApronForNarrowBands) {
   bad.apron = 4;
   EXPECT_THROW(sample_box(tape, bad, [](const BoxBlock&) {}), std::invalid_argument);
 }
+
+// BoxRequest::band: a block is culled only where its interval proves |F| > band, so every
+// point with |F| <= band is evaluated (POV-Ray's clamped isosurface function relies on it).
+TEST(BoxSampler, BandCullsOnlyBeyondTheBand) {
+  auto tape = tape_of("my_model(x[3], a[1]) { my_model = 1 - x[1]^2 - x[2]^2 - x[3]^2; }");
+  ASSERT_TRUE(tape);
+  for (double band : {0.0, 0.3, 1.5}) {
+    BoxRequest r = BoxRequest::cube(-2, 2, 65);
+    r.threads = 2;
+    r.band = band;
+    Collected c = collect(tape, r);
+    long evaluated = 0;
+    for (size_t q = 0; q < c.f.size(); ++q) {
+      ASSERT_EQ(c.hits[q], 1);
+      if (c.kind[q] == kEvaluated) {
+        ++evaluated;
+        continue;
+      }
+      ASSERT_GT(std::abs(c.f[q]), band) << "culled block value within the band " << band;
+      const int i = int(q % r.nx), j = int(q / r.nx % r.ny), k = int(q / (size_t(r.nx) * r.ny));
+      const double x = r.x0 + i * r.h, y = r.y0 + j * r.h, z = r.z0 + k * r.h;
+      ASSERT_GT(std::abs(1 - x * x - y * y - z * z), band) << x << "," << y << "," << z;
+    }
+    EXPECT_GT(c.result.stats.culled, 0) << band;  // the corners lie beyond every band here
+    if (band > 0) {
+      EXPECT_GT(evaluated, 0);
+    }
+  }
+  BoxRequest bad = BoxRequest::cube(-1, 1, 9);
+  bad.band = -1;
+  EXPECT_THROW(sample_box(tape, bad, [](const BoxBlock&) {}), std::invalid_argument);
+}

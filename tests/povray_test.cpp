@@ -130,3 +130,51 @@ TEST(PovSdl, ParameterNamesCarryThePrefix) {
 
 }  // namespace
 }  // namespace hfx
+
+namespace hfx {
+namespace {
+
+// max_gradient bounds the clamped isosurface function over the whole box: for R^2 - r^2 the
+// clamped function's steepest slope is 2 sqrt(1 + band) at the band's outer edge, more than
+// the surface's 2 and growing with the box as the holes did (a 2x box has slope 4
+// in its corners without the clamp).
+TEST(PovGradient, BoundsTheClampedFunctionOverTheWholeBox) {
+  auto tape = test::compile_text("my_model(x[3], a[1]) { array c[3]; c = [0, 0, 0]; my_model = hfSphere(x, c, 1); }").tape;
+  ASSERT_TRUE(tape);
+  for (double side : {1.2, 2.0}) {
+    pov::GradientRequest r;
+    for (int a = 0; a < 3; ++a) r.lo[a] = -side, r.hi[a] = side;
+    r.res = 64;
+    pov::GradientResult g = pov::measure_max_gradient(tape, r);
+    const double h = 2 * side / 63;
+    // Secants of pairs with an end within two rises of zero (diagonals of up to sqrt(3) h).
+    EXPECT_GT(g.surface_gradient, 1.9) << side;
+    EXPECT_LT(g.surface_gradient, 2 * (1 + 6 * h)) << side;
+    EXPECT_NEAR(g.band, 8 * h * g.surface_gradient, 1e-12);
+    const double lipschitz = 2 * std::sqrt(1 + g.band);
+    EXPECT_GE(g.max_gradient, lipschitz) << side;
+    EXPECT_LE(g.max_gradient, 1.1 * 1.09 * lipschitz) << side;
+    EXPECT_GE(g.band_gradient, g.grid_gradient);
+  }
+}
+
+// A slope that changes within a grid cell: the surface x = 0 with slope 1 and, inside the
+// band (8 cells of h = 4/63 at slope 1), a step rising 0.02 over 0.008 at x = 0.1 (slope
+// 3.5 there). The grid's secants average it away; the refinement finds it.
+TEST(PovGradient, RefinementFindsSlopesThinnerThanACell) {
+  auto tape = test::compile_text(
+                  "my_model(x[3], a[1]) { t = (x[1] - 0.1) / 0.004; if (t < -1) then t = -1; endif;"
+                  " if (t > 1) then t = 1; endif; my_model = x[1] + 0.01 * t; }")
+                  .tape;
+  ASSERT_TRUE(tape);
+  pov::GradientRequest r;
+  for (int a = 0; a < 3; ++a) r.lo[a] = -2, r.hi[a] = 2;
+  r.res = 64;
+  pov::GradientResult g = pov::measure_max_gradient(tape, r);
+  EXPECT_LT(g.grid_gradient, 2.0);  // a cell of 0.063 spreads the step's 0.02 rise
+  EXPECT_GT(g.band_gradient, 2.5);  // the refined grid (cells of 0.008) sees most of 3.5
+  EXPECT_GE(g.max_gradient, 1.09 * g.band_gradient - 1e-12);
+}
+
+}  // namespace
+}  // namespace hfx

@@ -7,7 +7,8 @@
 Writes WORKDIR/m.inc with `hfx pov`, a scene with an orthographic camera on the -z side
 looking toward +z over the include's box (square, 4% margin), renders it white on black with
 POV-Ray and compares the silhouette with hfx_pov_mask's (IoU). Fails on any POV-Ray warning
-or error (max_gradient warnings included) and prints what it measured.
+or error (max_gradient ones included, but for a "faster rendering" suggestion within 1/0.6 of
+hfx's value) and prints what it measured.
 """
 import argparse
 import os
@@ -66,6 +67,15 @@ object {{ M_Isosurface() pigment {{ rgb 1 }} finish {{ ambient 1 diffuse 0 }} }}
     log = r.stdout + r.stderr
     if r.returncode != 0:
         sys.exit(f'povray failed ({r.returncode}):\n{log[-3000:]}')
+    # POV-Ray's "faster rendering" suggestion measures slopes only along this view's rays
+    # (docs/povray.md): accepted while hfx's max_gradient is within 1/0.6 of what it found.
+    # Holes, errors and any other warning fail.
+    faster = re.search(r'maximum gradient found was ([0-9.]+), but max_gradient of the\s+isosurface was set to '
+                       r'([0-9.]+)\. Adjust max_gradient to get a faster rendering', log)
+    if faster and float(faster.group(1)) >= 0.6 * float(faster.group(2)):
+        print(f'POV-Ray found {faster.group(1)} along these rays, hfx set {faster.group(2)} for the whole box')
+        log = log.replace(faster.group(0), '')
+        log = re.sub(r'Shutdown Warning:\s*(?=\S)', '', log) if 'holes' not in log else log
     problems = [l for l in log.splitlines() if re.search(r'Warning|Error|max_gradient|holes', l)
                 and 'Warning Stream' not in l and 'Error Stream' not in l]
     mask = [a.mask, a.model, f'{x0},{x1},{y0},{y1},{lo[2]},{hi[2]}', str(n), str(n), os.path.join(a.work, 'mask.pgm')]

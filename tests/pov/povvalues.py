@@ -3,10 +3,11 @@
 
   povvalues.py HFX MODEL WORKDIR [hfx pov args...]
 
-Writes WORKDIR/v.inc with `hfx pov --mode sdl --name V`, a scene that prints V_F and V_s1..
-at fixed points with #debug (17 digits), and compares: V_F = -F and V_sk = s[k] to 1e-9
-(relative, for values above 1); a point where hfx reports a runtime error must read F = 1
-(outside) and s = 0 in POV-Ray.
+Writes WORKDIR/v.inc with `hfx pov --mode sdl --name V`, a scene that prints V_FValue, V_F
+and V_s1.. at fixed points with #debug (17 digits), and compares: V_FValue = -F, V_F = -F
+clamped to +-V_Band (the isosurface's function) and V_sk = s[k] to 1e-9 (relative, for
+values above 1); a point where hfx reports a runtime error must read F = 1 (outside; V_F
+min(1, V_Band)) and s = 0 in POV-Ray.
 """
 import os
 import re
@@ -32,12 +33,13 @@ ev = subprocess.run([hfx, 'eval', model, '--points', '-'] + (['--a', a_args[0]] 
 lines = [l for l in ev.stdout.splitlines() if l.strip()]
 if len(lines) != len(pts):
     sys.exit('hfx eval: ' + ev.stdout + ev.stderr)
-names = ['V_F'] + [f'V_s{k + 1}' for k in range(sd)]
+names = ['V_FValue', 'V_F', 'V_Band'] + [f'V_s{k + 1}' for k in range(sd)]
+calls = lambda args: [n if n == 'V_Band' else f'{n}({args})' for n in names]  # noqa: E731 (V_Band is a float)
 with open(os.path.join(work, 'v.pov'), 'w') as f:
     f.write('#version 3.7;\nglobal_settings { assumed_gamma 1 }\n#include "v.inc"\n')
     for q in pts:
         args = ','.join(repr(v) for v in (q + [0, 0, 0])[:max(xd, 3)])
-        f.write('#debug concat("VAL"' + ''.join(f', " ", str({n}({args}),0,17)' for n in names) + ', "\\n")\n')
+        f.write('#debug concat("VAL"' + ''.join(f', " ", str({c},0,17)' for c in calls(args)) + ', "\\n")\n')
 r = subprocess.run(['povray', '+W8', '+H8', '-D', '-F', '-V', 'v.pov'], cwd=work, capture_output=True, text=True)
 log = r.stdout + r.stderr
 got = [l.split()[1:] for l in log.splitlines() if l.startswith('VAL')]
@@ -49,11 +51,14 @@ if bad:
 worst = 0.0
 for q, line, g in zip(pts, lines, got):
     g = [float(v) for v in g]
+    band = g[2]
+    if not band > 0:
+        sys.exit(f'V_Band is {band}, not a positive number')
     if line.startswith('error'):
-        want = [1.0] + [0.0] * sd
+        want = [1.0, min(1.0, band), band] + [0.0] * sd
     else:
         vals = [float(v) for v in line.split()]
-        want = [-vals[0]] + vals[1:1 + sd]
+        want = [-vals[0], max(-band, min(band, -vals[0])), band] + vals[1:1 + sd]
     for w, v in zip(want, g):
         err = abs(w - v) / max(1.0, abs(w))
         worst = max(worst, err)

@@ -65,6 +65,9 @@ struct BoxRequest {
   // every face (points outside the grid included), for gradients without neighbour lookups.
   int margin = 0;
   int apron = 0;
+  // Blocks are culled only where the interval proves |F| > band (F < -band or F > band), so
+  // every point with |F| <= band is evaluated (POV-Ray's clamped isosurface function).
+  double band = 0;
 
   // n points per axis with the corners of the grid at lo and hi (h = (hi - lo) / (n - 1)).
   static BoxRequest cube(double lo, double hi, int n);
@@ -80,8 +83,8 @@ struct BoxBlock {
   int i0 = 0, j0 = 0, k0 = 0;  // first point of the block
   int ni = 0, nj = 0, nk = 0;  // its size in points
   BoxBlockKind kind = BoxBlockKind::Evaluated;
-  // Empty/Full: the interval proves F < 0 (resp. F > 0) at every point without any possible
-  // runtime error; `value` is the bound nearest zero (F.hi resp. F.lo), clamped to +-1e30.
+  // Empty/Full: the interval proves F < -band (resp. F > band) at every point without any
+  // possible runtime error; `value` is the bound nearest zero (F.hi resp. F.lo), clamped to +-1e30.
   float value = 0;
   // Evaluated only (nullptr otherwise); point (i0+a, j0+b, k0+c) is at p = (c*nj + b)*ni + a,
   // or with an apron at p = ((c+apron)*(nj+2*apron) + b+apron)*(ni+2*apron) + a+apron for

@@ -97,8 +97,8 @@ struct Job {
     bool may_fail = false;
     Interval F = w.interval.eval(w.box.data(), w.s_box.data(), &may_fail);
     ++w.blocks;
-    bool empty = !may_fail && F.hi < 0;
-    bool full = !may_fail && F.lo > 0 && !(req.attributes && root.s_dim > 0);
+    bool empty = !may_fail && F.hi < -req.band;
+    bool full = !may_fail && F.lo > req.band && !(req.attributes && root.s_dim > 0);
     if (empty || full) {
       ++w.culled;
       BoxBlock b;
@@ -299,6 +299,8 @@ BoxResult sample_box(const std::shared_ptr<const Tape>& model_tape, const BoxReq
   if (req.apron < 0 || req.apron > kMaxApron || req.margin < req.apron)
     throw std::invalid_argument("sample_box: the apron must be 0.." + std::to_string(kMaxApron) +
                                 " and at most the margin");
+  if (!(req.band >= 0) || !std::isfinite(req.band))
+    throw std::invalid_argument("sample_box: the band must be a finite number >= 0");
   Job job{workers, tape, req, callback, {std::max(req.nx, 1), std::max(req.ny, 1), std::max(req.nz, 1)},
           req.margin, req.apron, sample::leaf_kernels()};
   // One root cube (a power of two times the leaf size): leaves then align with multiples of

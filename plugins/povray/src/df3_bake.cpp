@@ -204,7 +204,8 @@ Df3Bake bake_df3(const std::shared_ptr<const Tape>& tape, const Df3Request& req)
     fs[p] = static_cast<float>(0.5 + 0.5 * v / band);
   }
   // max_gradient as for SDL functions (gradient.cpp): secant slopes of the stored field along
-  // 13 directions between neighbouring points near the surface, with the same 9% margin.
+  // 13 directions between neighbouring points anywhere in the grid (the field is flat at
+  // +-band beyond the band, so only its slopes there count), with the same 9% margin.
   double gq = 0;
   {
     const double unit = 2 * band / 65535.0;
@@ -224,12 +225,12 @@ Df3Bake bake_df3(const std::shared_ptr<const Tape>& tape, const Df3Request& req)
             const size_t q = (static_cast<size_t>(e) * n[1] + c) * n[0] + a;
             const double fq = (q16(q) - 32767.5) * unit;
             const double rise = std::fabs(fq - fp);
-            if (!(std::min(std::fabs(fp), std::fabs(fq)) <= 2 * rise)) continue;
             gq = std::max(gq, rise / (h * std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]))));
           }
         }
   }
   out.max_gradient = gq > 0 ? 1.09 * gq : 1;
+  out.band = band;
 
   const std::string base = req.stem;
   auto file_of = [&](const std::string& ch) { return base + "_" + ch + ".df3"; };

@@ -127,7 +127,7 @@ IncludeReport write_include(const std::shared_ptr<const Tape>& tape, const Inclu
     };
     text += "\n// F, negated: POV-Ray's isosurface is inside where the function is below 0." +
             std::string(g.err >= 0 ? " Points where hfx reports a runtime error are outside (1)." : "") + "\n";
-    emit(g.f, P + "_F", fwrap);
+    emit(g.f, P + "_FValue", fwrap);
     for (size_t i = 0; i < g.s.size(); ++i) {
       text +=
           "\n// s[" + std::to_string(i + 1) + "]" + (g.err >= 0 ? " (0 where hfx reports a runtime error)" : "") + "\n";
@@ -177,7 +177,16 @@ IncludeReport write_include(const std::shared_ptr<const Tape>& tape, const Inclu
       frames = next;
     }
     gr.at = frames;
-    rep.max_gradient = measure_max_gradient(tape, gr).max_gradient;
+    gr.band_cells = o.gradient_band_cells;
+    const GradientResult grad = measure_max_gradient(tape, gr);
+    rep.max_gradient = grad.max_gradient;
+    rep.band = grad.band;
+    // The isosurface's function: clamped to the band the max_gradient holds for.
+    const std::string B = sdl_number(rep.band), mB = sdl_number(-rep.band);
+    text += "\n// The isosurface's function: " + P + "_FValue clamped to +-" + P + "_Band (same sign and zero set,\n" +
+            "// flat beyond), so " + P + "_MaxGradient bounds its slope everywhere in the box.\n";
+    text += "#declare " + P + "_F = function(" + join(params) + ") { min(max(" + P + "_FValue(" + join(params) +
+            ")," + mB + ")," + B + ") }\n";
   } else {
     Df3Request dr;
     std::copy(o.lo, o.lo + 3, dr.lo);
@@ -192,6 +201,7 @@ IncludeReport write_include(const std::shared_ptr<const Tape>& tape, const Inclu
     dr.threads = o.threads;
     Df3Bake b = bake_df3(tape, dr);
     rep.max_gradient = b.max_gradient;
+    rep.band = b.band;
     rep.errors = b.errors;
     rep.first_error = b.first_error;
     if (color)
@@ -235,7 +245,9 @@ IncludeReport write_include(const std::shared_ptr<const Tape>& tape, const Inclu
   if (!std::isfinite(rep.max_gradient) || rep.max_gradient <= 0) rep.max_gradient = 1;
   char mg[64];
   std::snprintf(mg, sizeof mg, "%.4g", rep.max_gradient);
-  text += "\n#declare " + P + "_MaxGradient = " + std::string(mg) + ";\n";
+  text += "\n#declare " + P + "_Band = " + sdl_number(rep.band) + ";  // " + P + "_F is flat at +-" + P +
+          "_Band beyond it\n";
+  text += "#declare " + P + "_MaxGradient = " + std::string(mg) + ";  // bounds " + P + "_F's slope in the box\n";
   const bool sdl = o.mode == Mode::Sdl;
   // The call of a function of the model for time T and the extra coordinates E.
   auto call_at = [&](const std::string& fn, const std::string& T, const std::string& E) {

@@ -125,21 +125,34 @@ std::optional<ColorFit> fit_color(const color::Converter& conv);
 std::string sdl_color_helpers(const std::string& prefix, const ColorFit& fit);
 
 // ---- max_gradient ------------------------------------------------------------------------
+// POV-Ray's isosurface solver uses max_gradient as a Lipschitz bound along every ray through
+// the whole contained_by box, and |grad F| of an ordinary FRep function (R^2 - r^2, blends)
+// grows away from the surface. So the function the isosurface gets is -F clamped to
+// +-band (sign and zero set unchanged, flat beyond), and max_gradient bounds the slopes of
+// that clamped function: every point with |F| <= band is evaluated (the box sampler culls
+// only blocks whose interval proves |F| > band), so no part of the box goes unmeasured.
 struct GradientRequest {
   double lo[3] = {-1, -1, -1}, hi[3] = {1, 1, 1};
   int res = 128;                        // points along the longest side
   std::vector<std::vector<double>> at;  // frames: every coordinate's value (x, y, z ignored);
                                         // empty: one frame at zeros
+  double band_cells = 8;                // the band's width in grid cells of the surface slope
   int threads = 0;
 };
 struct GradientResult {
-  double surface_gradient = 0;  // max secant slope of F between neighbouring grid points near the surface
-  double max_gradient = 0;      // what the isosurface gets: surface_gradient with the margin
-  long cells = 0;               // cells that took part
+  double surface_gradient = 0;  // max secant slope of F between neighbouring grid points at the surface
+  double band = 0;              // the clamp: band_cells * h * surface_gradient (1 without a surface)
+  double grid_gradient = 0;     // max secant slope of F clamped to +-band on the grid, whole box
+  double band_gradient = 0;     // the same with the steepest spots refined 8x
+  double max_gradient = 0;      // what the isosurface gets: band_gradient with the margin
+  long cells = 0;               // neighbour pairs that took part (second pass)
 };
-// Sampled finite differences of F on a grid through the box (the box sampler: intervals
-// skip the empty and full parts, so only the shell around the surface is measured, which is
-// where POV-Ray's root finder looks). max_gradient = 1.09 * g (see docs/povray.md).
+// Two passes over a grid through the box (the box sampler: intervals skip what cannot
+// matter): the surface slope at the zero set, which sets the band, then the secant slopes
+// |c(F(q)) - c(F(p))|/|q - p| of the clamped function c between neighbouring points along 13
+// directions (the axes, the face and the body diagonals) wherever |F| <= band, re-measured
+// on a grid 8 times finer around the 128 steepest points. max_gradient = 1.09 * that slope
+// (see docs/povray.md).
 GradientResult measure_max_gradient(const std::shared_ptr<const Tape>& tape, const GradientRequest& request);
 
 // ---- df3 bakes ---------------------------------------------------------------------------
@@ -164,7 +177,8 @@ struct Df3Bake {
   double origin[3] = {0, 0, 0};  // position of point (0, 0, 0)
   double h = 0;                  // spacing
   std::vector<Df3Channel> channels;
-  double max_gradient = 0;  // exact bound of the trilinear interpolant's gradient
+  double max_gradient = 0;  // bounds the slopes of the stored field over the whole box
+  double band = 0;          // the stored F is clamped to +-band
   long errors = 0;          // grid points where hfx's evaluators raised a runtime error
   std::string first_error;
   long points = 0;
@@ -193,6 +207,7 @@ struct IncludeOptions {
   std::string color_space = "sRGB";  // for the header comment
   // max_gradient measurement (SDL) and df3 resolution.
   int gradient_res = 128;
+  double gradient_band_cells = 8;  // SDL: the clamp's band in grid cells (GradientRequest)
   int df3_res = 128;
   std::vector<double> at;   // values of x[4..] for df3 bakes and as the default frame
   std::vector<char> fixed;  // per coordinate: given by the user (max_gradient is measured
@@ -206,6 +221,7 @@ struct IncludeOptions {
 struct IncludeReport {
   Mode mode = Mode::Sdl;
   double max_gradient = 0;
+  double band = 0;  // PREFIX_F is -F clamped to +-band
   int functions = 0;  // SDL functions declared
   int chain = 0;      // longest call chain
   long operations = 0;
