@@ -412,7 +412,7 @@ TEST(TextureColor, SetColorAndAttributes) {
 TEST(TextureColor, HsvHandValues) {
   struct Case { Vec rgb, hsv; };
   const Case cases[] = {{{1, 0, 0}, {0, 1, 1}},         {{0, 1, 0}, {120, 1, 1}},   {{0, 0, 1}, {240, 1, 1}},
-                        {{1, 1, 0}, {60, 1, 1}},        {{1, 0, 1}, {300, 1, 1}},   {{0.5, 0.5, 0.5}, {0, 0, 0.5}},
+                        {{1, 1, 0}, {60, 1, 1}},        {{1, 0, 1}, {-60, 1, 1}},   {{0.5, 0.5, 0.5}, {0, 0, 0.5}},
                         {{0, 0, 0}, {0, 0, 0}},         {{1, 0.5, 0}, {30, 1, 1}},  {{0.2, 0.4, 0.4}, {180, 0.5, 0.4}}};
   for (const Case& c : cases) {
     Vec rgb = c.rgb, hsv{9, 9, 9}, back{9, 9, 9};
@@ -427,6 +427,30 @@ TEST(TextureColor, HsvHandValues) {
   h = {420, 1, 0.5};
   call("hfA_HSVToRGB", {h, rgb});
   expect_vec(rgb, {0.5, 0.5, 0});
+}
+
+// hfA_RGBToHSV's hue in each sector of the largest component, as the original computes it:
+// red 60 (g - b)/d, not wrapped (negative where b > g), green 60 ((b - r)/d + 2), blue
+// 60 ((r - g)/d + 4); ties between the largest go to red, then green; greys have h = 0.
+TEST(TextureColor, HsvHueBySector) {
+  struct Case { Vec rgb; double h; };
+  const Case cases[] = {
+      {{1, 0.25, 0}, 15},     {{1, 0, 0.25}, -15},      // red largest, g > b and b > g
+      {{1, 0.25, 0.6}, -28},  {{0.9, 0.1, 0.899}, -59.925},
+      {{0.25, 1, 0}, 105},    {{0, 1, 0.25}, 135},      // green largest
+      {{0.25, 0, 1}, 255},    {{0, 0.25, 1}, 225},      // blue largest
+      {{1, 1, 0}, 60},        {{1, 0, 1}, -60},         // ties with red: the red formula
+      {{1, 0.6, 1}, -60},     {{1, 1, 0.5}, 60},
+      {{0, 1, 1}, 180},       {{0.5, 1, 1}, 180},       // green and blue tie: the green formula
+      {{0.4, 0.4, 0.4}, 0},   {{0, 0, 0}, 0},           // greys
+  };
+  for (const Case& c : cases) {
+    Vec rgb = c.rgb, hsv{9, 9, 9}, hls{9, 9, 9};
+    EXPECT_EQ(call("hfA_RGBToHSV", {rgb, hsv}), 1);
+    EXPECT_NEAR(hsv[0], c.h, 1e-12) << rgb[0] << " " << rgb[1] << " " << rgb[2];
+    call("hfA_RGBToHLS", {rgb, hls});  // HLS (hfx's own) keeps its hue in [0, 360)
+    EXPECT_NEAR(hls[0], c.h < 0 ? c.h + 360 : c.h, 1e-12);
+  }
 }
 
 TEST(TextureColor, HlsHandValues) {
@@ -462,8 +486,10 @@ TEST(TextureColor, RoundTripsOnRandomColours) {
     ASSERT_LE(hls[2], 1 + 1e-15);
     call("hfA_HLSToRGB", {hls, b});
     expect_vec(b, rgb, 1e-12);
-    // The hue is the same in both models.
-    EXPECT_NEAR(hsv[0], hls[0], 1e-12);
+    // The hue is the same in both models, HSV's not wrapped: in [-60, 300].
+    ASSERT_GE(hsv[0], -60);
+    ASSERT_LE(hsv[0], 300);
+    EXPECT_NEAR(hsv[0] < 0 ? hsv[0] + 360 : hsv[0], hls[0], 1e-12);
   }
   // HLS -> RGB -> HLS for chromatic HLS triples.
   for (int i = 0; i < 2000; ++i) {

@@ -280,7 +280,9 @@ Interval rgb_to_hsv(IntervalArg* a, bool& fail) {
   fail |= !tame(a, "aw", kTame);
   const Interval r = in.data[0], g = in.data[1], b = in.data[2];
   const bool gamut = r.lo >= 0 && g.lo >= 0 && b.lo >= 0;
-  const Interval v[3] = {{0, 360}, gamut ? Interval{0, 1} : kAll, max(r, max(g, b))};
+  // The hue is not wrapped (texture_color.cpp): 60 (g - b)/d in [-60, 60] where red is
+  // largest, [60, 180] for green, [180, 300] for blue (|g - b| <= d, also in rounding).
+  const Interval v[3] = {{-60, 300}, gamut ? Interval{0, 1} : kAll, max(r, max(g, b))};
   for (int k = 0; k < 3 && k < out.size; ++k) out.data[k] = v[k];
   return point(1);
 }

@@ -9,18 +9,13 @@
 namespace hfx::lib::tex {
 namespace {
 
-// Hue in degrees [0, 360) of an RGB triple with max mx and chroma d > 0; ties pick red, then
-// green.
-double hue_of(double r, double g, double b, double mx, double d) {
-  double h;
-  if (r == mx)
-    h = 60 * ((g - b) / d);
-  else if (g == mx)
-    h = 60 * ((b - r) / d + 2);
-  else
-    h = 60 * ((r - g) / d + 4);
-  if (h < 0) h += 360;
-  return h;
+// Hue in degrees of an RGB triple with max mx and chroma d > 0, by the sector of the largest
+// component, ties picking red, then green: in [-60, 300], negative (in (-60, 0)) where red is
+// largest and b > g. hfA_RGBToHSV returns it so, as the original does; hfA_RGBToHLS wraps it.
+double sector_hue(double r, double g, double b, double mx, double d) {
+  if (r == mx) return 60 * ((g - b) / d);
+  if (g == mx) return 60 * ((b - r) / d + 2);
+  return 60 * ((r - g) / d + 4);
 }
 
 // h wrapped into [0, 360).
@@ -64,7 +59,7 @@ double set_attributes(Arg* a, Status&) {
 }
 
 // hfA_RGBToHSV(rgb, hsv): v = max, s = (max - min)/max (0 when max <= 0), h in degrees
-// (0 for a grey).
+// (0 for a grey), not wrapped: in (-60, 0) where red is largest and b > g.
 double rgb_to_hsv(Arg* a, Status&) {
   const Arg& in = a[0];
   Arg& out = a[1];
@@ -72,7 +67,7 @@ double rgb_to_hsv(Arg* a, Status&) {
   const double r = in.data[0], g = in.data[1], b = in.data[2];
   const double mx = std::fmax(r, std::fmax(g, b)), mn = std::fmin(r, std::fmin(g, b));
   const double d = mx - mn;
-  emit(out, d > 0 ? hue_of(r, g, b, mx, d) : 0, mx > 0 ? d / mx : 0, mx);
+  emit(out, d > 0 ? sector_hue(r, g, b, mx, d) : 0, mx > 0 ? d / mx : 0, mx);
   return 1;
 }
 
@@ -98,7 +93,8 @@ double hsv_to_rgb(Arg* a, Status&) {
 
 // hfA_RGBToHLS(rgb, hls) (hfx, from the paper): the standard HLS double hexcone.
 // l = (max + min)/2; s = (max - min)/(max + min) for l <= 1/2, else (max - min)/(2 - max - min)
-// (0 for a grey or a zero denominator); h in degrees [0, 360) as for HSV (0 for a grey).
+// (0 for a grey or a zero denominator); h in degrees [0, 360): the HSV hue plus 360 where
+// that is negative (0 for a grey).
 double rgb_to_hls(Arg* a, Status&) {
   const Arg& in = a[0];
   Arg& out = a[1];
@@ -108,7 +104,8 @@ double rgb_to_hls(Arg* a, Status&) {
   const double d = mx - mn, l = (mx + mn) / 2;
   double h = 0, s = 0;
   if (d > 0) {
-    h = hue_of(r, g, b, mx, d);
+    h = sector_hue(r, g, b, mx, d);
+    if (h < 0) h += 360;
     const double den = l <= 0.5 ? mx + mn : 2 - mx - mn;
     s = den != 0 ? d / den : 0;
   }
