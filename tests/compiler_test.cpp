@@ -189,6 +189,73 @@ TEST(Compiler, ObjectCallsCopySBack) {
   EXPECT_DOUBLE_EQ(p.s[1], 6);
 }
 
+// Name(x, a, sarr): the callee's s starts as a copy of sarr (unassigned elements stay
+// unassigned) and is copied back, element by element.
+TEST(Compiler, ObjectCallsCopySInAndBack) {
+  const char* model =
+      "Paint(x[3], a[1], s[3]) { s[2] = s[2] * 10 + s[1]; Paint = s[3]; }"
+      "my_model(x[3], a[1], s[3]) { array q[3]; q = [1, 2, 3]; v = Paint(x, a, q); s[1] = q[1]; s[2] = q[2];"
+      " s[3] = Paint(x, a, s) + v; my_model = v; }";
+  Compiled c = compile_text(model);
+  ASSERT_TRUE(c.tape) << c.messages;
+  Point p = eval_at(*c.tape, {0, 0, 0}, {0, 0, 7});
+  ASSERT_TRUE(p.ok) << p.error.message;
+  EXPECT_DOUBLE_EQ(p.f, 3);
+  // Paint(x, a, s) runs on s = (1, 21, 7): s[2] = 211, returns 7; then s[3] = 7 + 3.
+  EXPECT_DOUBLE_EQ(p.s[0], 1);
+  EXPECT_DOUBLE_EQ(p.s[1], 211);
+  EXPECT_DOUBLE_EQ(p.s[2], 10);
+  // A callee reading an element the caller never assigned: a runtime error in the callee.
+  Compiled u = compile_text(
+      "Rd(x[3], a[1], s[2]) { Rd = s[2]; }"
+      "my_model(x[3], a[1]) { array q[2]; q[1] = 1; if (x[1] > 0) then q[2] = 2; endif; my_model = Rd(x, a, q); }");
+  ASSERT_TRUE(u.tape) << u.messages;
+  EXPECT_TRUE(eval_at(*u.tape, {1, 0, 0}).ok);
+  Point bad = eval_at(*u.tape, {-1, 0, 0});
+  EXPECT_FALSE(bad.ok);
+  EXPECT_NE(bad.error.message.find("used before it is assigned"), std::string::npos) << bad.error.message;
+}
+
+// Name(x, a) with a callee of s[1] (or no s): it runs on the caller's own s[1], copied in
+// and copied back.
+TEST(Compiler, TwoArgumentCallsRunOnTheCallersS1) {
+  const char* model =
+      "Add(x[3], a[1], s[1]) { s[1] = s[1] + a[1]; Add = 1; }"
+      "my_model(x[3], a[1], s[2]) { array k[1]; k = [5]; u = Add(x, k); u = Add(x, k); s[2] = s[1] * 2;"
+      " my_model = u; }";
+  Compiled c = compile_text(model);
+  ASSERT_TRUE(c.tape) << c.messages;
+  Point p = eval_at(*c.tape, {0, 0, 0}, {0.5, 100});
+  ASSERT_TRUE(p.ok) << p.error.message;
+  EXPECT_DOUBLE_EQ(p.s[0], 10.5);  // the incoming s[1] plus 5, twice
+  EXPECT_DOUBLE_EQ(p.s[1], 21);
+  // A caller without s has the cell s[1] too, at 0: the second call sees the first's value.
+  Point q = run(
+      "Add(x[3], a[1], s[1]) { s[1] = s[1] + a[1]; Add = s[1]; }"
+      "my_model(x[3], a[1]) { array k[1]; k = [5]; u = Add(x, k); v = Add(x, k); my_model = u * 100 + v; }");
+  ASSERT_TRUE(q.ok) << q.error.message;
+  EXPECT_DOUBLE_EQ(q.f, 5 * 100 + 10);
+  // Through a callee without s: Mid runs on the caller's s[1] and passes it on to Add.
+  Point r = eval_at(*compile_text("Add(x[3], a[1], s[1]) { s[1] = s[1] + a[1]; Add = 1; }"
+                                  "Mid(x[3], a[1]) { array k[1]; k = [3]; t = Add(x, k); t = Add(x, k); Mid = t; }"
+                                  "my_model(x[3], a[1], s[1]) { v = Mid(x, a); my_model = v; }")
+                         .tape,
+                     {0, 0, 0}, {1});
+  ASSERT_TRUE(r.ok) << r.error.message;
+  EXPECT_DOUBLE_EQ(r.s[0], 7);
+  // In a data-dependent if and in a loop that stays a loop (s[1] is carried).
+  const char* loops =
+      "Add(x[3], a[1], s[1]) { s[1] = s[1] + a[1]; Add = 1; }"
+      "my_model(x[3], a[1], s[1]) { array k[1]; k = [2]; if (x[2] > 0) then t = Add(x, k); endif;"
+      " n = 0; while (n < x[1]) loop t = Add(x, k); n = n + 1; endloop; my_model = n; }";
+  Compiled l = compile_text(loops);
+  ASSERT_TRUE(l.tape) << l.messages;
+  EXPECT_FALSE(l.tape->straight_line());
+  EXPECT_DOUBLE_EQ(eval_at(*l.tape, {3, 1, 0}).s[0], 8);
+  EXPECT_DOUBLE_EQ(eval_at(*l.tape, {3, -1, 0}).s[0], 6);
+  EXPECT_DOUBLE_EQ(eval_at(*l.tape, {0, -1, 0}, {0.25}).s[0], 0.25);
+}
+
 TEST(Compiler, AttributesStartFromTheGivenValuesAtEveryPoint) {
   Compiled c = compile_text("my_model(x[3], a[1], s[2]) { s[1] = s[1] + x[1]; my_model = 1; }");
   ASSERT_TRUE(c.tape) << c.messages;

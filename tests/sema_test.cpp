@@ -249,16 +249,52 @@ TEST(SemaErrors, ObjectCalls) {
   expect_error(sph + "m(x[3], a[2]) { m = sph(x, a, a, a); }", "called with 4 arguments", 2, 21);
   expect_error(sph + "m(x[3], a[2], s[1]) { m = sph(x, a, s); }", "object 'sph' declares no s[] parameter", 2, 37);
   expect_error(sph + "m(x[3], a[2]) { m = sph(x, a[1]); }", "argument 2 of object 'sph' must be an array name", 2, 28);
-  expect_error(sph + "m(x[2], a[2]) { m = sph(x, a); }",
-               "the x array passed to 'sph' has 2 elements, but 'sph' expects x[3]", 2, 25);
-  expect_error(sph + "m(x[3], a[1]) { m = sph(x, a); }",
-               "the a array passed to 'sph' has 1 element, but 'sph' declares a[2]", 2, 28);
-  expect_warning(sph + "m(x[3], a[5]) { m = sph(x, a); }", "the a array passed to 'sph' has 5 elements", 2, 28);
   expect_error(sph + "m(x[3], a[2]) { m = sph(x, q); }", "array 'q' is not declared", 2, 28);
+}
+
+// Object calls: x, a and s arrays of exactly the callee's sizes ("wrong number of items in
+// array", at the argument); Name(x, a) only for a callee with s[1] or no s.
+TEST(SemaErrors, ObjectCallArraySizes) {
+  const std::string sph = "sph(x[3], a[2]) { sph = a[1]; }\n";
+  Diagnostic d = expect_error(sph + "m(x[2], a[2]) { m = sph(x, a); }",
+                              "wrong number of items in array: the x array passed to 'sph' has 2 elements, but "
+                              "'sph' declares x[3]",
+                              2, 25);
+  EXPECT_NE(d.hint.find("pass an array of exactly 3 elements"), std::string::npos) << d.hint;
+  expect_error(sph + "m(x[4], a[2]) { m = sph(x, a); }", "the x array passed to 'sph' has 4 elements", 2, 25);
+  expect_error(sph + "m(x[3], a[1]) { m = sph(x, a); }",
+               "wrong number of items in array: the a array passed to 'sph' has 1 element, but 'sph' declares a[2]", 2,
+               28);
+  // A larger a array is an error too (not truncated), at that argument.
+  d = expect_error(sph + "m(x[3], a[5]) {\n  m = sph(x,   a);\n}",
+                   "wrong number of items in array: the a array passed to 'sph' has 5 elements, but 'sph' declares a[2]",
+                   3, 16);
+  EXPECT_NE(d.hint.find("exactly 2 elements"), std::string::npos) << d.hint;
+  EXPECT_NE(d.hint.find("'array t[2];'"), std::string::npos) << d.hint;
+  expect_error(sph + "m(x[3], a[1]) { array p[3]; p = [1, 2, 3]; m = sph(x, p); }",
+               "the a array passed to 'sph' has 3 elements, but 'sph' declares a[2]", 2, 55);
+  expect_clean(sph + "m(x[3], a[1]) { array p[2]; p = [1, 2]; m = sph(x, p); }");
+
   const std::string col = "col(x[3], a[1], s[3]) { s[1] = 1; col = 1; }\n";
-  expect_warning(col + "m(x[3], a[1], s[4]) { m = col(x, a, s); }", "the s array passed to 'col' has 4 elements, more than the s[3]", 2, 37);
-  expect_clean(col + "m(x[3], a[1]) { m = col(x, a); }");
+  expect_clean(col + "m(x[3], a[1], s[3]) { m = col(x, a, s); }");
+  expect_error(col + "m(x[3], a[1], s[4]) { m = col(x, a, s); }",
+               "wrong number of items in array: the s array passed to 'col' has 4 elements, but 'col' declares s[3]", 2,
+               37);
   expect_error(col + "m(x[3], a[1], s[2]) { m = col(x, a, s); }", "the s array passed to 'col' has 2 elements", 2, 37);
+  // Two arguments: the callee would run on the caller's s[1] alone.
+  d = expect_error(col + "m(x[3], a[1], s[3]) { m = col(x, a); }",
+                   "wrong number of items in array: 'col' declares s[3], but a call without an s array gives it one "
+                   "attribute, the caller's s[1]",
+                   2, 27);
+  EXPECT_NE(d.hint.find("col(x, a, sarr)"), std::string::npos) << d.hint;
+  expect_error(col + "m(x[3], a[1]) { m = col(x, a); }", "'col' declares s[3]", 2, 21);
+  // ... which a callee with s[1] or without s accepts, from a caller with or without s.
+  const std::string one = "one(x[3], a[1], s[1]) { s[1] = s[1] + 1; one = 1; }\n";
+  expect_clean(one + "m(x[3], a[1], s[2]) { m = one(x, a); }");
+  expect_clean(one + "m(x[3], a[1]) { m = one(x, a); }");
+  expect_clean(one + "m(x[3], a[1], s[2]) { array t[1]; t = [0]; m = one(x, a, t); }");
+  expect_error(one + "m(x[3], a[1], s[2]) { m = one(x, a, s); }", "the s array passed to 'one' has 2 elements", 2, 37);
+  expect_clean(sph + "m(x[3], a[2], s[4]) { m = sph(x, a); }");
 }
 
 TEST(SemaErrors, OwnNameAndParameters) {

@@ -83,12 +83,15 @@ class Compiler {
       tape.s_in_regs.push_back(r);
       env.s.push_back({r, em_.true_reg()});
     }
+    // An object without s[] still has the cell s[1] (the original reports s size 1), at 0:
+    // two-argument object calls run their callee on it (object_call). It is no output.
+    if (env.s.empty()) env.s.push_back({c0(), em_.true_reg()});
     statements(obj.body, env, obj);
     int f = value(*obj.result, env, obj);
     ++nodes_;  // the assignment of the result
     tape.f_reg = f;
     tape.interpreted_nodes = nodes_;
-    for (const Slot& s : env.s) tape.s_out_regs.push_back(s.val);
+    for (int i = 0; i < tape.s_dim; ++i) tape.s_out_regs.push_back(env.s[i].val);
     finalize_tape(em_, options_.dce);
     if (failed_) return nullptr;
     return std::make_shared<Tape>(std::move(em_.tape()));
@@ -369,7 +372,10 @@ class Compiler {
     return true;
   }
 
-  // Name(x, a[, s]): the callee is inlined with copies of x and a; its s is copied back.
+  // Name(x, a[, s]): the callee is inlined with copies of x and a (sema checked that the
+  // sizes are the callee's). Name(x, a, sarr): the callee's s starts as a copy of sarr and
+  // is copied back into it. Name(x, a): the callee (s[1] or no s) runs on the caller's own
+  // s[1], copied in and back (every Env has at least that cell).
   int object_call(const Expr& e, Env& env, const ast::Object& obj) {
     const ast::Object& callee = module_.objects.at(e.ref_index);
     if (++inline_depth_ > 64) {
@@ -385,18 +391,18 @@ class Compiler {
     };
     inner.x = copy_in(*e.args[0], callee.x_dim);
     inner.a = copy_in(*e.args[1], callee.a_dim);
-    if (callee.has_s) {
-      if (e.args.size() > 2) {
-        inner.s = copy_in(*e.args[2], callee.s_dim);
-      } else {
-        inner.s.assign(callee.s_dim, {c0(), em_.true_reg()});
-      }
-    }
+    const bool s_arg = e.args.size() > 2;
+    if (s_arg)
+      inner.s = copy_in(*e.args[2], callee.s_dim);
+    else
+      inner.s.assign(1, env.s.at(0));
     statements(callee.body, inner, callee);
     int r = value(*callee.result, inner, callee);
-    if (e.args.size() > 2 && callee.has_s) {
+    if (s_arg) {
       std::vector<Slot>& target = array_of(env, e.args[2]->ref, e.args[2]->ref_index);
       for (size_t i = 0; i < target.size() && i < inner.s.size(); ++i) target[i] = inner.s[i];
+    } else {
+      env.s[0] = inner.s.at(0);
     }
     --inline_depth_;
     return r;
@@ -604,8 +610,12 @@ class Compiler {
       for (size_t i = 0; kinds[i] && i < e.args.size(); ++i)
         if (kinds[i] == 'w') mark_array(e.args[i]->ref, e.args[i]->ref_index, as);
     }
-    if (e.kind == Expr::Kind::Call && e.ref == Ref::Object && e.args.size() > 2)
-      mark_array(e.args[2]->ref, e.args[2]->ref_index, as);
+    if (e.kind == Expr::Kind::Call && e.ref == Ref::Object) {
+      if (e.args.size() > 2)
+        mark_array(e.args[2]->ref, e.args[2]->ref_index, as);
+      else
+        as.s = true;  // the callee runs on the caller's s[1]
+    }
     for (const ast::ExprPtr& a : e.args) collect(*a, as);
   }
 

@@ -493,7 +493,8 @@ class Sema {
     e.ref = Ref::Object;
     e.ref_index = oi;
     int argc = static_cast<int>(e.args.size());
-    std::string form = callee.spelling + "(x, a" + (callee.has_s ? "[, s]" : "") + ")";
+    std::string form =
+        callee.spelling + "(x, a" + (!callee.has_s ? "" : callee.s_dim == 1 ? "[, s]" : ", s") + ")";
     if (argc < 2 || argc > 3) {
       error(e.loc, "object '" + callee.spelling + "' is called with " + plural(argc, "argument") + "; it takes 2 or 3 arrays",
             "write " + form);
@@ -504,6 +505,16 @@ class Sema {
             "write " + form);
       return;
     }
+    // The original's rule: every array has exactly the callee's size ("wrong number of items
+    // in array"), and without an s array the callee runs on the caller's s[1], so its s must
+    // have one element (declared s[1], or none).
+    static const char* kWrong = "wrong number of items in array: ";
+    if (argc == 2 && callee.has_s && callee.s_dim != 1)
+      error(e.loc,
+            kWrong + std::string("'") + callee.spelling + "' declares s[" + std::to_string(callee.s_dim) +
+                "], but a call without an s array gives it one attribute, the caller's s[1]",
+            "pass an s array of exactly " + plural(callee.s_dim, "element") + " as the third argument: " +
+                callee.spelling + "(x, a, sarr)");
     static const char* kRole[] = {"x", "a", "s"};
     int want[] = {callee.x_dim, callee.a_dim, callee.s_dim};
     for (int i = 0; i < argc; ++i) {
@@ -522,17 +533,13 @@ class Sema {
         continue;
       }
       if (!resolve_array(a.name, a.spelling, a.loc, false, a.ref, a.ref_index, size)) continue;
-      std::string what = std::string("the ") + kRole[i] + " array passed to '" + callee.spelling + "' has " +
-                         plural(size, "element");
-      std::string decl = std::string(kRole[i]) + "[" + std::to_string(want[i]) + "]";
-      if (i == 0 && size != want[i])
-        error(a.loc, what + ", but '" + callee.spelling + "' expects " + decl, "pass an array of " + plural(want[i], "element"));
-      else if (i > 0 && size < want[i])
-        error(a.loc, what + ", but '" + callee.spelling + "' declares " + decl,
-              "pass an array of at least " + plural(want[i], "element"));
-      else if (i > 0 && size > want[i])
-        warning(a.loc, what + ", more than the " + decl + " that '" + callee.spelling + "' declares",
-                "only the first " + plural(want[i], "element") + " are used");
+      if (size == want[i]) continue;
+      error(a.loc,
+            kWrong + std::string("the ") + kRole[i] + " array passed to '" + callee.spelling + "' has " +
+                plural(size, "element") + ", but '" + callee.spelling + "' declares " + kRole[i] + "[" +
+                std::to_string(want[i]) + "]",
+            "pass an array of exactly " + plural(want[i], "element") + ": declare one (e.g. 'array t[" +
+                std::to_string(want[i]) + "];'), fill it and pass it");
     }
   }
 
