@@ -256,6 +256,39 @@ TEST(Compiler, TwoArgumentCallsRunOnTheCallersS1) {
   EXPECT_DOUBLE_EQ(eval_at(*l.tape, {0, -1, 0}, {0.25}).s[0], 0.25);
 }
 
+// Name(x, a, sarr) with a callee without s: its s size is 1, so sarr has one element; the
+// callee's hidden s[1] starts from sarr[1] and is copied back into it. The callee cannot
+// write s itself, so sarr[1] changes only through its own two-argument calls.
+TEST(Compiler, ThreeArgumentCallsOfACalleeWithoutS) {
+  const char* model =
+      "Add(x[3], a[1], s[1]) { s[1] = s[1] + a[1]; Add = 1; }"
+      "Mid(x[3], a[1]) { array k[1]; k = [3]; t = Add(x, k); Mid = t; }"
+      "Sph(x[3], a[1]) { Sph = x[1]; }"
+      "my_model(x[3], a[1], s[2]) { array q[1], r[1]; q = [10]; r = [4]; v = Mid(x, a, q); v = Mid(x, a, q);"
+      " w = Sph(x, a, r); s[2] = q[1] * 100 + r[1]; my_model = v + w; }";
+  Compiled c = compile_text(model);
+  ASSERT_TRUE(c.tape) << c.messages;
+  Point p = eval_at(*c.tape, {2, 0, 0}, {0.5, 0});
+  ASSERT_TRUE(p.ok) << p.error.message;
+  EXPECT_DOUBLE_EQ(p.f, 1 + 2);
+  EXPECT_DOUBLE_EQ(p.s[0], 0.5);               // the caller's own s[1] is not the callee's here
+  EXPECT_DOUBLE_EQ(p.s[1], (10 + 3 + 3) * 100 + 4);  // q[1] through Add twice; r[1] unchanged
+  // Passing the caller's own one-element s.
+  Point o = eval_at(*compile_text("Add(x[3], a[1], s[1]) { s[1] = s[1] + a[1]; Add = s[1]; }"
+                                  "Mid(x[3], a[1]) { array k[1]; k = [3]; Mid = Add(x, k); }"
+                                  "my_model(x[3], a[1], s[1]) { v = Mid(x, a, s); my_model = v * 10; }")
+                         .tape,
+                     {0, 0, 0}, {1});
+  ASSERT_TRUE(o.ok) << o.error.message;
+  EXPECT_DOUBLE_EQ(o.f, 40);
+  EXPECT_DOUBLE_EQ(o.s[0], 4);
+  // A two-element sarr is rejected before compiling.
+  Compiled bad = compile_text("Sph(x[3], a[1]) { Sph = x[1]; }"
+                              "my_model(x[3], a[1], s[2]) { my_model = Sph(x, a, s); }");
+  EXPECT_FALSE(bad.tape);
+  EXPECT_NE(bad.messages.find("wrong number of items in array"), std::string::npos) << bad.messages;
+}
+
 TEST(Compiler, AttributesStartFromTheGivenValuesAtEveryPoint) {
   Compiled c = compile_text("my_model(x[3], a[1], s[2]) { s[1] = s[1] + x[1]; my_model = 1; }");
   ASSERT_TRUE(c.tape) << c.messages;

@@ -247,7 +247,6 @@ TEST(SemaErrors, ObjectCalls) {
   expect_error(sph + "m(x[3], a[2]) { m = sph(x); }", "object 'sph' is called with 1 argument; it takes 2 or 3 arrays", 2,
                21);
   expect_error(sph + "m(x[3], a[2]) { m = sph(x, a, a, a); }", "called with 4 arguments", 2, 21);
-  expect_error(sph + "m(x[3], a[2], s[1]) { m = sph(x, a, s); }", "object 'sph' declares no s[] parameter", 2, 37);
   expect_error(sph + "m(x[3], a[2]) { m = sph(x, a[1]); }", "argument 2 of object 'sph' must be an array name", 2, 28);
   expect_error(sph + "m(x[3], a[2]) { m = sph(x, q); }", "array 'q' is not declared", 2, 28);
 }
@@ -295,6 +294,17 @@ TEST(SemaErrors, ObjectCallArraySizes) {
   expect_clean(one + "m(x[3], a[1], s[2]) { array t[1]; t = [0]; m = one(x, a, t); }");
   expect_error(one + "m(x[3], a[1], s[2]) { m = one(x, a, s); }", "the s array passed to 'one' has 2 elements", 2, 37);
   expect_clean(sph + "m(x[3], a[2], s[4]) { m = sph(x, a); }");
+  // A callee without s has s size 1: three arguments with a one-element sarr (its hidden
+  // s[1]), from a caller with or without s; any other size is the same error.
+  expect_clean(sph + "m(x[3], a[2], s[1]) { m = sph(x, a, s); }");
+  expect_clean(sph + "m(x[3], a[2]) { array t[1]; t = [0]; m = sph(x, a, t); }");
+  d = expect_error(sph + "m(x[3], a[2], s[2]) { m = sph(x, a, s); }",
+                   "wrong number of items in array: the s array passed to 'sph' has 2 elements, but 'sph' declares "
+                   "no s[], so its s has 1 element (s[1])",
+                   2, 37);
+  EXPECT_NE(d.hint.find("pass an array of exactly 1 element"), std::string::npos) << d.hint;
+  expect_error(sph + "m(x[3], a[2]) { array t[3]; t = [0, 0, 0]; m = sph(x, a, t); }",
+               "the s array passed to 'sph' has 3 elements", 2, 58);
 }
 
 TEST(SemaErrors, OwnNameAndParameters) {

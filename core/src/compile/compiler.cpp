@@ -374,8 +374,10 @@ class Compiler {
 
   // Name(x, a[, s]): the callee is inlined with copies of x and a (sema checked that the
   // sizes are the callee's). Name(x, a, sarr): the callee's s starts as a copy of sarr and
-  // is copied back into it. Name(x, a): the callee (s[1] or no s) runs on the caller's own
-  // s[1], copied in and back (every Env has at least that cell).
+  // is copied back into it (a callee without s has s size 1: its one cell s[1] starts from
+  // sarr[1], which only its own two-argument calls can change). Name(x, a): the callee
+  // (s[1] or no s) runs on the caller's own s[1], copied in and back (every Env has at
+  // least that cell).
   int object_call(const Expr& e, Env& env, const ast::Object& obj) {
     const ast::Object& callee = module_.objects.at(e.ref_index);
     if (++inline_depth_ > 64) {
@@ -393,7 +395,7 @@ class Compiler {
     inner.a = copy_in(*e.args[1], callee.a_dim);
     const bool s_arg = e.args.size() > 2;
     if (s_arg)
-      inner.s = copy_in(*e.args[2], callee.s_dim);
+      inner.s = copy_in(*e.args[2], callee.has_s ? callee.s_dim : 1);  // no s: the one cell s[1]
     else
       inner.s.assign(1, env.s.at(0));
     statements(callee.body, inner, callee);

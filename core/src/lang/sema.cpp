@@ -493,30 +493,28 @@ class Sema {
     e.ref = Ref::Object;
     e.ref_index = oi;
     int argc = static_cast<int>(e.args.size());
-    std::string form =
-        callee.spelling + "(x, a" + (!callee.has_s ? "" : callee.s_dim == 1 ? "[, s]" : ", s") + ")";
+    // The callee's s size: what it declares, or 1 when it declares no s (the original reports
+    // 1; the compiler gives every object that one cell).
+    const int s_size = callee.has_s ? callee.s_dim : 1;
+    std::string form = callee.spelling + "(x, a" + (s_size == 1 ? "[, s]" : ", s") + ")";
     if (argc < 2 || argc > 3) {
       error(e.loc, "object '" + callee.spelling + "' is called with " + plural(argc, "argument") + "; it takes 2 or 3 arrays",
             "write " + form);
       return;
     }
-    if (argc == 3 && !callee.has_s) {
-      error(e.args[2]->loc, "object '" + callee.spelling + "' declares no s[] parameter, so it takes 2 arguments",
-            "write " + form);
-      return;
-    }
     // The original's rule: every array has exactly the callee's size ("wrong number of items
-    // in array"), and without an s array the callee runs on the caller's s[1], so its s must
-    // have one element (declared s[1], or none).
+    // in array"; a callee without s has size 1, so its sarr has one element), and without an
+    // s array the callee runs on the caller's s[1], so its s must have one element (declared
+    // s[1], or none).
     static const char* kWrong = "wrong number of items in array: ";
-    if (argc == 2 && callee.has_s && callee.s_dim != 1)
+    if (argc == 2 && s_size != 1)
       error(e.loc,
             kWrong + std::string("'") + callee.spelling + "' declares s[" + std::to_string(callee.s_dim) +
                 "], but a call without an s array gives it one attribute, the caller's s[1]",
             "pass an s array of exactly " + plural(callee.s_dim, "element") + " as the third argument: " +
                 callee.spelling + "(x, a, sarr)");
     static const char* kRole[] = {"x", "a", "s"};
-    int want[] = {callee.x_dim, callee.a_dim, callee.s_dim};
+    int want[] = {callee.x_dim, callee.a_dim, s_size};
     for (int i = 0; i < argc; ++i) {
       Expr& a = *e.args[i];
       if (a.kind != Expr::Kind::Name) {
@@ -534,10 +532,12 @@ class Sema {
       }
       if (!resolve_array(a.name, a.spelling, a.loc, false, a.ref, a.ref_index, size)) continue;
       if (size == want[i]) continue;
+      std::string declared = i == 2 && !callee.has_s
+                                 ? std::string("declares no s[], so its s has 1 element (s[1])")
+                                 : "declares " + std::string(kRole[i]) + "[" + std::to_string(want[i]) + "]";
       error(a.loc,
             kWrong + std::string("the ") + kRole[i] + " array passed to '" + callee.spelling + "' has " +
-                plural(size, "element") + ", but '" + callee.spelling + "' declares " + kRole[i] + "[" +
-                std::to_string(want[i]) + "]",
+                plural(size, "element") + ", but '" + callee.spelling + "' " + declared,
             "pass an array of exactly " + plural(want[i], "element") + ": declare one (e.g. 'array t[" +
                 std::to_string(want[i]) + "];'), fill it and pass it");
     }
