@@ -60,24 +60,24 @@ scene sphere_builtin '#include "functions.inc"' 'f_sphere(x,y,z,1)' '-1.2, 1.2' 
 row "sphere: functions.inc f_sphere" sphere_builtin 1.1
 "$hfx" pov "$T/sphere.hf" -o "$T/sphere_sdl.inc" --name S --mode sdl --bbox -1.2,-1.2,-1.2,1.2,1.2,1.2 2>/dev/null
 inc_scene sphere_sdl sphere_sdl.inc S
-row "sphere: hfx sdl" sphere_sdl "$(sed -n 's/#declare S_MaxGradient = \(.*\);/\1/p' "$T/sphere_sdl.inc")"
+row "sphere: hfx sdl" sphere_sdl "$(sed -n 's/#declare S_MaxGradient = \([0-9.e+-]*\);.*/\1/p' "$T/sphere_sdl.inc")"
 "$hfx" pov "$T/sphere.hf" -o "$T/sphere_df3.inc" --name D --mode df3 --res 128 --bbox -1.2,-1.2,-1.2,1.2,1.2,1.2 2>/dev/null
 inc_scene sphere_df3 sphere_df3.inc D
-row "sphere: hfx df3 (128^3)" sphere_df3 "$(sed -n 's/#declare D_MaxGradient = \(.*\);/\1/p' "$T/sphere_df3.inc")"
+row "sphere: hfx df3 (128^3)" sphere_df3 "$(sed -n 's/#declare D_MaxGradient = \([0-9.e+-]*\);.*/\1/p' "$T/sphere_df3.inc")"
 scene torus_builtin '#include "functions.inc"' 'f_torus(x,y,z,0.8,0.3)' '-1.2, 1.2' 1.1
 row "torus: functions.inc f_torus" torus_builtin 1.1
 "$hfx" pov "$T/torus.hf" -o "$T/torus_sdl.inc" --name S --mode sdl --bbox -1.2,-1.2,-1.2,1.2,1.2,1.2 2>/dev/null
 inc_scene torus_sdl torus_sdl.inc S
-row "torus: hfx sdl" torus_sdl "$(sed -n 's/#declare S_MaxGradient = \(.*\);/\1/p' "$T/torus_sdl.inc")"
+row "torus: hfx sdl" torus_sdl "$(sed -n 's/#declare S_MaxGradient = \([0-9.e+-]*\);.*/\1/p' "$T/torus_sdl.inc")"
 "$hfx" pov "$T/torus.hf" -o "$T/torus_df3.inc" --name D --mode df3 --res 128 --bbox -1.2,-1.2,-1.2,1.2,1.2,1.2 2>/dev/null
 inc_scene torus_df3 torus_df3.inc D
-row "torus: hfx df3 (128^3)" torus_df3 "$(sed -n 's/#declare D_MaxGradient = \(.*\);/\1/p' "$T/torus_df3.inc")"
+row "torus: hfx df3 (128^3)" torus_df3 "$(sed -n 's/#declare D_MaxGradient = \([0-9.e+-]*\);.*/\1/p' "$T/torus_df3.inc")"
 C=$root/../shared/corpus/models
 for m in bench_s3_blend doc_sample_superell_torus_soft; do
   [ -f "$C/$m.hf" ] || continue
   for mode in sdl df3; do
     "$hfx" pov "$C/$m.hf" -o "$T/${m}_$mode.inc" --name M --mode $mode --res 128 2>/dev/null
     inc_scene "${m}_$mode" "${m}_$mode.inc" M
-    row "$m: hfx $mode" "${m}_$mode" "$(sed -n 's/#declare M_MaxGradient = \(.*\);/\1/p' "$T/${m}_$mode.inc")"
+    row "$m: hfx $mode" "${m}_$mode" "$(sed -n 's/#declare M_MaxGradient = \([0-9.e+-]*\);.*/\1/p' "$T/${m}_$mode.inc")"
   done
 done
