@@ -10,6 +10,7 @@
 #include "common.h"
 #include "vdb_commands.h"
 #include "hfx/bounds.h"
+#include "hfx/region.h"
 #include "hfx/mesh/project.h"
 #include "hfx/vdb/mesh.h"
 #include "mesh_options.h"
@@ -47,14 +48,7 @@ int run_mesh(const std::vector<std::string>& words) {
     throw usage_error(e.what());
   }
   std::optional<std::array<double, 6>> bbox;
-  if (auto b = args.get("--bbox")) {
-    std::vector<double> v = parse_number_list("--bbox", *b);
-    if (v.size() != 6)
-      throw usage_error("--bbox: give six numbers x0,y0,z0,x1,y1,z1 (got " + std::to_string(v.size()) + ")");
-    if (!(v[3] > v[0] && v[4] > v[1] && v[5] > v[2]))
-      throw usage_error("--bbox: need x0 < x1, y0 < y1 and z0 < z1 (got '" + *b + "')");
-    bbox = std::array<double, 6>{v[0], v[1], v[2], v[3], v[4], v[5]};
-  }
+  if (auto b = args.get("--bbox")) bbox = parse_bbox(*b);
   if (args.get("--voxel-size") && args.get("--res")) throw usage_error("mesh: give --voxel-size or --res, not both");
   std::optional<double> voxel;
   if (auto h = args.get("--voxel-size")) voxel = parse_positive("--voxel-size", *h);
@@ -84,44 +78,26 @@ int run_mesh(const std::vector<std::string>& words) {
 
   // The box: --bbox as given, else the object's bounds found by interval culling, widened by
   // a few voxels so that the narrow band around the surface fits.
-  double lo[3], hi[3];
-  bool found = false;
-  if (bbox) {
-    for (int k = 0; k < 3; ++k) lo[k] = (*bbox)[k], hi[k] = (*bbox)[k + 3];
-  } else {
-    BoundsRequest req;
-    req.at = at;
-    req.threads = threads;
-    Bounds b = find_bounds(tape, req);
-    if (b.status == Bounds::Empty)
-      throw model_error("object '" + info.name + "' is empty (F < 0 everywhere in [-1000, 1000]^3): nothing to mesh");
-    if (b.status == Bounds::Unbounded)
-      throw model_error("cannot find where object '" + info.name +
-                        "' ends (it may reach the search box [-1000, 1000]^3, or intervals cannot bound it); "
-                        "give the box to mesh with --bbox x0,y0,z0,x1,y1,z1");
-    std::cerr << "hfx: " << b.describe() << "\n";
-    for (int k = 0; k < 3; ++k) lo[k] = b.lo[k], hi[k] = b.hi[k];
-    found = true;
-  }
-  const double longest = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
-  const double h = voxel ? *voxel : longest / res;
-  if (found) {
-    const double pad = (options.half_width_voxels + 1) * h;
-    for (int k = 0; k < 3; ++k) lo[k] -= pad, hi[k] += pad;
-  }
-  BoxRequest box;
-  int* n[3] = {&box.nx, &box.ny, &box.nz};
-  for (int k = 0; k < 3; ++k) {
-    double points = std::ceil((hi[k] - lo[k]) / h - 1e-9) + 1;
-    if (!(points <= kMaxPointsPerAxis))
-      throw usage_error("mesh: voxel size " + std::to_string(h) + " gives " +
-                        std::to_string(static_cast<long>(points)) + " points along axis " + std::to_string(k + 1) +
-                        " (at most " + std::to_string(kMaxPointsPerAxis) +
-                        "); choose a larger --voxel-size or a smaller --res");
-    *n[k] = static_cast<int>(points);
-  }
-  box.x0 = lo[0], box.y0 = lo[1], box.z0 = lo[2];
-  box.h = h;
+  RegionRequest rr;
+  rr.box = bbox;
+  rr.at = at;
+  rr.on_bounds = [](size_t, const Bounds& b) {
+    if (b.status == Bounds::Found) std::cerr << "hfx: " << b.describe() << "\n";
+  };
+  if (voxel) rr.voxel_size = voxel;
+  else rr.res = res;
+  rr.widen_cells = options.half_width_voxels + 1;
+  rr.max_points_per_axis = kMaxPointsPerAxis;
+  rr.threads = threads;
+  rr.object = info.name;
+  rr.messages.unbounded = "cannot find where object '{object}' ends (it may reach the search box [-1000, 1000]^3, or "
+                          "intervals cannot bound it); give the box to mesh with --bbox x0,y0,z0,x1,y1,z1";
+  rr.messages.empty = "object '{object}' is empty (F < 0 everywhere in [-1000, 1000]^3): nothing to mesh";
+  rr.messages.too_many_points = "mesh: voxel size {h} gives {whole_points} points along axis {axis_number} (at most " +
+                                std::to_string(kMaxPointsPerAxis) + "); choose a larger --voxel-size or a smaller --res";
+  const Region region = resolve_region_or_fail(tape, rr);
+  const double h = region.h;
+  BoxRequest box = region.box();
   box.at = at;
   box.threads = threads;
   double prepare_ms = ms_since(t0);  // reading, compiling, finding the bounds

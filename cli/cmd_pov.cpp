@@ -10,7 +10,7 @@
 
 #include "args.h"
 #include "common.h"
-#include "hfx/bounds.h"
+#include "hfx/region.h"
 #include "hfx/color.h"
 #include "hfx/povray.h"
 
@@ -167,69 +167,48 @@ int run_pov(const std::vector<std::string>& words) {
 
   // The model's comment may give the ranges of x[4..] for the max_gradient
   // measurement and the box search (animations must stay inside the box at every frame).
+  std::optional<std::array<double, 6>> declared;
   {
     double l[3], h[3];
-    declared_bounds(model.program->source().text(), l, h, &opt.extra_range);
+    if (declared_bounds(model.program->source().text(), l, h, &opt.extra_range))
+      declared = std::array<double, 6>{l[0], l[1], l[2], h[0], h[1], h[2]};
   }
 
-  // The contained_by box: --bbox, else found by interval culling.
-  if (auto b = args.get("--bbox")) {
-    std::vector<double> v = parse_number_list("--bbox", *b);
-    if (v.size() != 6)
-      throw usage_error("--bbox: give six numbers x0,y0,z0,x1,y1,z1 (got " + std::to_string(v.size()) + ")");
-    for (int a = 0; a < 3; ++a) {
-      opt.lo[a] = v[a], opt.hi[a] = v[a + 3];
-      if (!(opt.hi[a] > opt.lo[a])) throw usage_error("--bbox: need x0 < x1, y0 < y1 and z0 < z1 (got '" + *b + "')");
-    }
-  } else {
-    // Frames: each x[4..] not fixed by --at at the ends and the middle of its range.
-    std::vector<std::vector<double>> frames = {opt.at};
-    for (int i = 3; i < tape->x_dim; ++i) {
-      if (i < static_cast<int>(opt.fixed.size()) && opt.fixed[i]) continue;
-      std::pair<double, double> r =
-          i - 3 < static_cast<int>(opt.extra_range.size()) ? opt.extra_range[i - 3] : std::pair<double, double>{0, 1};
-      std::vector<std::vector<double>> next;
-      for (const auto& f : frames)
-        for (int k = 0; k < 3; ++k) {
-          next.push_back(f);
-          next.back()[i] = r.first + (r.second - r.first) * k / 2.0;
-        }
-      frames = next;
-    }
-    Bounds found;
-    found.status = Bounds::Empty;
-    for (const auto& frame : frames) {
-      BoundsRequest br;
-      br.at = frame;
-      br.threads = opt.threads;
-      Bounds b = find_bounds(tape, br);
-      if (b.status == Bounds::Unbounded || (b.status == Bounds::Found && found.status == Bounds::Empty)) {
-        found = b;
-      } else if (b.status == Bounds::Found && found.status == Bounds::Found) {
-        for (int a = 0; a < 3; ++a)
-          found.lo[a] = std::min(found.lo[a], b.lo[a]), found.hi[a] = std::max(found.hi[a], b.hi[a]);
+  // The contained_by box: --bbox, else found by interval culling over the frames, with a
+  // margin of 2% (at least a little) so that the surface never touches the box; when
+  // intervals cannot bound the object, the model's '-- bounds:' comment.
+  RegionRequest rr;
+  if (auto b = args.get("--bbox")) rr.box = parse_bbox(*b);
+  // Frames: each x[4..] not fixed by --at at the ends and the middle of its range.
+  rr.frames = {opt.at};
+  for (int i = 3; i < tape->x_dim && !rr.box; ++i) {
+    if (i < static_cast<int>(opt.fixed.size()) && opt.fixed[i]) continue;
+    std::pair<double, double> r =
+        i - 3 < static_cast<int>(opt.extra_range.size()) ? opt.extra_range[i - 3] : std::pair<double, double>{0, 1};
+    std::vector<std::vector<double>> next;
+    for (const auto& f : rr.frames)
+      for (int k = 0; k < 3; ++k) {
+        next.push_back(f);
+        next.back()[i] = r.first + (r.second - r.first) * k / 2.0;
       }
-      if (found.status == Bounds::Unbounded) break;
-    }
-    if (frames.size() > 1 && found.status == Bounds::Found)
-      std::cerr << "hfx pov: the box covers " << frames.size() << " frames of x[4.." << tape->x_dim << "]\n";
-    if (found.status == Bounds::Empty)
-      throw model_error("pov: object '" + info.name + "' is empty (F < 0 everywhere in [-1000, 1000]^3)");
-    if (found.status == Bounds::Unbounded && declared_bounds(model.program->source().text(), opt.lo, opt.hi)) {
-      std::cerr << "hfx pov: intervals cannot bound the object; using the model's '-- bounds:' comment\n";
-    } else if (found.status == Bounds::Unbounded) {
-      throw usage_error(
-          "pov: cannot find a box around object '" + info.name +
-          "' (it may be unbounded, or intervals cannot bound it); give one with --bbox x0,y0,z0,x1,y1,z1");
-    } else {
-      // A margin of 2% (at least a little) so that the surface never touches the box.
-      for (int a = 0; a < 3; ++a) {
-        double m = std::max(0.02 * (found.hi[a] - found.lo[a]), 1e-3);
-        opt.lo[a] = found.lo[a] - m, opt.hi[a] = found.hi[a] + m;
-      }
-      std::cerr << "hfx pov: " << found.describe() << "\n";
-    }
+    rr.frames = next;
   }
+  rr.fallback = declared;
+  rr.margin_rel = 0.02;
+  rr.margin_min = 1e-3;
+  rr.threads = opt.threads;
+  rr.object = info.name;
+  rr.messages.unbounded = "pov: cannot find a box around object '{object}' (it may be unbounded, or intervals cannot "
+                          "bound it); give one with --bbox x0,y0,z0,x1,y1,z1";
+  rr.messages.empty = "pov: object '{object}' is empty (F < 0 everywhere in [-1000, 1000]^3)";
+  const Region region = resolve_region_or_fail(tape, rr, kExitUsage);
+  for (int a = 0; a < 3; ++a) opt.lo[a] = region.lo[a], opt.hi[a] = region.hi[a];
+  if (region.source == Region::Found && rr.frames.size() > 1)
+    std::cerr << "hfx pov: the box covers " << rr.frames.size() << " frames of x[4.." << tape->x_dim << "]\n";
+  if (region.source == Region::Fallback)
+    std::cerr << "hfx pov: intervals cannot bound the object; using the model's '-- bounds:' comment\n";
+  else if (region.source == Region::Found)
+    std::cerr << "hfx pov: " << region.description << "\n";
 
   // Colour: --map, else s1..s3 as colour when there are three attributes or more.
   if (auto m = args.get("--map")) {

@@ -17,6 +17,7 @@
 #include "common.h"
 #include "vdb_commands.h"
 #include "hfx/bounds.h"
+#include "hfx/region.h"
 #include "hfx/color.h"
 #include "hfx/sampler.h"
 #include "hfx/version.h"
@@ -173,13 +174,7 @@ int run_vdb(const std::vector<std::string>& words) {
   float band = 3;
   if (auto b = args.get("--band")) band = static_cast<float>(whole_number("--band", *b, 1, 100));
   std::optional<std::array<double, 6>> bbox;
-  if (auto b = args.get("--bbox")) {
-    std::vector<double> v = parse_number_list("--bbox", *b);
-    if (v.size() != 6) throw usage_error("--bbox: give six numbers x0,y0,z0,x1,y1,z1 (got " + std::to_string(v.size()) + ")");
-    if (!(v[3] > v[0]) || !(v[4] > v[1]) || !(v[5] > v[2]))
-      throw usage_error("--bbox: need x0 < x1, y0 < y1 and z0 < z1 (got '" + *b + "')");
-    bbox = std::array<double, 6>{v[0], v[1], v[2], v[3], v[4], v[5]};
-  }
+  if (auto b = args.get("--bbox")) bbox = parse_bbox(*b);
   std::vector<vdb::GridMap> maps;
   for (const std::string& m : args.all("--map")) maps.push_back(parse_map(m));
   const std::string color_name = args.get("--color-name").value_or("color");
@@ -291,63 +286,41 @@ int run_vdb(const std::vector<std::string>& words) {
   }
 
   // The box: --bbox, else what interval culling finds (over every frame, so that a sequence
-  // shares one grid).
-  std::array<double, 6> box_lo_hi;
-  if (bbox) {
-    box_lo_hi = *bbox;
-  } else {
-    bool found = false;
-    for (auto [frame, time] : jobs) {
-      BoundsRequest br;
-      br.at = at;
-      if (info.x_dim >= kTimeAxis) br.at[kTimeAxis - 1] = time;
-      br.threads = threads;
-      Bounds b = find_bounds(tape, br);
-      const std::string when = frames ? " at x[4] = " + join_numbers({time}) : std::string();
-      if (b.status == Bounds::Unbounded)
-        throw model_error("object '" + info.name + "' may reach the faces of the search box [-1000, 1000]^3" + when +
-                          " (or intervals cannot bound it there); give the box to bake with --bbox x0,y0,z0,x1,y1,z1");
-      if (b.status == Bounds::Empty) continue;
-      std::cerr << "hfx: " << b.describe() << when << "\n";
-      for (int a = 0; a < 3; ++a) {
-        box_lo_hi[a] = found ? std::min(box_lo_hi[a], b.lo[a]) : b.lo[a];
-        box_lo_hi[a + 3] = found ? std::max(box_lo_hi[a + 3], b.hi[a]) : b.hi[a];
-      }
-      found = true;
-    }
-    if (!found)
-      throw model_error("object '" + info.name + "' is empty: F < 0 everywhere in [-1000, 1000]^3" +
-                        std::string(frames ? " at every frame" : "") + "; nothing to bake (check --a and --at)");
-    for (int a = 0; a < 3; ++a)  // a flat object (a plane's slab): give it some extent
-      if (!(box_lo_hi[a + 3] > box_lo_hi[a])) box_lo_hi[a] -= 0.5, box_lo_hi[a + 3] += 0.5;
+  // shares one grid; a flat object gets some extent); the grid grown by band + 1 voxels on
+  // every side so that the narrow band around a surface at the box's faces is whole.
+  RegionRequest rr;
+  rr.box = bbox;
+  for (auto [frame, time] : jobs) {
+    rr.frames.push_back(at);
+    if (info.x_dim >= kTimeAxis) rr.frames.back()[kTimeAxis - 1] = time;
+    rr.frame_labels.push_back(frames ? " at x[4] = " + join_numbers({time}) : std::string());
   }
-
-  // Grid points: spacing h, the box grown by band + 1 voxels on every side so that the
-  // narrow band around a surface at the box's faces is whole.
-  const double longest = std::max({box_lo_hi[3] - box_lo_hi[0], box_lo_hi[4] - box_lo_hi[1], box_lo_hi[5] - box_lo_hi[2]});
-  const double h = voxel_size ? *voxel_size : longest / *res;
-  const int pad = static_cast<int>(band) + 1;
-  BoxRequest box;
-  int n[3];
-  const char* axis_names = "xyz";
-  for (int a = 0; a < 3; ++a) {
-    double points = std::ceil((box_lo_hi[a + 3] - box_lo_hi[a]) / h - 1e-9) + 1 + 2 * pad;
-    if (!(points <= kMaxPointsPerAxis))
-      throw usage_error("vdb: the voxel size " + std::to_string(h) + " gives " + std::to_string(points) + " points along " +
-                        axis_names[a] + "; at most " + std::to_string(kMaxPointsPerAxis) +
-                        ": use a larger --voxel-size or a smaller --res");
-    n[a] = static_cast<int>(points);
-  }
-  box.nx = n[0], box.ny = n[1], box.nz = n[2];
-  box.x0 = box_lo_hi[0] - pad * h, box.y0 = box_lo_hi[1] - pad * h, box.z0 = box_lo_hi[2] - pad * h;
-  box.h = h;
+  rr.on_bounds = [&](size_t f, const Bounds& b) {
+    if (b.status == Bounds::Found) std::cerr << "hfx: " << b.describe() << rr.frame_labels[f] << "\n";
+  };
+  rr.flat_margin = 0.5;
+  rr.voxel_size = voxel_size;
+  rr.res = res;
+  rr.grid_pad_cells = static_cast<int>(band) + 1;
+  rr.max_points_per_axis = kMaxPointsPerAxis;
+  rr.threads = threads;
+  rr.object = info.name;
+  rr.messages.unbounded = "object '{object}' may reach the faces of the search box [-1000, 1000]^3{frame} (or "
+                          "intervals cannot bound it there); give the box to bake with --bbox x0,y0,z0,x1,y1,z1";
+  rr.messages.empty = "object '{object}' is empty: F < 0 everywhere in [-1000, 1000]^3" +
+                      std::string(frames ? " at every frame" : "") + "; nothing to bake (check --a and --at)";
+  rr.messages.too_many_points = "vdb: the voxel size {h} gives {points} points along {axis}; at most " +
+                                std::to_string(kMaxPointsPerAxis) + ": use a larger --voxel-size or a smaller --res";
+  const Region region = resolve_region_or_fail(tape, rr);
+  const double h = region.h;
+  BoxRequest box = region.box();
   box.threads = threads;
 
   std::vector<double> a_values(static_cast<size_t>(info.a_dim), 0.0);
   if (auto a = args.get("--a")) a_values = parse_number_list("--a", *a);
   char geometry[256];
-  std::snprintf(geometry, sizeof geometry, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", box_lo_hi[0], box_lo_hi[1], box_lo_hi[2],
-                box_lo_hi[3], box_lo_hi[4], box_lo_hi[5]);
+  std::snprintf(geometry, sizeof geometry, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", region.lo[0], region.lo[1],
+                region.lo[2], region.hi[0], region.hi[1], region.hi[2]);
 
   ProgressBar bar;
   for (auto [frame, time] : jobs) {

@@ -1,5 +1,6 @@
 #include "common.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -59,6 +60,45 @@ std::vector<double> parse_number_list(const std::string& flag, const std::string
     start = comma + 1;
   }
   return values;
+}
+
+std::array<double, 6> parse_bbox(const std::string& text) {
+  const std::string flag = "--bbox";
+  // parse_number refuses nan and inf; say so rather than "not a list of numbers".
+  size_t start = 0;
+  while (true) {
+    size_t comma = text.find(',', start);
+    std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    char* end = nullptr;
+    double v = std::strtod(item.c_str(), &end);
+    bool whole = end != item.c_str() && std::all_of(static_cast<const char*>(end), item.c_str() + item.size(), [](char c) {
+      return c == ' ' || c == '\t' || c == '\r';
+    });
+    if (whole && !std::isfinite(v))
+      throw usage_error(flag + ": '" + text + "' holds '" + item +
+                        "', which is not a finite number; give six finite numbers x0,y0,z0,x1,y1,z1");
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  std::vector<double> v = parse_number_list(flag, text);
+  if (v.size() != 6)
+    throw usage_error(flag + ": give six numbers x0,y0,z0,x1,y1,z1 (got " + std::to_string(v.size()) + ")");
+  if (!(v[3] > v[0]) || !(v[4] > v[1]) || !(v[5] > v[2]))
+    throw usage_error(flag + ": need x0 < x1, y0 < y1 and z0 < z1 (got '" + text + "')");
+  return {v[0], v[1], v[2], v[3], v[4], v[5]};
+}
+
+Region resolve_region_or_fail(const std::shared_ptr<const Tape>& tape, const RegionRequest& request,
+                              int unbounded_code) {
+  try {
+    return resolve_region(tape, request);
+  } catch (const RegionError& e) {
+    switch (e.kind) {
+      case RegionError::Unbounded: throw CliError(unbounded_code, e.what());
+      case RegionError::Empty: throw model_error(e.what());
+      default: throw usage_error(e.what());
+    }
+  }
 }
 
 static bool read_file(const std::string& path, std::string& text, std::string& why) {

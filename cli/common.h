@@ -1,5 +1,6 @@
 // What the subcommands share: errors, number lists, loading a model, choosing an object.
 #pragma once
+#include <array>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "hfx/program.h"
+#include "hfx/region.h"
 #include "hfx/tape.h"
 
 namespace hfx::cli {
@@ -36,6 +38,9 @@ extern const Command kMeshCommand, kPaintCommand, kPovCommand;
 bool parse_number(std::string_view text, double& out);
 // "1,2.5,-3" -> numbers; throws a usage error naming `flag` otherwise.
 std::vector<double> parse_number_list(const std::string& flag, const std::string& text);
+// --bbox x0,y0,z0,x1,y1,z1: six finite numbers with x0 < x1, y0 < y1, z0 < z1; throws a
+// usage error saying what is wrong otherwise. Every command with a --bbox uses it.
+std::array<double, 6> parse_bbox(const std::string& text);
 // The values of every --at flag ("k=v,k=v", the flag may be repeated): (k, v) pairs in order,
 // k a whole number (1-based coordinate; the caller checks its range). Throws a usage error
 // showing `example` (e.g. "4=0.5") on a malformed item.
@@ -65,6 +70,12 @@ std::string object_signature(const ObjectInfo& info);
 // Compiles the object for --a (which must have exactly a_dim values when given; none
 // means all zeros). Throws on errors after printing the diagnostics.
 std::shared_ptr<const Tape> compile_object(const Model& model, int object, const std::optional<std::string>& a_text);
+
+// resolve_region (hfx/region.h) with its errors as CLI errors: an unbounded object exits
+// with `unbounded_code`, an empty one with kExitModel, too many points and a bad request
+// with kExitUsage.
+Region resolve_region_or_fail(const std::shared_ptr<const Tape>& tape, const RegionRequest& request,
+                              int unbounded_code = kExitModel);
 
 // "Division by zero at model.hf:3:7"
 std::string runtime_error_text(const Tape& tape, const std::string& message, SourceLoc loc);

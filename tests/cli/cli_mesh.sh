@@ -152,6 +152,9 @@ run "$HFX" mesh "$T/ball.hf" -o "$T/keep.ply" --res 16 --voxel-size 0.1
 expect 2 "--res and --voxel-size"
 run "$HFX" mesh "$T/ball.hf" -o "$T/keep.ply" --bbox 1,1,1,0,0,0
 expect 2 "an inverted --bbox"
+run "$HFX" mesh "$T/ball.hf" -o "$T/keep.ply" --bbox 0,0,0,1,1,NaN
+expect 2 "a NaN in --bbox"
+err_has "not a finite number" "NaN --bbox message"
 run "$HFX" mesh "$T/ball.hf" -o "$T/keep.ply" --bbox -1,-1,-1,1,1,1 --voxel-size 1e-7
 expect 2 "a grid too fine"
 err_has "at most" "grid size message"

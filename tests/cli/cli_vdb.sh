@@ -128,6 +128,8 @@ bad "no spacing" "--voxel-size H" "$T/ball.hf" -o "$T/x.vdb" $BOX
 bad "both spacings" "not both" "$T/ball.hf" -o "$T/x.vdb" $BOX --res 8 --voxel-size 0.1
 bad "bad bbox" "six numbers" "$T/ball.hf" -o "$T/x.vdb" --bbox 1,2,3 --res 8
 bad "empty bbox" "x0 < x1" "$T/ball.hf" -o "$T/x.vdb" --bbox 1,0,0,0,1,1 --res 8
+bad "nan in bbox" "not a finite number" "$T/ball.hf" -o "$T/x.vdb" --bbox 0,0,0,nan,1,1 --res 8
+bad "inf in bbox" "not a finite number" "$T/ball.hf" -o "$T/x.vdb" --bbox 0,0,0,1,1e999,1 --res 8
 bad "tiny voxels" "at most" "$T/ball.hf" -o "$T/x.vdb" $BOX --voxel-size 1e-6
 bad "frames on a 3-D model" "no time coordinate" "$T/ball.hf" -o "$T/x.vdb" $BOX --res 8 --frames 1:2
 bad "time without frames" "add --frames" "$T/grow.hf" -o "$T/x.vdb" $BOX --res 8 --time 0:1
