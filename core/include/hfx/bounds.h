@@ -1,6 +1,6 @@
 // Finding where a model is: the box around every point where F >= 0, by interval culling
 // of an octree inside a large search box. Hosts use it when the user gives no --bbox
-// (hfx vdb, hfx mesh, hfx pov's contained_by box).
+// (hfx vdb, hfx mesh, hfx pov's contained_by box), through resolve_region (hfx/region.h).
 //
 //   hfx::BoundsRequest req;                  // search box [-1000, 1000]^3 by default
 //   hfx::Bounds b = hfx::find_bounds(tape, req);
