@@ -32,6 +32,7 @@ endif()
 # After enable_testing(): the plugins register their own test binaries.
 add_subdirectory(plugins/vdb_export)
 add_subdirectory(plugins/mesh)
+add_subdirectory(capi)
 if(HFX_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -28,14 +28,3 @@ target_link_libraries(hfx_core PUBLIC TBB::tbb)
 target_compile_options(hfx_core PRIVATE ${HFX_WARNINGS})
 
 # The C API as a shared library (what ctypes hosts such as the Blender add-on load).
-file(GLOB HFX_CAPI_SOURCES CONFIGURE_DEPENDS src/capi/*.cpp)
-if(HFX_CAPI_SOURCES)
-  add_library(hfx SHARED ${HFX_CAPI_SOURCES})
-  target_link_libraries(hfx PRIVATE hfx_core)
-  target_include_directories(hfx PUBLIC include)
-  target_compile_options(hfx PRIVATE ${HFX_WARNINGS})
-  # Only the hfx_* C functions are exported; the C++ core stays private to the library.
-  set_target_properties(hfx PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0 CXX_VISIBILITY_PRESET hidden
-                                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-  target_link_options(hfx PRIVATE -Wl,--exclude-libs,ALL)
-endif()

@@ -1,9 +1,11 @@
 // The 3-D box sampler against brute force (the scalar evaluator at every grid point), and
 // its block contract: every point in exactly one block, culled blocks really uniform.
+#include <atomic>
 #include <filesystem>
 #include <mutex>
 
 #include "hfx/batch.h"
+#include "hfx/bounds.h"
 #include "hfx/sampler.h"
 #include "test_util.h"
 
@@ -344,4 +346,36 @@ TEST(BoxSampler, BandCullsOnlyBeyondTheBand) {
   BoxRequest bad = BoxRequest::cube(-1, 1, 9);
   bad.band = -1;
   EXPECT_THROW(sample_box(tape, bad, [](const BoxBlock&) {}), std::invalid_argument);
+}
+
+// A set cancel flag stops the samplers and the bounds search with hfx::Cancelled, before
+// they start and while they run (set from another thread by the first block's callback).
+TEST(BoxSampler, CancelFlagThrowsCancelled) {
+  auto tape = tape_of("my_model(x[3], a[1]) { my_model = 1 - x[1]^2 - x[2]^2 - x[3]^2; }");
+  ASSERT_TRUE(tape);
+  std::atomic<bool> stop{true};
+  BoxRequest r = BoxRequest::cube(-1.2, 1.2, 129);
+  r.cancel = &stop;
+  EXPECT_THROW(sample_box(tape, r, [](const BoxBlock&) {}), Cancelled);
+  stop = false;
+  std::atomic<long> after{0};
+  EXPECT_THROW(sample_box(tape, r,
+                          [&](const BoxBlock&) {
+                            if (stop.exchange(true)) after.fetch_add(1);
+                          }),
+               Cancelled);
+  EXPECT_LT(after.load(), 64);  // the blocks already under way when the flag was set, no more
+  stop = false;
+  EXPECT_NO_THROW(sample_box(tape, r, [](const BoxBlock&) {}));
+
+  SliceRequest sr;
+  sr.width = sr.height = 64;
+  sr.cancel = &stop;
+  stop = true;
+  EXPECT_THROW(sample_slice(tape, sr), Cancelled);
+  BoundsRequest br;
+  br.cancel = &stop;
+  EXPECT_THROW(find_bounds(tape, br), Cancelled);
+  stop = false;
+  EXPECT_EQ(find_bounds(tape, br).status, Bounds::Found);
 }

@@ -6,6 +6,7 @@
 //   hfx::Bounds b = hfx::find_bounds(tape, req);
 //   if (b.status == hfx::Bounds::Unbounded) ... ask the user for --bbox
 #pragma once
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,7 +26,8 @@ struct BoundsRequest {
   // box's size, whichever is smaller (the search refines near the found box's faces).
   int depth = 10;
   double rel_tolerance = 1e-3;
-  int threads = 0;  // 0: all cores
+  int threads = 0;  // 0: all cores (an arena of the search's own)
+  const std::atomic<bool>* cancel = nullptr;  // set: find_bounds throws hfx::Cancelled
 };
 
 struct Bounds {

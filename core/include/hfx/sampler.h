@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "hfx/progress.h"
 #include "hfx/source.h"
 #include "hfx/tape.h"
 
@@ -20,7 +21,8 @@ struct SliceRequest {
   std::vector<double> at;                        // every coordinate's value (the u and v entries are ignored)
   std::vector<double> s_in;                      // initial s[] (empty: zeros)
   bool attributes = false;                       // compute s[] at inside pixels (no culling of full tiles)
-  int threads = 0;                               // 0: all cores
+  int threads = 0;                               // 0: all cores (an arena of the sampler's own)
+  const std::atomic<bool>* cancel = nullptr;     // set: sample_slice throws hfx::Cancelled
 };
 
 struct SliceStats {
@@ -58,7 +60,9 @@ struct BoxRequest {
   std::vector<double> s_in;       // initial s[] (empty: zeros)
   bool attributes = false;        // compute s[] at inside points (no culling of full blocks);
                                   // without, only F: the geometry tape (compile.h) is sampled
-  int threads = 0;                // 0: all cores
+  int threads = 0;                // 0: all cores (an arena of the sampler's own)
+  const std::atomic<bool>* cancel = nullptr;  // set: sample_box throws hfx::Cancelled (checked
+                                              // at every octree node)
   // Narrow bands (hfx vdb's level set). margin: a node's interval (and its pruned tape) covers
   // `margin` points beyond every face, so a culled block has F of one sign at least that far
   // around it. apron (0..margin): evaluated blocks carry F also on `apron` points beyond

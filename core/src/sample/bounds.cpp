@@ -3,7 +3,7 @@
 // their largest x and always splits the first; so it only ever looks at the object's
 // extreme front, never at its volume. A coarse pass over the search
 // box finds a first box; a second pass inside that box makes it tight.
-#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -13,6 +13,7 @@
 
 #include "hfx/bounds.h"
 #include "hfx/interval.h"
+#include "hfx/progress.h"
 #include "tiles.h"
 
 namespace hfx {
@@ -73,6 +74,7 @@ struct Search {
       Cell c = queue.top();
       queue.pop();
       if (c.level == depth || cells >= budget) return c.reach;
+      if (req.cancel && req.cancel->load(std::memory_order_relaxed)) throw Cancelled();
       double mid[3];
       for (int a = 0; a < 3; ++a) mid[a] = 0.5 * (c.lo[a] + c.hi[a]);
       for (int child = 0; child < 8; ++child) {
@@ -112,12 +114,7 @@ bool pass(const std::shared_ptr<const Tape>& tape, const BoundsRequest& req, con
   return true;
 }
 
-}  // namespace
-
-Bounds find_bounds(const std::shared_ptr<const Tape>& tape, const BoundsRequest& request) {
-  std::unique_ptr<tbb::global_control> limit;
-  if (request.threads > 0)
-    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, request.threads);
+Bounds find_bounds_here(const std::shared_ptr<const Tape>& tape, const BoundsRequest& request) {
   Bounds b;
   for (int a = 0; a < 3; ++a)
     if (!(request.lo[a] < request.hi[a])) return b;  // an empty search box holds nothing
@@ -155,6 +152,17 @@ Bounds find_bounds(const std::shared_ptr<const Tape>& tape, const BoundsRequest&
   for (int a = 0; a < 3; ++a) b.lo[a] = lo[a], b.hi[a] = hi[a];
   return b;
 }
+
+}  // namespace
+
+Bounds find_bounds(const std::shared_ptr<const Tape>& tape, const BoundsRequest& request) {
+  // The search's own arena: a host's other threads are not limited by `threads`.
+  tbb::task_arena arena(request.threads > 0 ? request.threads : tbb::task_arena::automatic);
+  Bounds b;
+  arena.execute([&] { b = find_bounds_here(tape, request); });
+  return b;
+}
+
 
 std::string Bounds::describe() const {
   if (status == Empty) return "bounds: the object is empty in the search box (F < 0 everywhere)";

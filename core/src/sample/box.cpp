@@ -1,7 +1,7 @@
 // The 3-D box sampler: an octree of power-of-two cubes of points over the grid, interval
 // culling, tapes pruned per node, batch evaluation of 8x8x8 leaves, nodes on TBB threads.
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -93,6 +93,7 @@ struct Job {
     for (int a = 0; a < 3; ++a) w.box[req.axis[a]] = {coord(a, lo[a] - margin), coord(a, hi[a] - 1 + margin)};
     w.s_box.resize(root.s_dim);
     for (int m = 0; m < root.s_dim; ++m) w.s_box[m] = {s0(m), s0(m)};
+    if (req.cancel && req.cancel->load(std::memory_order_relaxed)) throw Cancelled();
     w.interval.retarget(t);
     bool may_fail = false;
     Interval F = w.interval.eval(w.box.data(), w.s_box.data(), &may_fail);
@@ -293,8 +294,8 @@ BoxResult sample_box(const std::shared_ptr<const Tape>& model_tape, const BoxReq
   const std::shared_ptr<const Tape> tape = req.attributes ? model_tape : geometry_tape(model_tape);
   BoxResult out;
   auto t0 = std::chrono::steady_clock::now();
-  int threads = req.threads > 0 ? req.threads : tbb::this_task_arena::max_concurrency();
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  // The sampler's own arena: a host's other threads are not limited by `threads`.
+  tbb::task_arena arena(req.threads > 0 ? req.threads : tbb::task_arena::automatic);
   tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(tape); });
   if (req.apron < 0 || req.apron > kMaxApron || req.margin < req.apron)
     throw std::invalid_argument("sample_box: the apron must be 0.." + std::to_string(kMaxApron) +
@@ -308,7 +309,7 @@ BoxResult sample_box(const std::shared_ptr<const Tape>& model_tape, const BoxReq
   int size = kBoxLeaf;
   while (size < job.n[0] || size < job.n[1] || size < job.n[2]) size *= 2;
   const int origin[3] = {0, 0, 0};
-  job.node(workers.local(), tape, origin, size);
+  arena.execute([&] { job.node(workers.local(), tape, origin, size); });
   long tape_total = 0;
   long long first = LLONG_MAX;
   for (Worker& w : workers) {

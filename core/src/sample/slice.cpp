@@ -1,5 +1,5 @@
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -86,6 +86,7 @@ struct Job {
     w.box.resize(tape->x_dim);
     tile_box(w.box.data(), i0, j0, i1, j1);
     fill_s_box(w);
+    if (req.cancel && req.cancel->load(std::memory_order_relaxed)) throw Cancelled();
     w.interval.retarget(t);
     bool may_fail = false;
     Interval F = w.interval.eval(w.box.data(), w.s_box.data(), &may_fail);
@@ -231,13 +232,13 @@ Slice sample_slice(const std::shared_ptr<const Tape>& tape, const SliceRequest& 
   out.s.assign(pixels * out.s_dim, 0.0f);
   out.error.assign(pixels, 0);
   auto t0 = std::chrono::steady_clock::now();
-  int threads = req.threads > 0 ? req.threads : tbb::this_task_arena::max_concurrency();
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+  // The sampler's own arena: a host's other threads are not limited by `threads`.
+  tbb::task_arena arena(req.threads > 0 ? req.threads : tbb::task_arena::automatic);
   tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(tape); });
   Job job{workers, tape, req, out, (req.u1 - req.u0) / out.width, (req.v1 - req.v0) / out.height,
           IntervalEvaluator::four_wide(*tape), sample::leaf_kernels()};
   // One root: the whole tape is evaluated once, and every quarter inherits its pruning.
-  job.tile(workers.local(), tape, 0, 0, out.width, out.height);
+  arena.execute([&] { job.tile(workers.local(), tape, 0, 0, out.width, out.height); });
   long tape_total = 0, errors = 0;
   for (Worker& w : workers) {
     errors += w.errors;

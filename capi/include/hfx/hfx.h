@@ -12,10 +12,17 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* Exported by libhfx itself (built with HFX_BUILDING_LIBRARY), imported by its users. */
 #if defined(_WIN32)
+#if defined(HFX_BUILDING_LIBRARY)
 #define HFX_API __declspec(dllexport)
 #else
+#define HFX_API __declspec(dllimport)
+#endif
+#elif defined(HFX_BUILDING_LIBRARY)
 #define HFX_API __attribute__((visibility("default")))
+#else
+#define HFX_API
 #endif
 
 #ifdef __cplusplus

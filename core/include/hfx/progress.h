@@ -1,0 +1,52 @@
+// Progress reports and cancellation for the long operations every host calls (bakes,
+// meshes, POV-Ray includes, slices, bounds): one struct the host fills and the operation
+// reads. The operation reports the fraction done and the stage it is in, checks the
+// cancel flag often (the samplers at every octree node: well within 0.1 s), and when it
+// finds it set throws hfx::Cancelled, leaving no output file and the old one intact.
+//
+//   std::atomic<bool> stop{false};             // set from any thread (a UI, a signal handler)
+//   hfx::Progress p;
+//   p.report = [](double f, const char* stage) { std::printf("%s %3.0f%%\n", stage, 100 * f); };
+//   p.cancel = &stop;
+//   request.progress = p;                      // e.g. hfx::vdb::BakeJob
+//   try { run(request); } catch (const hfx::Cancelled&) { /* nothing was written */ }
+#pragma once
+#include <atomic>
+#include <functional>
+#include <stdexcept>
+
+namespace hfx {
+
+// An operation stopped because its cancel flag was set.
+struct Cancelled : std::runtime_error {
+  Cancelled() : std::runtime_error("cancelled") {}
+};
+
+struct Progress {
+  // Fraction done in [0, 1] (never decreasing within an operation) and the stage's name
+  // ("bounds", "sampling", "attributes", "writing" ...). Called from any thread, one call at
+  // a time; keep it quick.
+  std::function<void(double fraction, const char* stage)> report;
+  const std::atomic<bool>* cancel = nullptr;  // nullptr: the operation cannot be cancelled
+
+  bool cancelled() const { return cancel && cancel->load(std::memory_order_relaxed); }
+  // Throws Cancelled when the flag is set.
+  void check() const {
+    if (cancelled()) throw Cancelled();
+  }
+  void operator()(double fraction, const char* stage) const {
+    if (report) report(fraction, stage);
+  }
+  // The same flag, with [0, 1] of a stage reported as [lo, hi] of the whole.
+  Progress stage(double lo, double hi) const {
+    Progress p;
+    p.cancel = cancel;
+    if (report) {
+      auto r = report;
+      p.report = [r, lo, hi](double f, const char* name) { r(lo + (hi - lo) * f, name); };
+    }
+    return p;
+  }
+};
+
+}  // namespace hfx
