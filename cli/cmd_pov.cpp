@@ -13,6 +13,7 @@
 #include "hfx/region.h"
 #include "hfx/color.h"
 #include "hfx/povray.h"
+#include "hfx/povray_job.h"
 
 namespace hfx::cli {
 
@@ -66,44 +67,6 @@ void parse_map(const std::string& text, int s_dim, int color[3], int& opacity) {
     throw usage_error("--map: '" + text + "' must be groups like s1,s2,s3=color and s4=opacity");
 }
 
-// A model's own "-- bounds: x0 x1 y0 y1 z0 z1" comment (the examples carry one), if any.
-// Extra pairs after the first three are the ranges of x[4..] (e.g. "0 2" for time).
-bool declared_bounds(const std::string& text, double lo[3], double hi[3],
-                     std::vector<std::pair<double, double>>* extra = nullptr) {
-  size_t p = text.find("-- bounds:");
-  if (p == std::string::npos) return false;
-  size_t end = text.find('\n', p);
-  std::string line = text.substr(p + 10, end == std::string::npos ? std::string::npos : end - p - 10);
-  double v[6];
-  if (std::sscanf(line.c_str(), "%lf %lf %lf %lf %lf %lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5]) != 6) return false;
-  for (int a = 0; a < 3; ++a) {
-    if (!(v[2 * a + 1] > v[2 * a])) return false;
-    lo[a] = v[2 * a], hi[a] = v[2 * a + 1];
-  }
-  if (extra) {
-    std::istringstream rest(line);
-    std::vector<double> all;
-    double x;
-    while (rest >> x) all.push_back(x);
-    extra->clear();
-    for (size_t i = 6; i + 1 < all.size(); i += 2) extra->push_back({all[i], all[i + 1]});
-  }
-  return true;
-}
-
-std::string default_prefix(const std::string& path) {
-  size_t slash = path.find_last_of('/');
-  std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
-  size_t dot = base.find('.');
-  if (dot != std::string::npos) base = base.substr(0, dot);
-  std::string s;
-  for (char c : base) s += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
-  if (s.empty() || !std::isalpha(static_cast<unsigned char>(s[0]))) s = "HF" + s;
-  // POV-Ray keywords are lower case: a capital first letter never collides with one.
-  s[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(s[0])));
-  return s;
-}
-
 int run_pov(const std::vector<std::string>& words) {
   Args args("pov", words,
             {{"-o", true, "--output"},
@@ -128,148 +91,80 @@ int run_pov(const std::vector<std::string>& words) {
   std::string mode = args.get("--mode").value_or("auto");
   if (mode != "sdl" && mode != "df3" && mode != "auto")
     throw usage_error("--mode: '" + mode + "' is not one of sdl, df3, auto");
-  pov::IncludeOptions opt;
-  opt.path = *out_path;
-  opt.prefix = args.get("--name").value_or(default_prefix(*out_path));
-  {
-    const std::string& p = opt.prefix;
-    bool ok = !p.empty() && std::isalpha(static_cast<unsigned char>(p[0])) && p.size() <= 32;
-    for (char c : p) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
-    if (!ok)
-      throw usage_error("--name: '" + p +
-                        "' must be a POV-Ray identifier: a letter, then letters, digits or _ (at most 32)");
-  }
-  if (auto r = args.get("--res")) opt.df3_res = parse_whole("--res", *r, 8, 1024);
-  if (auto r = args.get("--gradient-res")) opt.gradient_res = parse_whole("--gradient-res", *r, 8, 512);
-  if (auto b = args.get("--gradient-band")) opt.gradient_band_cells = parse_whole("--gradient-band", *b, 1, 512);
-  if (auto t = args.get("--threads")) opt.threads = parse_whole("--threads", *t, 1, 1024);
+  pov::IncludeJob job;
+  job.path = *out_path;
+  job.mode = mode == "sdl" ? pov::ModeChoice::Sdl : mode == "df3" ? pov::ModeChoice::Df3 : pov::ModeChoice::Auto;
+  job.prefix = args.get("--name").value_or(pov::default_prefix(*out_path));
+  if (!pov::valid_prefix(job.prefix))
+    throw usage_error("--name: '" + job.prefix +
+                      "' must be a POV-Ray identifier: a letter, then letters, digits or _ (at most 32)");
+  if (auto r = args.get("--res")) job.df3_res = parse_whole("--res", *r, 8, 1024);
+  if (auto r = args.get("--gradient-res")) job.gradient_res = parse_whole("--gradient-res", *r, 8, 512);
+  if (auto b = args.get("--gradient-band")) job.gradient_band_cells = parse_whole("--gradient-band", *b, 1, 512);
+  if (auto t = args.get("--threads")) job.threads = parse_whole("--threads", *t, 1, 1024);
 
   Model model = load_model(args.positionals()[0]);
   int object = select_object(model, args.get("--object"));
   const ObjectInfo& info = model.program->objects()[object];
-  auto tape = compile_object(model, object, args.get("--a"));
-  opt.model_name = model.path;
-  if (tape->x_dim < 3)
-    throw model_error("pov: object '" + info.name + "' has x[" + std::to_string(tape->x_dim) +
+  job.tape = compile_object(model, object, args.get("--a"));
+  const Tape& tape = *job.tape;
+  job.model_name = model.path;
+  job.model_text = model.program->source().text();
+  job.declared_colorspace = model.program->declared_colorspace();
+  if (tape.x_dim < 3)
+    throw model_error("pov: object '" + info.name + "' has x[" + std::to_string(tape.x_dim) +
                       "]; POV-Ray's isosurfaces need three coordinates (x, y, z): declare the object with x[3]");
 
   // --at k=v,... for x[4..] (df3 bakes and the default frame).
-  opt.at.assign(tape->x_dim, 0.0);
+  job.at.assign(tape.x_dim, 0.0);
   for (auto [k, v] : parse_at_lists(args.all("--at"), "4=0.5")) {
-    if (k < 4 || k > tape->x_dim)
+    if (k < 4 || k > tape.x_dim)
       throw usage_error("--at: coordinate " + std::to_string(k) + " cannot be fixed; object '" + info.name + "' has x[" +
-                        std::to_string(tape->x_dim) + "] and x[1..3] are POV-Ray's x, y, z (fix 4.." +
-                        std::to_string(tape->x_dim) + ")");
-    opt.at[static_cast<size_t>(k) - 1] = v;
-    opt.fixed.resize(tape->x_dim, 0);
-    opt.fixed[static_cast<size_t>(k) - 1] = 1;
+                        std::to_string(tape.x_dim) + "] and x[1..3] are POV-Ray's x, y, z (fix 4.." +
+                        std::to_string(tape.x_dim) + ")");
+    job.at[static_cast<size_t>(k) - 1] = v;
+    job.fixed.resize(tape.x_dim, 0);
+    job.fixed[static_cast<size_t>(k) - 1] = 1;
   }
-
-  // The model's comment may give the ranges of x[4..] for the max_gradient
-  // measurement and the box search (animations must stay inside the box at every frame).
-  std::optional<std::array<double, 6>> declared;
-  {
-    double l[3], h[3];
-    if (declared_bounds(model.program->source().text(), l, h, &opt.extra_range))
-      declared = std::array<double, 6>{l[0], l[1], l[2], h[0], h[1], h[2]};
-  }
-
-  // The contained_by box: --bbox, else found by interval culling over the frames, with a
-  // margin of 2% (at least a little) so that the surface never touches the box; when
-  // intervals cannot bound the object, the model's '-- bounds:' comment.
-  RegionRequest rr;
-  if (auto b = args.get("--bbox")) rr.box = parse_bbox(*b);
-  // Frames: each x[4..] not fixed by --at at the ends and the middle of its range.
-  rr.frames = {opt.at};
-  for (int i = 3; i < tape->x_dim && !rr.box; ++i) {
-    if (i < static_cast<int>(opt.fixed.size()) && opt.fixed[i]) continue;
-    std::pair<double, double> r =
-        i - 3 < static_cast<int>(opt.extra_range.size()) ? opt.extra_range[i - 3] : std::pair<double, double>{0, 1};
-    std::vector<std::vector<double>> next;
-    for (const auto& f : rr.frames)
-      for (int k = 0; k < 3; ++k) {
-        next.push_back(f);
-        next.back()[i] = r.first + (r.second - r.first) * k / 2.0;
-      }
-    rr.frames = next;
-  }
-  rr.fallback = declared;
-  rr.margin_rel = 0.02;
-  rr.margin_min = 1e-3;
-  rr.threads = opt.threads;
-  rr.object = info.name;
-  rr.messages.unbounded = "pov: cannot find a box around object '{object}' (it may be unbounded, or intervals cannot "
-                          "bound it); give one with --bbox x0,y0,z0,x1,y1,z1";
-  rr.messages.empty = "pov: object '{object}' is empty (F < 0 everywhere in [-1000, 1000]^3)";
-  const Region region = resolve_region_or_fail(tape, rr, kExitUsage);
-  for (int a = 0; a < 3; ++a) opt.lo[a] = region.lo[a], opt.hi[a] = region.hi[a];
-  if (region.source == Region::Found && rr.frames.size() > 1)
-    std::cerr << "hfx pov: the box covers " << rr.frames.size() << " frames of x[4.." << tape->x_dim << "]\n";
-  if (region.source == Region::Fallback)
-    std::cerr << "hfx pov: intervals cannot bound the object; using the model's '-- bounds:' comment\n";
-  else if (region.source == Region::Found)
-    std::cerr << "hfx pov: " << region.description << "\n";
-
+  if (auto b = args.get("--bbox")) job.box = parse_bbox(*b);
   // Colour: --map, else s1..s3 as colour when there are three attributes or more.
   if (auto m = args.get("--map")) {
-    if (tape->s_dim == 0) throw usage_error("--map: object '" + info.name + "' declares no s[] attributes");
-    parse_map(*m, tape->s_dim, opt.color, opt.opacity);
-  } else if (tape->s_dim >= 3) {
-    opt.color[0] = 0, opt.color[1] = 1, opt.color[2] = 2;
+    if (tape.s_dim == 0) throw usage_error("--map: object '" + info.name + "' declares no s[] attributes");
+    parse_map(*m, tape.s_dim, job.color, job.opacity);
+    job.default_color = false;
   }
-  std::optional<hfx::color::Converter> to_linear;
-  if (opt.color[0] >= 0) {
-    std::string space = args.get("--colorspace").value_or(model.program->declared_colorspace());
-    if (space.empty()) space = hfx::color::kModelSpace;
-    try {
-      hfx::color::Config config = hfx::color::Config::load(args.get("--ocio-config").value_or(""));
-      to_linear = config.converter(space, "scene_linear");
-    } catch (const hfx::color::ColorError& e) {
-      throw usage_error(e.what());
-    }
-    opt.to_linear = &*to_linear;
-    opt.color_space = space;
-  }
+  job.color_space = args.get("--colorspace").value_or("");
+  job.ocio_config = args.get("--ocio-config").value_or("");
 
-  // The mode: auto takes SDL when the model and the colour conversion have an SDL form.
-  std::string why_df3;
-  if (mode == "auto") {
-    why_df3 = pov::sdl_obstacle(*tape);
-    if (why_df3.empty() && to_linear && !pov::fit_color(*to_linear))
-      why_df3 =
-          "the colour conversion from '" + to_linear->from() + "' is not a matrix (nor sRGB decoding and a matrix)";
-  }
-  opt.mode = mode == "df3" || (mode == "auto" && !why_df3.empty()) ? pov::Mode::Df3 : pov::Mode::Sdl;
-  pov::IncludeReport rep;
+  pov::IncludeOutcome r;
   try {
-    try {
-      rep = pov::write_include(tape, opt);
-    } catch (const pov::PovWriteError&) {
-      throw;
-    } catch (const pov::PovError& e) {
-      // A model beyond POV-Ray's limits: auto falls back to df3.
-      if (mode != "auto" || opt.mode != pov::Mode::Sdl) throw;
-      why_df3 = e.what();
-      opt.mode = pov::Mode::Df3;
-      rep = pov::write_include(tape, opt);
-    }
+    r = pov::make_include(job);
+  } catch (const RegionError& e) {
+    throw CliError(e.kind == RegionError::Unbounded || e.kind == RegionError::BadRequest ||
+                           e.kind == RegionError::TooManyPoints
+                       ? kExitUsage
+                       : kExitModel,
+                   e.what());
+  } catch (const color::ColorError& e) {
+    throw usage_error(e.what());
   } catch (const pov::PovError& e) {
     throw model_error(e.what());
   }
-  if (mode == "auto" && opt.mode == pov::Mode::Df3) {
-    std::string w = why_df3;
-    const std::string cut = "--mode sdl: ";
-    if (w.rfind(cut, 0) == 0) w = w.substr(cut.size());
-    size_t use = w.find("; use --mode df3");
-    if (use != std::string::npos) w = w.substr(0, use);
-    std::cerr << "hfx pov: auto chose df3: " << w << "\n";
-  }
+  const pov::IncludeReport& rep = r.report;
+  if (r.region.source == Region::Found && r.frames > 1)
+    std::cerr << "hfx pov: the box covers " << r.frames << " frames of x[4.." << tape.x_dim << "]\n";
+  if (r.region.source == Region::Fallback)
+    std::cerr << "hfx pov: intervals cannot bound the object; using the model's '-- bounds:' comment\n";
+  else if (r.region.source == Region::Found)
+    std::cerr << "hfx pov: " << r.region.description << "\n";
+  if (job.mode == pov::ModeChoice::Auto && r.mode == pov::Mode::Df3)
+    std::cerr << "hfx pov: auto chose df3: " << r.why_df3 << "\n";
   if (rep.errors > 0)
     std::cerr << "hfx: warning: " << rep.errors
               << " grid points had runtime errors (baked as outside); the first: " << rep.first_error << "\n";
   std::cerr << "hfx pov: wrote " << rep.files.size() << " file" << (rep.files.size() == 1 ? "" : "s") << " ("
-            << (opt.mode == pov::Mode::Sdl ? "sdl" : "df3");
-  if (opt.mode == pov::Mode::Sdl) std::cerr << ", " << rep.functions << " functions, call chain " << rep.chain;
+            << (r.mode == pov::Mode::Sdl ? "sdl" : "df3");
+  if (r.mode == pov::Mode::Sdl) std::cerr << ", " << rep.functions << " functions, call chain " << rep.chain;
   std::cerr << ", max_gradient " << rep.max_gradient << ")";
   if (!rep.color_note.empty()) std::cerr << "; colour: " << rep.color_note;
   std::cerr << "\n";
