@@ -16,37 +16,13 @@
 #include "hfx/eval.h"
 #include "hfx/program.h"
 #include "hfx/version.h"
-
-struct hfx_program {
-  std::shared_ptr<const hfx::Program> program;  // null when parsing failed
-  hfx::SourceFile source;                      // kept for formatting even on failure
-  std::vector<hfx::Diagnostic> diags;
-  std::vector<std::string> texts;              // formatted diagnostics
-  std::string all_texts;
-};
-
-struct hfx_evaluator {
-  std::shared_ptr<const hfx::Tape> tape;
-  std::string object_name;
-  int x_dim = 0, a_dim = 0, s_dim = 0;
-  std::vector<double> s_init;  // s_dim values
-
-  // Evaluators are not thread-safe: callers borrow one from these pools.
-  std::mutex mutex;
-  std::vector<std::unique_ptr<hfx::ScalarEvaluator>> pool;
-  std::vector<std::unique_ptr<hfx::BatchEvaluator<double>>> batch_pool;
-};
+#include "capi_internal.h"
 
 namespace {
 
 constexpr size_t kMaxPooled = 64;
 
-void write_error(char* buf, size_t size, const std::string& msg) {
-  if (!buf || size == 0) return;
-  size_t n = std::min(size - 1, msg.size());
-  std::memcpy(buf, msg.data(), n);
-  buf[n] = '\0';
-}
+using hfx::capi::write_error;
 
 hfx_program* make_program(std::string name, std::string text) {
   auto p = std::make_unique<hfx_program>();
@@ -331,6 +307,10 @@ hfx_evaluator* hfx_evaluator_new(const hfx_program* program, int object_index, c
     auto e = std::make_unique<hfx_evaluator>();
     e->tape = tape;
     e->object_name = info->name;
+    e->model_name = program->source.name();
+    e->model_text = program->program->source().text();
+    e->declared_colorspace = program->program->declared_colorspace();
+    e->a = options.a;
     e->x_dim = tape->x_dim;
     e->a_dim = info->a_dim;
     e->s_dim = tape->s_dim;

@@ -109,6 +109,124 @@ HFX_API int hfx_eval(hfx_evaluator* evaluator, const double* x, double* f, doubl
 HFX_API long hfx_eval_batch(hfx_evaluator* evaluator, size_t n, const double* x, double* f, double* s,
                             uint8_t* errors);
 
+/* ==== host operations =====================================================================
+ * What the hfx command does, for any host: bounds, slices, POV-Ray includes (and, as they
+ * land, VDB bakes, meshes and painting). Each takes an evaluator (a compiled object), an
+ * options struct and an hfx_run, and returns an HFX_* status:
+ *
+ *   hfx_slice_options o;  hfx_slice_options_init(&o);   // defaults, o.size = sizeof o
+ *   o.width = o.height = 256;  o.u0 = o.v0 = -1.5;  o.u1 = o.v1 = 1.5;
+ *   char msg[512];
+ *   hfx_run run;  hfx_run_init(&run);  run.error = msg;  run.error_size = sizeof msg;
+ *   float* f = malloc(256 * 256 * sizeof(float));
+ *   if (hfx_slice(ev, &o, f, NULL, NULL, &run) != HFX_OK) puts(msg);
+ *
+ * Options structs begin with their size (set by the _init functions): a later version of
+ * the library adds fields at the end and reads only the fields a caller's size covers. */
+
+/* The version of this API (the structs and functions below); 1 for this header. */
+#define HFX_API_VERSION 1
+HFX_API int hfx_api_version(void);
+
+/* Statuses of host operations. */
+enum {
+  HFX_OK = 0,        /* done */
+  HFX_FAILED = 1,    /* the model or the request is at fault: run->error says what and how to fix it
+                        (file:line:col where the model is at fault); nothing was written */
+  HFX_CANCELLED = 2, /* the cancel flag was set or the progress callback returned nonzero;
+                        nothing was written and an old output file is intact */
+  HFX_INVALID = 3    /* invalid arguments (NULL pointers, wrong sizes); run->error says which */
+};
+
+/* A cancel flag another thread (a UI, a signal handler) can set. */
+typedef struct hfx_cancel hfx_cancel;
+HFX_API hfx_cancel* hfx_cancel_new(void);
+HFX_API void hfx_cancel_free(hfx_cancel* cancel);
+HFX_API void hfx_cancel_set(hfx_cancel* cancel); /* thread-safe and async-signal-safe */
+HFX_API void hfx_cancel_reset(hfx_cancel* cancel);
+HFX_API int hfx_cancel_is_set(const hfx_cancel* cancel);
+
+/* Progress: the fraction done in [0, 1] and the stage ("bounds", "sampling", "writing" ...).
+ * Called from any thread, one call at a time; return nonzero to cancel the operation. */
+typedef int (*hfx_progress_fn)(void* user, double fraction, const char* stage);
+
+/* What every host operation takes besides its own options (all optional but size). */
+typedef struct hfx_run {
+  size_t size;              /* sizeof(hfx_run) (hfx_run_init) */
+  hfx_progress_fn progress; /* NULL: no reports */
+  void* progress_user;
+  hfx_cancel* cancel;       /* NULL: only the progress callback can cancel */
+  int threads;              /* threads of the operation's own pool; 0: all cores */
+  char* error;              /* the message when the status is not HFX_OK (NUL-terminated, */
+  size_t error_size;        /* truncated to error_size bytes); may be NULL */
+} hfx_run;
+HFX_API void hfx_run_init(hfx_run* run);
+
+/* ---- bounds ---- */
+enum { HFX_BOUNDS_FOUND = 0, HFX_BOUNDS_EMPTY = 1, HFX_BOUNDS_UNBOUNDED = 2 };
+typedef struct hfx_bounds_options {
+  size_t size;
+  const double* at; /* every coordinate's value (x[4..] of a 4-D model); x[1..3] ignored */
+  int at_count;     /* values in `at` (missing: 0) */
+  double search_lo[3], search_hi[3]; /* the search box (default [-1000, 1000]^3) */
+} hfx_bounds_options;
+HFX_API void hfx_bounds_options_init(hfx_bounds_options* options);
+/* The box around every point where F >= 0 (interval culling): lo[3], hi[3] and *found
+ * (HFX_BOUNDS_*: an empty object or one that reaches the search box is not a failure). */
+HFX_API int hfx_bounds(hfx_evaluator* evaluator, const hfx_bounds_options* options, double lo[3], double hi[3],
+                       int* found, const hfx_run* run);
+
+/* ---- slices ---- */
+typedef struct hfx_slice_options {
+  size_t size;
+  int width, height;            /* pixels (default 256 x 256) */
+  double u0, u1, v0, v1;        /* pixel centres span [u0, u1] x [v0, v1] (default -1..1) */
+  int axis_u, axis_v;           /* 0-based coordinates along columns and rows (default 0, 1) */
+  const double* at;             /* every coordinate's value (the u and v entries ignored) */
+  int at_count;
+  int attributes;               /* nonzero: compute s[] at inside pixels */
+} hfx_slice_options;
+HFX_API void hfx_slice_options_init(hfx_slice_options* options);
+/* F of a 2-D slice into the caller's buffers, row 0 at the top (largest v): f[width * height];
+ * s[width * height * s_dim] (may be NULL; filled when options->attributes, zeros outside and
+ * at errors); errors[width * height] (may be NULL): 1 where a runtime error stopped the
+ * pixel. Returns HFX_OK even when pixels had runtime errors (counted in *error_count, may be
+ * NULL; the first one's message, with its model location, in run->error). */
+HFX_API int hfx_slice(hfx_evaluator* evaluator, const hfx_slice_options* options, float* f, float* s,
+                      uint8_t* errors, long* error_count, const hfx_run* run);
+
+/* ---- POV-Ray includes ---- */
+enum { HFX_POV_AUTO = 0, HFX_POV_SDL = 1, HFX_POV_DF3 = 2 };
+typedef struct hfx_pov_options {
+  size_t size;
+  const char* prefix;       /* NULL or "": from the file name */
+  int mode;                 /* HFX_POV_AUTO (default), HFX_POV_SDL, HFX_POV_DF3 */
+  int has_box;              /* nonzero: box[] is the contained_by box; else found */
+  double box[6];            /* x0, y0, z0, x1, y1, z1 */
+  int color[3];             /* 0-based s[] of r, g, b; -1: s1..s3 when the object has three
+                               attributes or more (default), -2: no colour */
+  int opacity;              /* 0-based s[] of the opacity (transmit); -1: none */
+  const char* colorspace;   /* the model's colour space; NULL: its `-- colorspace:` line, else sRGB */
+  const char* ocio_config;  /* NULL: $OCIO, else the bundled hfx.ocio */
+  const double* at;         /* values of x[1..at_count]; x[4..at_count] are fixed at them */
+  int at_count;
+  int df3_res;              /* df3 points along the box's longest side (default 128) */
+  int gradient_res;         /* max_gradient grid (default 128) */
+} hfx_pov_options;
+HFX_API void hfx_pov_options_init(hfx_pov_options* options);
+typedef struct hfx_pov_result {
+  size_t size;              /* sizeof(hfx_pov_result), set by the caller (or 0: not filled) */
+  int mode;                 /* HFX_POV_SDL or HFX_POV_DF3 */
+  int files;                /* files written (the include and its df3 files) */
+  double max_gradient, band;
+  double box[6];            /* the contained_by box */
+  long errors;              /* df3: grid points with runtime errors */
+  char note[512];           /* why auto chose df3, the colour conversion (one line each) */
+} hfx_pov_result;
+/* Writes the include at `path` (atomically; df3 files beside it). `result` may be NULL. */
+HFX_API int hfx_pov_include(hfx_evaluator* evaluator, const char* path, const hfx_pov_options* options,
+                            hfx_pov_result* result, const hfx_run* run);
+
 #ifdef __cplusplus
 }
 #endif
