@@ -10,7 +10,7 @@ packages=(
   # tests and benchmarks
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   # core and cli (PNG slices)
-  libpng-dev python3 python3-numpy
+  libpng-dev python3 python3-numpy python3-pytest
   # hosts (later issues): OpenVDB bakes, colour management, threads, POV-Ray, Blender
   # (OpenVDB's CMake Find module also wants Boost.Iostreams; povray-includes has functions.inc)
   libopenvdb-dev libxbyak-dev libboost-iostreams-dev python3-openvdb libtbb-dev libopencolorio-dev opencolorio-tools povray povray-includes blender

@@ -36,3 +36,9 @@ endforeach()
 # The per-level batch objects share no code with the rest of the program (see the script).
 add_test(NAME simd.level_objects_share_no_code
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simd_symbols.sh "$<TARGET_OBJECTS:hfx_core>")
+
+# The Python package (python/hfx over libhfx.so) with Debian's python3-pytest.
+add_test(NAME python.pytest COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests)
+set_tests_properties(python.pytest PROPERTIES ENVIRONMENT
+                     "HFX_LIBRARY=$<TARGET_FILE:hfx>;HFX_CLI=$<TARGET_FILE:hfx_cli>")
+add_dependencies(hfx_tests hfx)
