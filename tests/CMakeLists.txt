@@ -42,3 +42,8 @@ add_test(NAME python.pytest COMMAND /usr/bin/python3 -m pytest -q -p no:cachepro
 set_tests_properties(python.pytest PROPERTIES ENVIRONMENT
                      "HFX_LIBRARY=$<TARGET_FILE:hfx>;HFX_CLI=$<TARGET_FILE:hfx_cli>")
 add_dependencies(hfx_tests hfx)
+
+# The Blender add-on in headless Blender (tests/blender/addon.sh): blender.addon.
+add_test(NAME blender.addon COMMAND bash ${CMAKE_SOURCE_DIR}/tests/blender/addon.sh $<TARGET_FILE:hfx_cli>
+         ${CMAKE_SOURCE_DIR} ${HFX_SHARED_DIR} ${CMAKE_BINARY_DIR}/hfx_blender.zip)
+set_tests_properties(blender.addon PROPERTIES SKIP_RETURN_CODE 77)

@@ -1,0 +1,63 @@
+#!/usr/bin/python3
+"""Builds the installable add-on zip: hfx_blender/ with the hfx Python package and libhfx.
+
+    make_zip.py OUT.zip ADDON_DIR PYTHON_PACKAGE_DIR LIBHFX_SO
+
+The zip holds hfx_blender/*.py, hfx_blender/hfx/*.py and hfx_blender/hfx/_lib/ with
+libhfx.so.0 and every libhfx_*.so it needs (found through their DT_NEEDED entries beside
+it), so that Blender's Python loads them with ctypes, whatever Python version it has.
+Written atomically (a temporary file, then rename)."""
+import os
+import re
+import subprocess
+import sys
+import zipfile
+
+
+def needed(path):
+    out = subprocess.run(['readelf', '-d', path], capture_output=True, text=True, check=True).stdout
+    return re.findall(r'\(NEEDED\)\s+Shared library: \[(.*?)\]', out)
+
+
+def hfx_libraries(lib):
+    """lib and the libhfx*.so libraries it needs, recursively, from lib's folder."""
+    folder = os.path.dirname(lib)
+    found, todo = {}, [os.path.realpath(lib)]
+    while todo:
+        p = todo.pop()
+        name = os.path.basename(p)
+        if name in found:
+            continue
+        found[name] = p
+        for n in needed(p):
+            if n.startswith('libhfx'):
+                cand = os.path.join(folder, n)
+                if not os.path.exists(cand):
+                    hits = [os.path.join(r, n) for r, _, files in os.walk(folder) if n in files]
+                    if not hits:
+                        sys.exit(f'make_zip: {name} needs {n}, which is not under {folder}')
+                    cand = hits[0]
+                todo.append(os.path.realpath(cand))
+    return found
+
+
+def main():
+    out, addon, package, lib = sys.argv[1:5]
+    tmp = out + '.tmp'
+    with zipfile.ZipFile(tmp, 'w', zipfile.ZIP_DEFLATED) as z:
+        for name in sorted(os.listdir(addon)):
+            if name.endswith('.py'):
+                z.write(os.path.join(addon, name), f'hfx_blender/{name}')
+        for name in sorted(os.listdir(package)):
+            if name.endswith('.py'):
+                z.write(os.path.join(package, name), f'hfx_blender/hfx/{name}')
+        libs = hfx_libraries(lib)
+        for name, path in sorted(libs.items()):
+            # libhfx.so under its soname, the others under the names their users ask for.
+            arc = 'libhfx.so.0' if name.startswith('libhfx.so') else name
+            z.write(path, f'hfx_blender/hfx/_lib/{arc}')
+    os.replace(tmp, out)
+    print(f'make_zip: {out} ({len(libs)} libraries)')
+
+
+main()
