@@ -36,3 +36,5 @@ add_subdirectory(capi)
 if(HFX_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+# Shared libraries, install rules, find_package(hfx), hfx.pc and the Debian package.
+include(cmake/HfxInstall.cmake)

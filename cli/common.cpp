@@ -6,11 +6,30 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <iostream>
+#include <new>
 
 #include "hfx/compile.h"
 
 namespace hfx::cli {
+
+int run_reporting_errors(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const CliError& e) {
+    std::cout.flush();
+    if (e.what()[0]) std::cerr << "hfx: error: " << e.what() << "\n";
+    return e.code;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "hfx: error: out of memory\n";
+  } catch (const std::exception& e) {
+    std::cerr << "hfx: error: internal error: " << e.what() << "\n";
+  } catch (...) {
+    std::cerr << "hfx: error: internal error\n";
+  }
+  return kExitModel;
+}
 
 bool parse_number(std::string_view text, double& out) {
   // Trim blanks so "1, 2" works in lists.

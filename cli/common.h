@@ -1,6 +1,7 @@
 // What the subcommands share: errors, number lists, loading a model, choosing an object.
 #pragma once
 #include <array>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -23,6 +24,11 @@ struct CliError : std::runtime_error {
 };
 inline CliError usage_error(const std::string& msg) { return CliError(kExitUsage, msg); }
 inline CliError model_error(const std::string& msg) { return CliError(kExitModel, msg); }
+
+// Runs `body` and returns its exit code; every exception becomes one `hfx: error: ...` line on
+// stderr and an exit code (a CliError's own, else kExitModel). Used by main and by the
+// module's C entry point (vdb_commands.h), so no exception crosses the dlopen.
+int run_reporting_errors(const std::function<int()>& body);
 
 // A subcommand: `run` gets the words after its name and returns the exit code.
 struct Command {

@@ -3,9 +3,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <exception>
 #include <iostream>
-#include <new>
 #include <string>
 #include <vector>
 
@@ -57,7 +55,7 @@ static int run(int argc, char** argv) {
     }
     const Command* c = find_command(argv[2]);
     if (!c) throw usage_error(std::string("unknown command '") + argv[2] + "'; run 'hfx --help' for the list");
-    std::cout << (c->usage ? c->usage : module_command(c->name).usage);
+    std::cout << (c->usage ? c->usage : module_usage(c->name));
     return kExitOk;
   }
   const Command* c = find_command(first);
@@ -69,14 +67,14 @@ static int run(int argc, char** argv) {
   std::vector<std::string> words(argv + 2, argv + argc);
   for (const std::string& w : words)
     if (w == "--help" || w == "-h") {
-      std::cout << (c->usage ? c->usage : module_command(c->name).usage);
+      std::cout << (c->usage ? c->usage : module_usage(c->name));
       return kExitOk;
     }
   return c->run(words);
 }
 
 int main(int argc, char** argv) {
-  try {
+  return run_reporting_errors([&]() -> int {
     int code = run(argc, argv);
     // A failed write to stdout (full disk, closed pipe) must not look like success.
     if (std::fflush(stdout) != 0 || !std::cout.good()) {
@@ -84,16 +82,5 @@ int main(int argc, char** argv) {
       return kExitModel;
     }
     return code;
-  } catch (const CliError& e) {
-    std::cout.flush();
-    if (e.what()[0]) std::cerr << "hfx: error: " << e.what() << "\n";
-    return e.code;
-  } catch (const std::bad_alloc&) {
-    std::cerr << "hfx: error: out of memory\n";
-  } catch (const std::exception& e) {
-    std::cerr << "hfx: error: internal error: " << e.what() << "\n";
-  } catch (...) {
-    std::cerr << "hfx: error: internal error\n";
-  }
-  return kExitModel;
+  });
 }

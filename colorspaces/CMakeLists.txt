@@ -15,7 +15,7 @@ else()
 endif()
 
 include(GNUInstallDirs)
-add_library(hfx_color STATIC src/color.cpp)
+add_library(hfx_color SHARED src/color.cpp)
 target_include_directories(hfx_color PUBLIC include)
 target_link_libraries(hfx_color PRIVATE ${HFX_OCIO_TARGET})
 target_compile_options(hfx_color PRIVATE ${HFX_WARNINGS})

@@ -12,7 +12,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   set_source_files_properties(src/eval/batch_avx512.cpp PROPERTIES COMPILE_OPTIONS
                               "${HFX_BATCH_FLAGS};-march=x86-64-v4;-mprefer-vector-width=512")
 endif()
-add_library(hfx_core STATIC ${HFX_CORE_SOURCES})
+add_library(hfx_core SHARED ${HFX_CORE_SOURCES})
 # The batch JIT (src/eval/batch_jit.cpp) needs xbyak's header (Debian: libxbyak-dev);
 # without it the batch evaluator only interprets.
 include(CheckIncludeFileCXX)

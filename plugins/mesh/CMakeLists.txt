@@ -4,7 +4,7 @@
 find_package(OpenMesh REQUIRED CONFIG PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenMesh)
 
 file(GLOB HFX_MESH_SOURCES CONFIGURE_DEPENDS src/*.cpp)
-add_library(hfx_mesh STATIC ${HFX_MESH_SOURCES})
+add_library(hfx_mesh SHARED ${HFX_MESH_SOURCES})
 target_include_directories(hfx_mesh PUBLIC include PRIVATE src)
 target_link_libraries(hfx_mesh PUBLIC hfx_core hfx_color PRIVATE OpenMeshCore)
 target_compile_options(hfx_mesh PRIVATE ${HFX_WARNINGS})

@@ -1,7 +1,7 @@
 # hfx_povray: POV-Ray include files (SDL functions, df3 bakes). Writes text and df3 files
 # only; no POV-Ray header or library is needed to build it.
 file(GLOB HFX_POVRAY_SOURCES CONFIGURE_DEPENDS src/*.cpp)
-add_library(hfx_povray STATIC ${HFX_POVRAY_SOURCES})
+add_library(hfx_povray SHARED ${HFX_POVRAY_SOURCES})
 target_include_directories(hfx_povray PUBLIC include)
 target_link_libraries(hfx_povray PUBLIC hfx_core hfx_color)
 target_compile_options(hfx_povray PRIVATE ${HFX_WARNINGS})

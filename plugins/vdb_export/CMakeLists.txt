@@ -5,7 +5,7 @@ list(APPEND CMAKE_MODULE_PATH "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/Open
 find_package(OpenVDB 10 REQUIRED)
 
 file(GLOB HFX_VDB_SOURCES CONFIGURE_DEPENDS src/*.cpp)
-add_library(hfx_vdb STATIC ${HFX_VDB_SOURCES})
+add_library(hfx_vdb SHARED ${HFX_VDB_SOURCES})
 target_include_directories(hfx_vdb PUBLIC include)
 # src/ holds the internal headers (level_set.h, ...) for the plugin's own files only.
 target_include_directories(hfx_vdb PRIVATE src)
