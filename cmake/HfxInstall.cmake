@@ -6,7 +6,11 @@
 # libhfx_vdb, libhfx_mesh) are shared by the hfx binary, its module hfx-vdb-commands.so and
 # libhfx.so (the C API), so statics such as the JIT cache and the library table exist once.
 include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
 
+set(HFX_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/hfx CACHE STRING "Where hfxConfig.cmake is installed")
+set(HFX_INSTALL_PYTHONDIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages CACHE STRING
+    "Where the Python package hfx is installed (Debian's dist-packages under the prefix)")
 
 # target -> the name of its imported target hfx::NAME
 set(HFX_LIBRARY_TARGETS hfx_core hfx_color hfx_povray hfx_vdb hfx_mesh hfx)
@@ -45,3 +49,48 @@ foreach(target name IN ZIP_LISTS HFX_LIBRARY_TARGETS HFX_EXPORT_NAMES)
   set_target_properties(${target} PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_wrapped}")
 endforeach()
 
+install(TARGETS ${HFX_LIBRARY_TARGETS} EXPORT hfxTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# Public headers: include/hfx/... from the core, the colour module, the plugins and the C API.
+foreach(dir core/include colorspaces/include plugins/povray/include plugins/vdb_export/include
+            plugins/mesh/include capi/include)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+          FILES_MATCHING PATTERN "*.h")
+endforeach()
+
+# find_package(hfx): imported targets hfx::core, hfx::color, hfx::povray, hfx::vdb, hfx::mesh,
+# hfx::capi. OpenVDB, OpenColorIO and OpenMesh are private to the shared libraries (no
+# public header includes them); only TBB is in hfx::core's link interface.
+install(EXPORT hfxTargets NAMESPACE hfx:: DESTINATION ${HFX_INSTALL_CMAKEDIR})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/hfxConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/hfxConfig.cmake INSTALL_DESTINATION ${HFX_INSTALL_CMAKEDIR}
+                              PATH_VARS CMAKE_INSTALL_INCLUDEDIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/hfxConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/hfxConfig.cmake ${PROJECT_BINARY_DIR}/hfxConfigVersion.cmake
+        DESTINATION ${HFX_INSTALL_CMAKEDIR})
+
+# pkg-config for the C API (hfx.h, -lhfx); relocatable through ${pcfiledir}.
+file(RELATIVE_PATH HFX_PC_TO_PREFIX ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
+string(REGEX REPLACE "/$" "" HFX_PC_TO_PREFIX "${HFX_PC_TO_PREFIX}")
+configure_file(${PROJECT_SOURCE_DIR}/cmake/hfx.pc.in ${PROJECT_BINARY_DIR}/hfx.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/hfx.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# The Python package (python/hfx, ctypes over libhfx.so), when the tree has it. Beside it
+# goes _install_location.py, which names libhfx.so relative to the package directory, so
+# the package finds the library of its own install tree (docs/install.md).
+if(EXISTS ${PROJECT_SOURCE_DIR}/python/hfx/__init__.py)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/python/hfx DESTINATION ${HFX_INSTALL_PYTHONDIR}
+          PATTERN "__pycache__" EXCLUDE PATTERN "*.pyc" EXCLUDE)
+  file(RELATIVE_PATH HFX_PY_TO_LIB ${CMAKE_INSTALL_PREFIX}/${HFX_INSTALL_PYTHONDIR}/hfx ${CMAKE_INSTALL_FULL_LIBDIR})
+  set(HFX_PY_LIBRARY "${HFX_PY_TO_LIB}/libhfx.so.${PROJECT_VERSION_MAJOR}")
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/_install_location.py.in
+                 ${PROJECT_BINARY_DIR}/python/_install_location.py @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/python/_install_location.py DESTINATION ${HFX_INSTALL_PYTHONDIR}/hfx)
+  set(HFX_HAVE_PYTHON_PACKAGE ON)
+else()
+  set(HFX_HAVE_PYTHON_PACKAGE OFF)
+endif()
+
+include(${PROJECT_SOURCE_DIR}/cmake/HfxPackage.cmake)

@@ -19,8 +19,12 @@ add_library(hfx_color SHARED src/color.cpp)
 target_include_directories(hfx_color PUBLIC include)
 target_link_libraries(hfx_color PRIVATE ${HFX_OCIO_TARGET})
 target_compile_options(hfx_color PRIVATE ${HFX_WARNINGS})
-# The bundled config: in the source tree for a build, else where `install` puts it.
+# The bundled config: the installed copy beside the library (found relative to
+# libhfx_color.so, so a relocated install or a .deb finds its own), else the source tree's
+# for a build, else where `install` puts it for the configured prefix.
+file(RELATIVE_PATH HFX_COLOR_RELATIVE_CONFIG ${CMAKE_INSTALL_FULL_LIBDIR} ${CMAKE_INSTALL_FULL_DATADIR}/hfx/hfx.ocio)
 target_compile_definitions(hfx_color PRIVATE
+  HFX_COLOR_RELATIVE_CONFIG="${HFX_COLOR_RELATIVE_CONFIG}"
   HFX_COLOR_SOURCE_CONFIG="${CMAKE_CURRENT_SOURCE_DIR}/hfx.ocio"
   HFX_COLOR_INSTALLED_CONFIG="${CMAKE_INSTALL_FULL_DATADIR}/hfx/hfx.ocio")
 install(FILES hfx.ocio DESTINATION ${CMAKE_INSTALL_DATADIR}/hfx)

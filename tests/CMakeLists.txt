@@ -36,3 +36,9 @@ endforeach()
 # The per-level batch objects share no code with the rest of the program (see the script).
 add_test(NAME simd.level_objects_share_no_code
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simd_symbols.sh "$<TARGET_OBJECTS:hfx_core>")
+
+# The install tree (tests/install): cmake --install into a temporary prefix, then the
+# installed hfx, a C program over pkg-config, a C++ program over find_package(hfx) and the
+# Python package from there.
+add_test(NAME install.tree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR}
+                                   ${CMAKE_SOURCE_DIR} ${CMAKE_COMMAND} ${CMAKE_C_COMPILER})

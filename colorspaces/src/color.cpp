@@ -3,6 +3,7 @@
 #include "hfx/color.h"
 
 #include <OpenColorIO/OpenColorIO.h>
+#include <dlfcn.h>
 
 #include <algorithm>
 #include <array>
@@ -39,10 +40,23 @@ std::string join(const std::vector<std::string>& names) {
   return out;
 }
 
+// The installed copy relative to this library's own file (libhfx_color.so in <prefix>/lib
+// -> <prefix>/share/hfx/hfx.ocio), so an install tree moved elsewhere or unpacked under
+// another prefix (a .deb) finds its own config. Empty when the path is unknown.
+std::string config_beside_library() {
+  Dl_info info{};
+  if (!dladdr(reinterpret_cast<const void*>(&config_beside_library), &info) || !info.dli_fname) return {};
+  const std::string lib = info.dli_fname;
+  const size_t slash = lib.rfind('/');
+  if (slash == std::string::npos) return {};
+  return lib.substr(0, slash + 1) + HFX_COLOR_RELATIVE_CONFIG;
+}
+
 }  // namespace
 
 std::string bundled_config_path() {
   const std::string candidates[] = {
+      config_beside_library(),
       HFX_COLOR_SOURCE_CONFIG,
       HFX_COLOR_INSTALLED_CONFIG,
       env("HFX_DATA_DIR").empty() ? std::string() : env("HFX_DATA_DIR") + "/hfx.ocio",
