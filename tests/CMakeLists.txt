@@ -42,3 +42,7 @@ add_test(NAME simd.level_objects_share_no_code
 # Python package from there.
 add_test(NAME install.tree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR}
                                    ${CMAKE_SOURCE_DIR} ${CMAKE_COMMAND} ${CMAKE_C_COMPILER})
+# The Debian package (cpack -G DEB): its Depends, its files, the unpacked tree running.
+find_program(HFX_CPACK cpack HINTS ${CMAKE_COMMAND}/..)
+add_test(NAME install.deb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/deb_test.sh ${CMAKE_BINARY_DIR}
+                                  ${CMAKE_SOURCE_DIR} ${HFX_CPACK})
