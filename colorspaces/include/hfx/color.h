@@ -27,9 +27,10 @@ inline constexpr const char* kModelSpace = "sRGB";
 // (bundled_config_path()).
 std::string choose_config_path(const std::string& explicit_path = "");
 
-// The bundled colorspaces/hfx.ocio: the source tree's copy when it exists (a build), else the
-// installed one (<prefix>/share/hfx/hfx.ocio), else $HFX_DATA_DIR/hfx.ocio when that is set
-// (for a relocated install). Returns the first candidate that exists, or the source path.
+// The bundled colorspaces/hfx.ocio: the installed copy beside this library's install tree
+// (<libdir>/../share/hfx/hfx.ocio relative to libhfx_color.so) when it exists, else the
+// source tree's copy (a build), else <prefix>/share/hfx/hfx.ocio for the configured prefix,
+// else $HFX_DATA_DIR/hfx.ocio when that is set. Returns the first candidate that exists, or the source path.
 std::string bundled_config_path();
 
 // A batch conversion from one colour space to another, built once (the OCIO CPU processor)
