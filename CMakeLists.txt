@@ -37,3 +37,5 @@ add_subdirectory(plugins/blender_addon)
 if(HFX_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+# Shared libraries, install rules, find_package(hfx), hfx.pc and the Debian package.
+include(cmake/HfxInstall.cmake)

@@ -47,3 +47,13 @@ add_dependencies(hfx_tests hfx)
 add_test(NAME blender.addon COMMAND bash ${CMAKE_SOURCE_DIR}/tests/blender/addon.sh $<TARGET_FILE:hfx_cli>
          ${CMAKE_SOURCE_DIR} ${HFX_SHARED_DIR} ${CMAKE_BINARY_DIR}/hfx_blender.zip)
 set_tests_properties(blender.addon PROPERTIES SKIP_RETURN_CODE 77)
+
+# The install tree (tests/install): cmake --install into a temporary prefix, then the
+# installed hfx, a C program over pkg-config, a C++ program over find_package(hfx) and the
+# Python package from there.
+add_test(NAME install.tree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${CMAKE_BINARY_DIR}
+                                   ${CMAKE_SOURCE_DIR} ${CMAKE_COMMAND} ${CMAKE_C_COMPILER})
+# The Debian package (cpack -G DEB): its Depends, its files, the unpacked tree running.
+find_program(HFX_CPACK cpack HINTS ${CMAKE_COMMAND}/..)
+add_test(NAME install.deb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/deb_test.sh ${CMAKE_BINARY_DIR}
+                                  ${CMAKE_SOURCE_DIR} ${HFX_CPACK})

@@ -48,6 +48,11 @@ def _candidates():
     if env:
         yield env
     here = os.path.dirname(os.path.abspath(__file__))
+    try:  # written by `cmake --install` beside the package (docs/install.md)
+        from ._install_location import LIBRARY
+        yield os.path.normpath(os.path.join(here, LIBRARY))
+    except ImportError:
+        pass
     for rel in ('_lib/libhfx.so.0', '_lib/libhfx.so',          # bundled (the Blender add-on's zip)
                 '../../../libhfx.so.0', '../../../libhfx.so',  # installed: PREFIX/lib/python3/dist-packages/hfx
                 '../../build/libhfx.so.0', '../../build/libhfx.so'):  # the source tree's build/
