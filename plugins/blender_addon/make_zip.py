@@ -5,7 +5,9 @@
 
 The zip holds hfx_blender/*.py, hfx_blender/hfx/*.py and hfx_blender/hfx/_lib/ with
 libhfx.so.0 and every libhfx_*.so it needs (found through their DT_NEEDED entries beside
-it), so that Blender's Python loads them with ctypes, whatever Python version it has.
+it, under those names), so that Blender's Python loads them with ctypes, whatever Python
+version it has (the package loads the bundled libhfx_* first: their RUNPATHs point at the
+build tree).
 Written atomically (a temporary file, then rename)."""
 import os
 import re
@@ -20,12 +22,12 @@ def needed(path):
 
 
 def hfx_libraries(lib):
-    """lib and the libhfx*.so libraries it needs, recursively, from lib's folder."""
+    """{name the loader asks for: path} of lib (as libhfx.so.0) and the libhfx*.so libraries
+    it needs, recursively, found under lib's folder."""
     folder = os.path.dirname(lib)
-    found, todo = {}, [os.path.realpath(lib)]
+    found, todo = {}, [('libhfx.so.0', os.path.realpath(lib))]
     while todo:
-        p = todo.pop()
-        name = os.path.basename(p)
+        name, p = todo.pop()
         if name in found:
             continue
         found[name] = p
@@ -37,7 +39,7 @@ def hfx_libraries(lib):
                     if not hits:
                         sys.exit(f'make_zip: {name} needs {n}, which is not under {folder}')
                     cand = hits[0]
-                todo.append(os.path.realpath(cand))
+                todo.append((n, os.path.realpath(cand)))
     return found
 
 
@@ -52,10 +54,8 @@ def main():
             if name.endswith('.py'):
                 z.write(os.path.join(package, name), f'hfx_blender/hfx/{name}')
         libs = hfx_libraries(lib)
-        for name, path in sorted(libs.items()):
-            # libhfx.so under its soname, the others under the names their users ask for.
-            arc = 'libhfx.so.0' if name.startswith('libhfx.so') else name
-            z.write(path, f'hfx_blender/hfx/_lib/{arc}')
+        for name, path in sorted(libs.items()):  # under the names the loader asks for
+            z.write(path, f'hfx_blender/hfx/_lib/{name}')
     os.replace(tmp, out)
     print(f'make_zip: {out} ({len(libs)} libraries)')
 

@@ -62,6 +62,22 @@ def _candidates():
         yield found
 
 
+def _preload_bundled(folder):
+    """The hfx libraries bundled beside a libhfx (the add-on's _lib/), loaded first so that
+    libhfx finds them by soname whatever RUNPATH they were built with."""
+    pending = sorted(n for n in os.listdir(folder) if n.startswith('libhfx_') and '.so' in n)
+    for _ in range(len(pending)):  # each round loads those whose own dependencies are in
+        left = []
+        for name in pending:
+            try:
+                C.CDLL(os.path.join(folder, name), mode=C.RTLD_GLOBAL)
+            except OSError:
+                left.append(name)
+        if not left or left == pending:
+            break
+        pending = left
+
+
 def load_library():
     tried = []
     for path in _candidates():
@@ -69,6 +85,8 @@ def load_library():
             tried.append(path)
             continue
         try:
+            if os.path.basename(os.path.dirname(path)) == '_lib':
+                _preload_bundled(os.path.dirname(path))
             lib = C.CDLL(path)
         except OSError as e:
             tried.append(f'{path} ({e})')

@@ -58,6 +58,9 @@ def install_and_enable():
     import hfx
     assert 'hfx_blender' in bpy.context.preferences.addons, 'not enabled'
     assert hfx.library_path.startswith(os.environ['BLENDER_USER_SCRIPTS']), hfx.library_path
+    # Every hfx library in this process comes from the installed add-on, not the build tree.
+    maps = {line.split()[-1] for line in open('/proc/self/maps') if 'libhfx' in line}
+    assert maps and all(m.startswith(os.environ['BLENDER_USER_SCRIPTS']) for m in maps), maps
     assert hasattr(bpy.types.Object, 'hfx')
     assert hasattr(bpy.ops.import_scene, 'hyperfun')
 
