@@ -6,7 +6,7 @@ set(HFX_CLI_MODULE_SOURCES cmd_vdb.cpp cmd_mesh.cpp cmd_paint.cpp mesh_options.c
 list(TRANSFORM HFX_CLI_MODULE_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 list(REMOVE_ITEM HFX_CLI_SOURCES ${HFX_CLI_MODULE_SOURCES})
 
-add_library(hfx_vdb_commands MODULE ${HFX_CLI_MODULE_SOURCES} common.cpp args.cpp)
+add_library(hfx_vdb_commands MODULE ${HFX_CLI_MODULE_SOURCES} common.cpp args.cpp progress.cpp)
 set_target_properties(hfx_vdb_commands PROPERTIES OUTPUT_NAME hfx-vdb-commands PREFIX "" CXX_VISIBILITY_PRESET hidden
                                                   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(hfx_vdb_commands PRIVATE hfx_core hfx_color hfx_vdb hfx_mesh)

@@ -7,7 +7,7 @@
 #include <openvdb/tree/LeafManager.h>
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <mutex>
 #include <optional>
 #include <set>
 
@@ -38,6 +39,35 @@ constexpr double kGeometryShare = 0.7, kAttributeShare = 0.25;
 // surface point below them, this deep: models often give attributes only where F > 0, and
 // a value taken just at F = 0 would flicker between the colour and 0.
 constexpr double kInsideDepth = 0.5;
+
+// The request's Progress seen from the phases: fractions made non-decreasing and reported one
+// call at a time (the sampler's threads finish blocks in any order); a report from a worker
+// thread that finds another one in progress is dropped (the next one carries on).
+class Reporter {
+ public:
+  explicit Reporter(const Progress& p) : p_(p) {}
+  bool active() const { return bool(p_.report); }
+  void check() const { p_.check(); }
+  const std::atomic<bool>* cancel() const { return p_.cancel; }
+  void operator()(double f, const char* stage, bool must = false) {
+    if (!p_.report) return;
+    std::unique_lock lock(mutex_, std::defer_lock);
+    if (must) lock.lock();
+    else if (!lock.try_lock()) return;
+    last_ = std::max(last_, std::clamp(f, 0.0, 1.0));
+    p_.report(last_, stage);
+  }
+  // [0, 1] of a phase as [base, base + share] of the bake.
+  std::function<void(double)> phase(double base, double share, const char* stage) {
+    if (!p_.report) return {};
+    return [this, base, share, stage](double f) { (*this)(base + share * std::clamp(f, 0.0, 1.0), stage); };
+  }
+
+ private:
+  const Progress& p_;
+  std::mutex mutex_;
+  double last_ = 0;
+};
 
 bool is_color(const GridMap& m, const BakeRequest& req) {
   return m.s.size() == 3 && (m.name == "color" || m.name == req.color_name);
@@ -86,7 +116,7 @@ struct AttributeGrids {
 
 AttributeGrids bake_attributes(const std::shared_ptr<const Tape>& tape, const BakeRequest& req,
                                const openvdb::FloatGrid& surface, const hfx::color::Converter* to_target,
-                               const std::function<void(double)>& progress) {
+                               const std::function<void(double)>& progress, const std::atomic<bool>* cancel) {
   AttributeGrids out;
   // Every attribute any map wants, evaluated once per point.
   std::vector<int> wanted;
@@ -129,6 +159,8 @@ AttributeGrids bake_attributes(const std::shared_ptr<const Tape>& tape, const Ba
     Scratch& w = scratch.local();
     auto acc = surface.getConstUnsafeAccessor();
     for (size_t li = range.begin(); li != range.end(); ++li) {
+      // One leaf is at most 512 points: checked this often, a cancel stops the pass at once.
+      if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
       const openvdb::FloatTree::LeafNodeType& leaf = leaves.leaf(li);
       w.xyz.clear();
       w.offsets.clear();
@@ -196,13 +228,8 @@ void describe(GridT& grid, const BakeRequest& req) {
   if (req.half) grid.setSaveFloatAsHalf(true);
 }
 
-}  // namespace
-
-BakeStats bake_vdb(const std::shared_ptr<const Tape>& tape, const BakeRequest& req, const std::string& path) {
-  auto t0 = Clock::now();
-  if (!tape) throw BakeError("no compiled object to bake");
-  check_request(*tape, req, path);
-  openvdb::initialize();
+BakeStats bake_in_arena(const std::shared_ptr<const Tape>& tape, const BakeRequest& req, const std::string& path,
+                        Clock::time_point t0) {
 
   std::optional<hfx::color::Converter> to_target;
   for (const GridMap& m : req.maps)
@@ -213,13 +240,10 @@ BakeStats bake_vdb(const std::shared_ptr<const Tape>& tape, const BakeRequest& r
         throw BakeError(e.what());
       }
     }
-  // One thread limit for every parallel phase (the sampler sets its own too).
-  int threads = req.box.threads > 0 ? req.box.threads : tbb::this_task_arena::max_concurrency();
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-  auto report = [&](double base, double share) -> std::function<void(double)> {
-    if (!req.progress) return {};
-    return [&req, base, share](double f) { req.progress(base + share * std::clamp(f, 0.0, 1.0)); };
-  };
+  Reporter progress(req.progress);
+  progress(0, "sampling", true);
+  BoxRequest box = req.box;
+  box.cancel = req.progress.cancel;
 
   BakeStats stats;
   openvdb::GridPtrVec grids;
@@ -228,7 +252,7 @@ BakeStats bake_vdb(const std::shared_ptr<const Tape>& tape, const BakeRequest& r
   try {
     // The level set reads F alone: the attribute code (often most of a textured model's
     // tape) runs only in the attribute pass, on the band's voxels.
-    surface = bake_level_set(geometry_tape(tape), req.box, req.half_width, &ls, report(0, kGeometryShare),
+    surface = bake_level_set(geometry_tape(tape), box, req.half_width, &ls, progress.phase(0, kGeometryShare, "sampling"),
                              req.eikonal ? Redistance::Eikonal : Redistance::FirstOrder);
   } catch (const std::invalid_argument& e) {
     throw BakeError(e.what());
@@ -250,11 +274,13 @@ BakeStats bake_vdb(const std::shared_ptr<const Tape>& tape, const BakeRequest& r
     throw BakeError("object '" + tape->object_name + "' has no surface the grid resolves: use a smaller voxel size");
   }
 
+  progress.check();
   auto t_attr = Clock::now();
   const openvdb::math::Transform::Ptr xform = surface->transformPtr();
   if (!req.maps.empty()) {
     AttributeGrids attrs =
-        bake_attributes(tape, req, *surface, to_target ? &*to_target : nullptr, report(kGeometryShare, kAttributeShare));
+        bake_attributes(tape, req, *surface, to_target ? &*to_target : nullptr,
+                        progress.phase(kGeometryShare, kAttributeShare, "attributes"), req.progress.cancel);
     stats.attribute_points = attrs.points;
     stats.attribute_errors = attrs.errors;
     for (size_t mi = 0; mi < req.maps.size(); ++mi) {
@@ -280,6 +306,7 @@ BakeStats bake_vdb(const std::shared_ptr<const Tape>& tape, const BakeRequest& r
     }
   }
   stats.attribute_ms = ms_since(t_attr);
+  progress.check();
   if (req.density) {
     // The fog volume: 0 outside, a ramp across the inner half of the band, 1 inside.
     openvdb::FloatGrid::Ptr fog = surface->deepCopy();
@@ -297,6 +324,8 @@ BakeStats bake_vdb(const std::shared_ptr<const Tape>& tape, const BakeRequest& r
     stats.grids.insert(stats.grids.begin(), {"surface", "level set", stats.surface_voxels});
   }
 
+  progress.check();
+  progress(kGeometryShare + kAttributeShare, "writing", true);
   auto t_write = Clock::now();
   openvdb::MetaMap file_meta;
   for (const auto& [key, value] : req.metadata) file_meta.insertMeta(key, openvdb::StringMetadata(value));
@@ -311,14 +340,31 @@ BakeStats bake_vdb(const std::shared_ptr<const Tape>& tape, const BakeRequest& r
     } catch (const openvdb::Exception& e) {
       throw BakeError("cannot write '" + path + "': " + e.what());
     }
+    // The write itself cannot stop midway: cancelled during it, the temporary file goes.
+    progress.check();
     out.commit();
   } catch (const FileError& e) {
     throw BakeError(e.what());
   }
   stats.write_ms = ms_since(t_write);
-  if (req.progress) req.progress(1.0);
+  progress(1.0, "writing", true);
   stats.total_ms = ms_since(t0);
   return stats;
+}
+
+}  // namespace
+
+BakeStats bake_vdb(const std::shared_ptr<const Tape>& tape, const BakeRequest& req, const std::string& path) {
+  auto t0 = Clock::now();
+  if (!tape) throw BakeError("no compiled object to bake");
+  check_request(*tape, req, path);
+  req.progress.check();
+  openvdb::initialize();
+  // Every parallel phase runs on an arena of the bake's own (the sampler makes its own too):
+  // a host's other threads are not limited by it, as a process-wide global_control would.
+  const int threads = req.box.threads > 0 ? req.box.threads : tbb::this_task_arena::max_concurrency();
+  tbb::task_arena arena(threads);
+  return arena.execute([&] { return bake_in_arena(tape, req, path, t0); });
 }
 
 }  // namespace hfx::vdb

@@ -196,6 +196,10 @@ openvdb::FloatGrid::Ptr bake_level_set(const std::shared_ptr<const Tape>& tape, 
     else if (leaf.all_inside) mine.inside.push_back(bb);
   });
   local.fill_ms = ms_since(t0);
+  auto check_cancel = [&] {
+    if (box.cancel && box.cancel->load(std::memory_order_relaxed)) throw Cancelled();
+  };
+  check_cancel();
 
   // One tree: the leaves, then inside tiles on the culled full blocks (they never overlap a
   // leaf; everything else keeps the outside background), so every sign is known where it is
@@ -217,6 +221,7 @@ openvdb::FloatGrid::Ptr bake_level_set(const std::shared_ptr<const Tape>& tape, 
     if (progress) progress(sample_share(redistance));
     surface = openvdb::tools::dilateSdf(*surface, static_cast<int>(std::ceil(half_width_voxels)),
                                         openvdb::tools::NN_FACE_EDGE_VERTEX, 1);
+    check_cancel();
     to_band(*surface, width);
   } else {
     openvdb::tools::pruneLevelSet(tree);

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "hfx/progress.h"
 #include "hfx/sampler.h"
 #include "hfx/source.h"
 #include "hfx/tape.h"
@@ -22,9 +23,13 @@
 namespace hfx::vdb {
 
 // Every failure of a bake (bad request, colour space, writing the file). The output file is
-// then untouched.
+// then untouched. `kind` tells a host how to report it: BadRequest when the request itself is
+// wrong (hfx vdb: a usage error, exit 2), Failed otherwise (the model, its bounds, a file:
+// exit 1). A cancelled bake throws hfx::Cancelled instead (hfx/progress.h).
 struct BakeError : std::runtime_error {
-  using std::runtime_error::runtime_error;
+  enum Kind { Failed, BadRequest };
+  Kind kind = Failed;
+  explicit BakeError(const std::string& message, Kind k = Failed) : std::runtime_error(message), kind(k) {}
 };
 
 // Attributes written as a grid: one index (a float grid) or three (a Vec3f grid); 0-based.
@@ -50,7 +55,11 @@ struct BakeRequest {
   bool allow_empty = false;
   // Extra metadata written on the file and on every grid (e.g. hfx_model, hfx_object, hfx_a).
   std::vector<std::pair<std::string, std::string>> metadata;
-  std::function<void(double)> progress;  // fraction done in [0,1], from any thread
+  // Fraction done in [0, 1] (never decreasing; one call at a time, from any thread) with the
+  // stage ("sampling", "attributes", "writing"), and the cancel flag: checked at every octree
+  // node of the sampler, for every leaf of the attribute pass and before and after the write;
+  // when set, bake_vdb throws hfx::Cancelled and writes nothing (an old file is kept).
+  Progress progress;
 };
 
 struct GridSummary {
@@ -71,7 +80,8 @@ struct BakeStats {
 
 // Bakes and writes `path` atomically (a temporary file in the same folder, then rename).
 // Runtime-error points of F count as outside; of an attribute, give 0 (and are counted). No
-// NaN or infinity is written. Throws BakeError.
+// NaN or infinity is written. Runs on a tbb::task_arena of its own with box.threads threads
+// (0: all cores). Throws BakeError, or hfx::Cancelled.
 BakeStats bake_vdb(const std::shared_ptr<const Tape>& tape, const BakeRequest& request, const std::string& path);
 
 }  // namespace hfx::vdb
