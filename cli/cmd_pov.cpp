@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -13,6 +14,7 @@
 #include "hfx/region.h"
 #include "hfx/color.h"
 #include "hfx/povray.h"
+#include "progress.h"
 
 namespace hfx::cli {
 
@@ -119,7 +121,9 @@ int run_pov(const std::vector<std::string>& words) {
              {"--colorspace"},
              {"--ocio-config"},
              {"--at"},
-             {"--threads"}});
+             {"--threads"},
+             {"--quiet", false},
+             {"--progress", false}});
   if (args.positionals().size() != 1)
     throw usage_error("pov: give exactly one model; usage: hfx pov MODEL -o model.inc");
   auto out_path = args.get("-o");
@@ -241,6 +245,9 @@ int run_pov(const std::vector<std::string>& words) {
   }
   opt.mode = mode == "df3" || (mode == "auto" && !why_df3.empty()) ? pov::Mode::Df3 : pov::Mode::Sdl;
   pov::IncludeReport rep;
+  ProgressBar bar("hfx pov", progress_mode(args));
+  bar.begin(opt.path);
+  opt.progress = bar.progress(&cancel_on_signals());
   try {
     try {
       rep = pov::write_include(tape, opt);
@@ -254,8 +261,16 @@ int run_pov(const std::vector<std::string>& words) {
       rep = pov::write_include(tape, opt);
     }
   } catch (const pov::PovError& e) {
+    bar.end();
     throw model_error(e.what());
+  } catch (const Cancelled&) {
+    bar.end();
+    std::error_code ec;
+    std::cerr << "hfx pov: cancelled; " << opt.path << " was not written"
+              << (std::filesystem::exists(opt.path, ec) ? " (the old file is kept)" : "") << "\n";
+    return kExitCancelled;
   }
+  bar.end();
   if (mode == "auto" && opt.mode == pov::Mode::Df3) {
     std::string w = why_df3;
     const std::string cut = "--mode sdl: ";
@@ -308,7 +323,9 @@ const Command kPovCommand = {
     "  --ocio-config FILE an OCIO config instead of $OCIO or the bundled hfx.ocio\n"
     "  --at k=v,...       fix x[4..] (k >= 4) for df3 bakes, the macros' default x[5..] and\n"
     "                     the max_gradient measurement (else over 0..1 for each, clock's range)\n"
-    "  --threads N        threads for sampling (default: all cores)\n",
+    "  --threads N        threads for sampling (default: all cores)\n"
+    "  --progress         show the progress bar even when stderr is not a terminal\n"
+    "  --quiet            no progress bar (default: one on a terminal after a second)\n",
     run_pov};
 
 }  // namespace hfx::cli

@@ -234,14 +234,16 @@ const Command kVdbCommand = {
     "usage: hfx vdb MODEL -o out.vdb (--voxel-size H | --res N) [--bbox x0,y0,z0,x1,y1,z1]\n"
     "               [--object NAME] [--a LIST] [--grids LIST] [--map s1,s2,s3=color --map s4=NAME ...]\n"
     "               [--color-name NAME] [--half] [--colorspace IN] [--target-colorspace OUT]\n"
-    "               [--frames F0:F1 [--time T0:T1]] [--at k=v,...] [--band N] [--threads N] [--stats]\n\n"
+    "               [--frames F0:F1 [--time T0:T1]] [--at k=v,...] [--band N] [--threads N] [--stats]\n"
+    "               [--quiet | --progress]\n\n"
     "Samples the object on a regular grid (interval culling, pruned tapes, all cores; only\n"
     "the blocks near the surface are evaluated) and writes an OpenVDB file atomically:\n"
     "  surface   narrow-band level set (negative inside, redistanced)\n"
     "  density   fog volume: 0 outside, 1 inside, a ramp across the band's inner half\n"
     "  color     Vec3f colour from s[1..3] in the target scene-linear space\n"
     "  NAME      one grid per other --map, on the band, extended off the surface\n"
-    "Grid points with runtime errors are baked as outside; attributes there are 0.\n\n"
+    "Grid points with runtime errors are baked as outside; attributes there are 0.\n"
+    "Ctrl-C (SIGINT, SIGTERM) stops the bake: no file is written, an old one is kept, exit 130.\n\n"
     "  -o, --output FILE        the .vdb to write (a frame sequence: out.vdb -> out.0001.vdb,\n"
     "                           or a run of # in the name: out.####.vdb)\n"
     "  --voxel-size H           grid spacing in model units, or\n"
@@ -269,6 +271,8 @@ const Command kVdbCommand = {
     "                           the default first-order |F|/|grad F|)\n"
     "  --units NAME             what one model unit is, for the metadata (e.g. m, cm)\n"
     "  --threads N              worker threads (default: all cores)\n"
+    "  --progress               show the progress bar even when stderr is not a terminal\n"
+    "  --quiet                  no progress bar (default: one on a terminal after a second)\n"
     "  --stats                  one line of key=value figures per file on stderr\n",
     run_vdb};
 

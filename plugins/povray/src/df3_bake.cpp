@@ -95,6 +95,7 @@ Df3Bake bake_df3(const std::shared_ptr<const Tape>& tape, const Df3Request& req)
   br.at = req.at;
   br.attributes = sd > 0;
   br.threads = req.threads;
+  br.cancel = req.cancel;
   BoxResult r = sample_box(tape, br, [&](const BoxBlock& b) {
     for (int c = 0; c < b.nk; ++c)
       for (int bb = 0; bb < b.nj; ++bb)
@@ -235,6 +236,7 @@ Df3Bake bake_df3(const std::shared_ptr<const Tape>& tape, const Df3Request& req)
   const std::string base = req.stem;
   auto file_of = [&](const std::string& ch) { return base + "_" + ch + ".df3"; };
   auto path_of = [&](const std::string& file) { return req.dir.empty() ? file : req.dir + "/" + file; };
+  if (req.cancel && req.cancel->load(std::memory_order_relaxed)) throw Cancelled();
   write_df3(path_of(file_of("f")), n[0], n[1], n[2], fs);
   out.channels.push_back({"f", file_of("f"), 2 * band, 0.5});
 

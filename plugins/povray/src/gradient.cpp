@@ -132,6 +132,7 @@ SlopeMax sample_slopes(const std::shared_ptr<const Tape>& tape, const GradientRe
     br.h = h;
     br.at = frames[fi];
     br.threads = req.threads;
+    br.cancel = req.cancel;
     if (band > 0) br.band = band, br.margin = 1, br.apron = 1;
     const GridFrame grid{{br.x0, br.y0, br.z0}, h, {br.nx, br.ny, br.nz}, static_cast<int>(fi)};
     sample_box(tape, br, [&](const BoxBlock& b) {
@@ -170,6 +171,7 @@ SlopeMax refine_slopes(const std::shared_ptr<const Tape>& tape, const GradientRe
       std::vector<uint8_t> inside(kPoints);
       SlopeMax local;
       for (size_t c = r.begin(); c != r.end(); ++c) {
+        if (req.cancel && req.cancel->load(std::memory_order_relaxed)) throw Cancelled();
         const Steep& s = steep[c];
         const std::vector<double>& at = frames[s.frame];
         for (int d = 3; d < geo->x_dim; ++d) std::fill(x[d].begin(), x[d].end(), d < int(at.size()) ? at[d] : 0.0);

@@ -162,6 +162,8 @@ IncludeReport write_include(const std::shared_ptr<const Tape>& tape, const Inclu
     std::copy(o.hi, o.hi + 3, gr.hi);
     gr.res = o.gradient_res;
     gr.threads = o.threads;
+    gr.cancel = o.progress.cancel;
+    o.progress(0, "gradient");
     std::vector<std::vector<double>> frames = {at};
     for (int i = 3; i < t.x_dim; ++i) {
       if (i < static_cast<int>(o.fixed.size()) && o.fixed[i]) continue;  // the user's --at value
@@ -199,6 +201,8 @@ IncludeReport write_include(const std::shared_ptr<const Tape>& tape, const Inclu
     dr.dir = dir_of(o.path);
     dr.stem = stem_of(o.path);
     dr.threads = o.threads;
+    dr.cancel = o.progress.cancel;
+    o.progress(0, "df3");
     Df3Bake b = bake_df3(tape, dr);
     rep.max_gradient = b.max_gradient;
     rep.band = b.band;
@@ -289,7 +293,10 @@ IncludeReport write_include(const std::shared_ptr<const Tape>& tape, const Inclu
             "      #local _C = _C + 1;\n    #end\n    #local _R = _R + 1;\n  #end\n  }\n#end\n";
   }
   (void)xd;
+  o.progress.check();
+  o.progress(0.95, "writing");
   write_file_atomic(o.path, text);
+  o.progress(1, "writing");
   rep.files.insert(rep.files.begin(), o.path);
   return rep;
 }

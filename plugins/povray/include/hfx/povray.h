@@ -23,6 +23,9 @@
 //   // scene.pov:  #include "model.inc"
 //   //             object { Model_Isosurface() texture { Model_Texture() } }
 #pragma once
+#include <atomic>
+
+#include "hfx/progress.h"
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -138,6 +141,7 @@ struct GradientRequest {
                                         // empty: one frame at zeros
   double band_cells = 8;                // the band's width in grid cells of the surface slope
   int threads = 0;
+  const std::atomic<bool>* cancel = nullptr;  // set: throws hfx::Cancelled (checked at every node)
 };
 struct GradientResult {
   double surface_gradient = 0;  // max secant slope of F between neighbouring grid points at the surface
@@ -166,6 +170,7 @@ struct Df3Request {
   std::string dir;                                 // where the files go
   std::string stem;                                // file names: stem_f.df3, stem_s1.df3, ...
   int threads = 0;
+  const std::atomic<bool>* cancel = nullptr;  // set: throws hfx::Cancelled (checked at every node)
 };
 struct Df3Channel {
   std::string name;            // "f", "s1", "r", "g", "b", "t"
@@ -216,6 +221,9 @@ struct IncludeOptions {
   std::vector<std::pair<double, double>> extra_range;
   SdlLimits limits;
   int threads = 0;
+  // Reports ("gradient" or "df3", then "writing") and the cancel flag, passed into every
+  // sampler; a cancelled write_include throws hfx::Cancelled before writing anything.
+  Progress progress;
 };
 
 struct IncludeReport {
