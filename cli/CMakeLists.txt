@@ -13,7 +13,8 @@ set(HFX_MODULE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/hfx)
 file(RELATIVE_PATH HFX_MODULE_RELDIR ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR}/hfx)
 file(RELATIVE_PATH HFX_BIN_TO_LIB ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_LIBDIR})
 
-add_library(hfx_vdb_commands MODULE ${HFX_CLI_MODULE_SOURCES} common.cpp args.cpp)
+add_library(hfx_vdb_commands MODULE ${HFX_CLI_MODULE_SOURCES} common.cpp args.cpp progress.cpp)
+
 set_target_properties(hfx_vdb_commands PROPERTIES OUTPUT_NAME hfx-vdb-commands PREFIX "" CXX_VISIBILITY_PRESET hidden
                                                   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}
                                                   INSTALL_RPATH "$ORIGIN/..")

@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -14,6 +15,7 @@
 #include "hfx/color.h"
 #include "hfx/povray.h"
 #include "hfx/povray_job.h"
+#include "progress.h"
 
 namespace hfx::cli {
 
@@ -82,7 +84,9 @@ int run_pov(const std::vector<std::string>& words) {
              {"--colorspace"},
              {"--ocio-config"},
              {"--at"},
-             {"--threads"}});
+             {"--threads"},
+             {"--quiet", false},
+             {"--progress", false}});
   if (args.positionals().size() != 1)
     throw usage_error("pov: give exactly one model; usage: hfx pov MODEL -o model.inc");
   auto out_path = args.get("-o");
@@ -137,19 +141,32 @@ int run_pov(const std::vector<std::string>& words) {
   job.ocio_config = args.get("--ocio-config").value_or("");
 
   pov::IncludeOutcome r;
+  ProgressBar bar("hfx pov", progress_mode(args));
+  bar.begin(job.path);
+  job.progress = bar.progress(&cancel_on_signals());
   try {
     r = pov::make_include(job);
   } catch (const RegionError& e) {
+    bar.end();
     throw CliError(e.kind == RegionError::Unbounded || e.kind == RegionError::BadRequest ||
                            e.kind == RegionError::TooManyPoints
                        ? kExitUsage
                        : kExitModel,
                    e.what());
   } catch (const color::ColorError& e) {
+    bar.end();
     throw usage_error(e.what());
   } catch (const pov::PovError& e) {
+    bar.end();
     throw model_error(e.what());
+  } catch (const Cancelled&) {
+    bar.end();
+    std::error_code ec;
+    std::cerr << "hfx pov: cancelled; " << job.path << " was not written"
+              << (std::filesystem::exists(job.path, ec) ? " (the old file is kept)" : "") << "\n";
+    return kExitCancelled;
   }
+  bar.end();
   const pov::IncludeReport& rep = r.report;
   if (r.region.source == Region::Found && r.frames > 1)
     std::cerr << "hfx pov: the box covers " << r.frames << " frames of x[4.." << tape.x_dim << "]\n";
@@ -203,7 +220,9 @@ const Command kPovCommand = {
     "  --ocio-config FILE an OCIO config instead of $OCIO or the bundled hfx.ocio\n"
     "  --at k=v,...       fix x[4..] (k >= 4) for df3 bakes, the macros' default x[5..] and\n"
     "                     the max_gradient measurement (else over 0..1 for each, clock's range)\n"
-    "  --threads N        threads for sampling (default: all cores)\n",
+    "  --threads N        threads for sampling (default: all cores)\n"
+    "  --progress         show the progress bar even when stderr is not a terminal\n"
+    "  --quiet            no progress bar (default: one on a terminal after a second)\n",
     run_pov};
 
 }  // namespace hfx::cli

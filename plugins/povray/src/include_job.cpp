@@ -71,6 +71,7 @@ IncludeOutcome make_include(const IncludeJob& job) {
   opt.gradient_band_cells = job.gradient_band_cells;
   opt.limits = job.limits;
   opt.threads = job.threads;
+  opt.progress = job.progress.stage(0.05, 1.0);  // after the bounds search
   opt.at = job.at;
   opt.at.resize(tape.x_dim, 0.0);
   opt.fixed = job.fixed;
@@ -145,7 +146,6 @@ IncludeOutcome make_include(const IncludeJob& job) {
   opt.mode = job.mode == ModeChoice::Df3 || (job.mode == ModeChoice::Auto && !out.why_df3.empty()) ? Mode::Df3
                                                                                                     : Mode::Sdl;
   job.progress.check();
-  job.progress(0.1, opt.mode == Mode::Sdl ? "measuring max_gradient" : "baking df3");
   try {
     out.report = write_include(job.tape, opt);
   } catch (const PovWriteError&) {
@@ -167,7 +167,7 @@ IncludeOutcome make_include(const IncludeJob& job) {
     if (use != std::string::npos) w = w.substr(0, use);
   }
   out.mode = opt.mode;
-  job.progress(1, "done");
+  job.progress(1, "writing");
   return out;
 }
 
