@@ -19,8 +19,8 @@ foreach(script ${HFX_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:hfx_cli> ${CMAKE_SOURCE_DIR} ${HFX_SHARED_DIR})
 endforeach()
-target_sources(hfx_tests PRIVATE ${CMAKE_SOURCE_DIR}/capi/src/hfx_capi.cpp ${CMAKE_SOURCE_DIR}/capi/src/host_ops.cpp)
-target_include_directories(hfx_tests PRIVATE ${CMAKE_SOURCE_DIR}/capi/include)
+# The C API tests call libhfx.so itself, as its users do.
+target_link_libraries(hfx_tests PRIVATE hfx)
 
 # POV-Ray tests (tests/pov/*.sh, real POV-Ray 3.7 headless): each a ctest case `pov.NAME`.
 add_executable(hfx_pov_mask pov/pov_mask.cpp)

@@ -227,6 +227,46 @@ typedef struct hfx_pov_result {
 HFX_API int hfx_pov_include(hfx_evaluator* evaluator, const char* path, const hfx_pov_options* options,
                             hfx_pov_result* result, const hfx_run* run);
 
+/* ---- OpenVDB bakes ---- */
+typedef struct hfx_vdb_options {
+  size_t size;
+  int res;                  /* voxels along the box's longest side (default 128) */
+  double voxel_size;        /* > 0: the spacing in model units instead of res */
+  int has_box;              /* nonzero: box[] (grown by band + 1 voxels); else found over every frame */
+  double box[6];            /* x0, y0, z0, x1, y1, z1 */
+  int band;                 /* the level set's half width in voxels (default 3) */
+  const char* grids;        /* comma-separated names of the grids to write; NULL: surface, density
+                               and every map */
+  const char* maps;         /* attribute grids "name=s1,s2,s3;name2=s4" (1-based s[]; three make a
+                               Vec3f grid); NULL: "color" from s1..s3 when the object has three
+                               attributes or more; "": none */
+  const char* color_name;   /* the colour grid's name; NULL: "color" ("Cd" for Houdini) */
+  const char* colorspace;   /* the model's colours' space; NULL: its `-- colorspace:` line, else sRGB */
+  const char* target_colorspace; /* the space written; NULL: lin_rec709 ("Linear" in Blender's config) */
+  const char* ocio_config;  /* NULL: $OCIO, else the bundled hfx.ocio */
+  int half;                 /* nonzero: float grids as 16-bit halves */
+  const double* at;         /* values of x[1..at_count]; x[4..at_count] are fixed at them */
+  int at_count;
+  int has_frames;           /* nonzero: a sequence, frames first..last with x[4] from t0 to t1; the
+                               path's run of '#' (else ".####" before the extension) is the frame */
+  int frame_first, frame_last;
+  double t0, t1;
+} hfx_vdb_options;
+HFX_API void hfx_vdb_options_init(hfx_vdb_options* options);
+typedef struct hfx_vdb_result {
+  size_t size;              /* sizeof(hfx_vdb_result), set by the caller */
+  int files;                /* files written (frames) */
+  double box[6];            /* the box baked */
+  double voxel_size;
+  int points[3];            /* grid points per axis */
+  long surface_voxels;      /* active voxels of the (last) level set */
+  long errors;              /* points with runtime errors (all frames) */
+} hfx_vdb_result;
+/* Bakes the object into `path` (atomically; a cancelled or failed frame leaves no file and
+ * its old file intact; frames finished before a cancel stay written). `result` may be NULL. */
+HFX_API int hfx_bake_vdb(hfx_evaluator* evaluator, const char* path, const hfx_vdb_options* options,
+                         hfx_vdb_result* result, const hfx_run* run);
+
 #ifdef __cplusplus
 }
 #endif
