@@ -12,7 +12,7 @@
 #include "hfx/bounds.h"
 #include "hfx/region.h"
 #include "hfx/mesh/project.h"
-#include "hfx/vdb/mesh.h"
+#include "hfx/mesh/polygonize.h"
 #include "mesh_options.h"
 
 namespace hfx::cli {
@@ -59,7 +59,7 @@ int run_mesh(const std::vector<std::string>& words) {
       throw usage_error("--res: '" + *r + "' must be a whole number of voxels, 2..65536");
     res = static_cast<int>(v);
   }
-  hfx::vdb::PolygonizeOptions options;
+  hfx::mesh::PolygonizeOptions options;
   if (auto a = args.get("--adaptivity")) {
     double v;
     if (!parse_number(*a, v) || v < 0 || v > 1) throw usage_error("--adaptivity: '" + *a + "' must be 0..1");
@@ -102,22 +102,16 @@ int run_mesh(const std::vector<std::string>& words) {
   box.threads = threads;
   double prepare_ms = ms_since(t0);  // reading, compiling, finding the bounds
 
-  hfx::vdb::PolygonizeStats pstats;
-  hfx::vdb::PolygonMesh polygons = hfx::vdb::polygonize(tape, box, options, &pstats);
+  hfx::mesh::PolygonizeStats pstats;
+  hfx::mesh::Mesh mesh = hfx::mesh::polygonize(tape, box, options, &pstats);
   if (pstats.sample.errors > 0)
     std::cerr << "hfx: warning: " << pstats.sample.errors
               << " grid points had runtime errors (counted as outside); the first: "
               << runtime_error_text(*tape, pstats.first_error, pstats.first_error_loc) << "\n";
-  if (polygons.points.empty())
+  if (mesh.points.empty())
     throw model_error("no surface of object '" + info.name + "' in the box (" + std::to_string(box.nx) + "x" +
                       std::to_string(box.ny) + "x" + std::to_string(box.nz) +
                       " points): check --bbox, or use a smaller --voxel-size for thin parts");
-
-  hfx::mesh::Mesh mesh;
-  mesh.points = std::move(polygons.points);
-  mesh.face_vertices.reserve(polygons.triangles.size() * 3 + polygons.quads.size() * 4);
-  for (const auto& q : polygons.quads) mesh.add_face(q);
-  for (const auto& t : polygons.triangles) mesh.add_face(t);
 
   // volumeToMesh interpolates F linearly between grid points, so its vertices can be most of a
   // voxel off a curved surface: a few Newton steps put them on the model's own F = 0.

@@ -1,5 +1,6 @@
 # hfx_vdb: sampled blocks -> OpenVDB grids (level set, fog, attributes) and .vdb files.
-# OpenVDB stays inside this folder: the public header include/hfx/vdb/bake.h has no OpenVDB
+# OpenVDB stays inside this folder (and plugins/mesh/src/polygonize.cpp, which samples with
+# src/level_set.h): the public header include/hfx/vdb/bake.h has no OpenVDB
 # types, and only a few .cpp files here include OpenVDB (each costs ~30 s and 1.3 GB to build).
 list(APPEND CMAKE_MODULE_PATH "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB")
 find_package(OpenVDB 10 REQUIRED)

@@ -1,5 +1,5 @@
-# hfx_mesh_tests: mesh files and painting (OpenMesh, no OpenVDB); the polygoniser's tests join
-# it when plugins/vdb_export provides hfx_vdb (they need OpenVDB).
+# hfx_mesh_tests: the polygoniser, projection, painting, mesh files and the request API
+# (make_mesh.h). OpenVDB and OpenMesh come in through hfx_mesh only.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 file(GLOB HFX_MESH_TEST_SOURCES CONFIGURE_DEPENDS *_test.cpp)

@@ -1,5 +1,6 @@
-// hfx/vdb/mesh.h: the sampled -F as an OpenVDB grid, then openvdb::tools::volumeToMesh at
-// isovalue 0.
+// hfx/mesh/polygonize.h: the sampled -F as an OpenVDB grid, then openvdb::tools::volumeToMesh at
+// isovalue 0. The one OpenVDB translation unit of plugins/mesh; the sampling is the bake's
+// (sample_minus_f of plugins/vdb_export's level_set.h).
 //
 // Why not bake_level_set's narrow band: volumeToMesh needs only the sign change of F along
 // voxel edges, which the sampled -F already has; distances over a band are work a mesh does
@@ -17,10 +18,11 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "hfx/vdb/mesh.h"
+#include "hfx/mesh/polygonize.h"
 #include "level_set.h"
+#include "progress_meter.h"
 
-namespace hfx::vdb {
+namespace hfx::mesh {
 
 namespace {
 
@@ -30,8 +32,12 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 
 // -F sampled as the bake does (sample_minus_f), then inside tiles on the culled full blocks.
 openvdb::FloatGrid::Ptr minus_f_for_meshing(const std::shared_ptr<const Tape>& tape, const BoxRequest& box,
-                                            float outside, BoxResult& sampled_out) {
-  SampledMinusF sampled = sample_minus_f(tape, box, outside);
+                                            float outside, BoxResult& sampled_out, const Progress& progress) {
+  detail::ProgressMeter meter(progress, "sampling", 1.0);
+  meter.start();
+  vdb::SampledMinusF sampled =
+      vdb::sample_minus_f(tape, box, outside, progress.report ? vdb::ProgressFn([&](double f) { meter.set(f); }) : nullptr);
+  meter.finish();
   sampled_out = std::move(sampled.sampled);
   openvdb::FloatGrid::Ptr grid = sampled.grid;
   const std::vector<openvdb::CoordBBox>& full_blocks = sampled.full_blocks;
@@ -55,23 +61,25 @@ openvdb::FloatGrid::Ptr minus_f_for_meshing(const std::shared_ptr<const Tape>& t
   }
   openvdb::tools::dilateActiveValues(grid->tree(), 1, openvdb::tools::NN_FACE_EDGE_VERTEX,
                                      openvdb::tools::IGNORE_TILES);
-  grid->setTransform(box_transform(box));
+  grid->setTransform(vdb::box_transform(box));
   // Negative inside: volumeToMesh classifies (and winds) a GRID_LEVEL_SET that way; it reads
   // any other float grid as a fog volume, inside where values are above the isovalue.
   grid->setGridClass(openvdb::GRID_LEVEL_SET);
   return grid;
 }
 
-PolygonMesh polygonize_here(const std::shared_ptr<const Tape>& tape, const BoxRequest& box,
-                            const PolygonizeOptions& options, PolygonizeStats* stats) {
+Mesh polygonize_here(const std::shared_ptr<const Tape>& tape, const BoxRequest& box, const PolygonizeOptions& options,
+                     PolygonizeStats* stats) {
   openvdb::initialize();
   if (!(box.h > 0) || !std::isfinite(box.h) || box.nx < 1 || box.ny < 1 || box.nz < 1)
     throw std::invalid_argument("polygonize: the box needs a positive voxel size and at least one point per axis");
   auto t0 = std::chrono::steady_clock::now();
   BoxResult sampled;
   const float outside = static_cast<float>(options.half_width_voxels * box.h);
-  openvdb::FloatGrid::Ptr grid = minus_f_for_meshing(tape, box, outside, sampled);
+  openvdb::FloatGrid::Ptr grid = minus_f_for_meshing(tape, box, outside, sampled, options.progress);
   double sample_ms = ms_since(t0);
+  options.progress.check();
+  options.progress(0, "polygonising");
 
   auto t1 = std::chrono::steady_clock::now();
   std::vector<openvdb::Vec3s> points;
@@ -79,15 +87,16 @@ PolygonMesh polygonize_here(const std::shared_ptr<const Tape>& tape, const BoxRe
   std::vector<openvdb::Vec4I> quads;
   if (grid->tree().activeVoxelCount() > 0)
     openvdb::tools::volumeToMesh(*grid, points, triangles, quads, 0.0, options.adaptivity);
-  PolygonMesh mesh;
+  options.progress.check();
+  Mesh mesh;
   mesh.points.resize(points.size());
   for (size_t i = 0; i < points.size(); ++i) mesh.points[i] = {points[i].x(), points[i].y(), points[i].z()};
   // volumeToMesh winds polygons clockwise seen from outside (Houdini's convention): reverse
-  // them for the counter-clockwise order of PLY/OBJ tools (Blender, MeshLab).
-  mesh.triangles.resize(triangles.size());
-  for (size_t i = 0; i < triangles.size(); ++i) mesh.triangles[i] = {triangles[i][2], triangles[i][1], triangles[i][0]};
-  mesh.quads.resize(quads.size());
-  for (size_t i = 0; i < quads.size(); ++i) mesh.quads[i] = {quads[i][3], quads[i][2], quads[i][1], quads[i][0]};
+  // them for the counter-clockwise order of PLY/OBJ tools (Blender, MeshLab). Quads first.
+  mesh.face_vertices.reserve(quads.size() * 4 + triangles.size() * 3);
+  mesh.face_starts.reserve(quads.size() + triangles.size() + 1);
+  for (const auto& q : quads) mesh.add_face({q[3], q[2], q[1], q[0]});
+  for (const auto& t : triangles) mesh.add_face({t[2], t[1], t[0]});
   if (stats) {
     stats->sample = sampled.stats;
     stats->first_error = sampled.first_error;
@@ -96,20 +105,20 @@ PolygonMesh polygonize_here(const std::shared_ptr<const Tape>& tape, const BoxRe
     stats->sample_ms = sample_ms;
     stats->mesh_ms = ms_since(t1);
   }
+  options.progress(1, "polygonising");
   return mesh;
 }
 
 }  // namespace
 
-PolygonMesh polygonize(const std::shared_ptr<const Tape>& tape, const BoxRequest& box, const PolygonizeOptions& options,
-                       PolygonizeStats* stats) {
-  // volumeToMesh runs on TBB too: keep it inside the thread count the caller asked for.
-  if (box.threads > 0) {
-    PolygonMesh mesh;
-    tbb::task_arena(box.threads).execute([&] { mesh = polygonize_here(tape, box, options, stats); });
-    return mesh;
-  }
-  return polygonize_here(tape, box, options, stats);
+Mesh polygonize(const std::shared_ptr<const Tape>& tape, const BoxRequest& box, const PolygonizeOptions& options,
+                PolygonizeStats* stats) {
+  // volumeToMesh runs on TBB too: keep it inside the thread count the caller asked for, on an
+  // arena of the call's own.
+  Mesh mesh;
+  tbb::task_arena arena(box.threads > 0 ? box.threads : tbb::task_arena::automatic);
+  arena.execute([&] { mesh = polygonize_here(tape, box, options, stats); });
+  return mesh;
 }
 
-}  // namespace hfx::vdb
+}  // namespace hfx::mesh

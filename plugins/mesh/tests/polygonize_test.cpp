@@ -1,4 +1,4 @@
-// hfx/vdb/mesh.h: closed, consistently oriented surfaces with the right Euler characteristic
+// hfx/mesh/polygonize.h: closed, consistently oriented surfaces with the right Euler characteristic
 // (sphere 2, torus 0, a two-hole block -2), vertices near the surface, the enclosed volume.
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <map>
 #include <set>
 
-#include "hfx/vdb/mesh.h"
+#include "hfx/mesh/polygonize.h"
 #include "test_util.h"
 
 using namespace hfx;
@@ -19,25 +19,18 @@ struct Topology {
   long bad_edges = 0;
 };
 
-template <class Face>
-void add_edges(const std::vector<Face>& faces, std::map<std::pair<uint32_t, uint32_t>, int>& directed,
-               std::set<uint32_t>& used, long& count) {
-  for (const Face& f : faces) {
-    ++count;
-    for (size_t i = 0; i < f.size(); ++i) {
-      uint32_t a = f[i], b = f[(i + 1) % f.size()];
+Topology topology(const mesh::Mesh& m) {
+  std::map<std::pair<uint32_t, uint32_t>, int> directed;
+  std::set<uint32_t> used;
+  const long faces = long(m.face_count());
+  for (size_t f = 0; f < m.face_count(); ++f) {
+    auto face = m.face(f);
+    for (size_t i = 0; i < face.size(); ++i) {
+      uint32_t a = face[i], b = face[(i + 1) % face.size()];
       ++directed[{a, b}];
       used.insert(a);
     }
   }
-}
-
-Topology topology(const vdb::PolygonMesh& m) {
-  std::map<std::pair<uint32_t, uint32_t>, int> directed;
-  std::set<uint32_t> used;
-  long faces = 0;
-  add_edges(m.triangles, directed, used, faces);
-  add_edges(m.quads, directed, used, faces);
   Topology t;
   long edges = 0;
   for (const auto& [e, n] : directed) {
@@ -53,7 +46,8 @@ Topology topology(const vdb::PolygonMesh& m) {
   return t;
 }
 
-double signed_volume(const vdb::PolygonMesh& m) {
+// A fan of triangles per face (the faces are triangles and planar-ish quads).
+double signed_volume(const mesh::Mesh& m) {
   auto tri = [&](uint32_t a, uint32_t b, uint32_t c) {
     const auto &p = m.points[a], &q = m.points[b], &r = m.points[c];
     return (double(p[0]) * (double(q[1]) * r[2] - double(q[2]) * r[1]) -
@@ -62,8 +56,10 @@ double signed_volume(const vdb::PolygonMesh& m) {
            6.0;
   };
   double v = 0;
-  for (const auto& t : m.triangles) v += tri(t[0], t[1], t[2]);
-  for (const auto& q : m.quads) v += tri(q[0], q[1], q[2]) + tri(q[0], q[2], q[3]);
+  for (size_t f = 0; f < m.face_count(); ++f) {
+    auto face = m.face(f);
+    for (size_t i = 1; i + 1 < face.size(); ++i) v += tri(face[0], face[i], face[i + 1]);
+  }
   return v;
 }
 
@@ -79,8 +75,8 @@ TEST(Polygonize, SphereIsClosedWithEulerTwoAndVerticesOnTheSurface) {
   auto tape = tape_of("my_model(x[3], a[1]) { my_model = 0.8^2 - x[1]^2 - x[2]^2 - x[3]^2; }");
   ASSERT_TRUE(tape);
   BoxRequest box = BoxRequest::cube(-1, 1, 65);  // h = 1/32
-  vdb::PolygonizeStats stats;
-  vdb::PolygonMesh m = vdb::polygonize(tape, box, {}, &stats);
+  mesh::PolygonizeStats stats;
+  mesh::Mesh m = mesh::polygonize(tape, box, {}, &stats);
   ASSERT_GT(m.points.size(), 1000u);
   Topology t = topology(m);
   EXPECT_TRUE(t.closed) << t.bad_edges << " edges not shared by exactly two faces";
@@ -107,7 +103,7 @@ my_model(x[3], a[1]) {
 })");
   ASSERT_TRUE(tape);
   BoxRequest box = BoxRequest::cube(-1, 1, 81);
-  vdb::PolygonMesh m = vdb::polygonize(tape, box);
+  mesh::Mesh m = mesh::polygonize(tape, box);
   Topology t = topology(m);
   EXPECT_TRUE(t.closed) << t.bad_edges << " bad edges";
   EXPECT_EQ(t.euler, 0);
@@ -133,14 +129,14 @@ my_model(x[3], a[1]) {
 })");
   ASSERT_TRUE(tape);
   BoxRequest box = BoxRequest::cube(-1, 1, 81);
-  vdb::PolygonMesh fine = vdb::polygonize(tape, box);
+  mesh::Mesh fine = mesh::polygonize(tape, box);
   Topology t = topology(fine);
   EXPECT_TRUE(t.closed) << t.bad_edges << " bad edges";
   EXPECT_EQ(t.euler, -2);
-  vdb::PolygonizeOptions coarse;
+  mesh::PolygonizeOptions coarse;
   coarse.adaptivity = 0.5;
-  vdb::PolygonMesh adaptive = vdb::polygonize(tape, box, coarse);
-  EXPECT_LT(adaptive.triangles.size() + adaptive.quads.size(), (fine.triangles.size() + fine.quads.size()) / 2);
+  mesh::Mesh adaptive = mesh::polygonize(tape, box, coarse);
+  EXPECT_LT(adaptive.face_count(), fine.face_count() / 2);
   EXPECT_GT(signed_volume(adaptive), 0);
 }
 
@@ -148,12 +144,12 @@ TEST(Polygonize, EmptyBoxAndThreads) {
   auto tape = tape_of("my_model(x[3], a[1]) { my_model = 0.3^2 - (x[1] - 5)^2 - x[2]^2 - x[3]^2; }");
   ASSERT_TRUE(tape);
   BoxRequest box = BoxRequest::cube(-1, 1, 33);
-  EXPECT_TRUE(vdb::polygonize(tape, box).points.empty());
+  EXPECT_TRUE(mesh::polygonize(tape, box).points.empty());
   box = BoxRequest::cube(4, 6, 33);
   box.threads = 1;
-  vdb::PolygonMesh one = vdb::polygonize(tape, box);
+  mesh::Mesh one = mesh::polygonize(tape, box);
   box.threads = 2;
-  vdb::PolygonMesh two = vdb::polygonize(tape, box);
+  mesh::Mesh two = mesh::polygonize(tape, box);
   EXPECT_EQ(one.points.size(), two.points.size());
   EXPECT_NEAR(signed_volume(one), signed_volume(two), 1e-9);
   EXPECT_TRUE(topology(two).closed);
@@ -175,7 +171,7 @@ TEST(Polygonize, CorpusSampleIsClosedWhereCulledBlocksMeet) {
   box.h = h;
   box.x0 = -5.34058 - 4 * h, box.y0 = -10.498 - 4 * h, box.z0 = -4.57764 - 4 * h;
   box.nx = 188, box.ny = 265, box.nz = 142;
-  vdb::PolygonMesh m = vdb::polygonize(tape, box);
+  mesh::Mesh m = mesh::polygonize(tape, box);
   Topology t = topology(m);
   EXPECT_TRUE(t.closed) << t.bad_edges << " bad edges";
   EXPECT_GT(signed_volume(m), 300);  // all three parts (the torus alone is 69)
