@@ -274,6 +274,7 @@ void write_mesh(const std::string& path, const Mesh& mesh, const WriteOptions& o
     } catch (const MeshError& e) {
       throw MeshError("cannot write '" + path + "': " + e.what());
     }
+    if (options.cancel && options.cancel->load(std::memory_order_relaxed)) throw Cancelled();
     file.commit();
   } catch (const FileError& e) {
     throw MeshError(e.what());

@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "hfx/batch.h"
+#include "progress_meter.h"
 
 namespace hfx::mesh {
 
@@ -111,7 +112,11 @@ PaintResult paint_vertices(const std::shared_ptr<const Tape>& tape, Mesh& mesh, 
   constexpr size_t kBlock = BatchEvaluator<double>::kLanes;
   const size_t blocks = (n + kBlock - 1) / kBlock;
 
+  // Evaluation is most of the work; the conversion below counts as a tenth.
+  detail::ProgressMeter meter(req.progress, "painting", 1.1 * double(n));
+  meter.start();
   auto run_block = [&](size_t b) {
+    req.progress.check();
     Worker& w = workers.local();
     const size_t lo = b * kBlock, m = std::min(kBlock, n - lo);
     w.x.resize(size_t(xd) * kBlock);
@@ -172,6 +177,7 @@ PaintResult paint_vertices(const std::shared_ptr<const Tape>& tape, Mesh& mesh, 
       if (channels == 4) mesh.colors[v * 4 + 3] = c[3];
     }
     errors += block_errors;
+    meter.add(double(m));
   };
   auto run_all = [&] { tbb::parallel_for(size_t(0), blocks, run_block); };
   if (req.threads > 0)
@@ -179,7 +185,15 @@ PaintResult paint_vertices(const std::shared_ptr<const Tape>& tape, Mesh& mesh, 
   else
     run_all();
 
-  if (req.converter && !req.converter->is_noop()) req.converter->apply(rgb.data(), n);
+  if (req.converter && !req.converter->is_noop()) {
+    constexpr size_t kChunk = 65536;  // colours per conversion call, between cancel checks
+    for (size_t lo = 0; lo < n; lo += kChunk) {
+      const size_t m = std::min(kChunk, n - lo);
+      req.converter->apply(rgb.data() + 3 * lo, m);
+      meter.add(0.1 * double(m));
+    }
+  }
+  meter.finish();
   long clamped = 0;
   for (size_t v = 0; v < n; ++v) {
     float* out = &mesh.colors[v * channels];

@@ -12,6 +12,7 @@
 #include <mutex>
 
 #include "hfx/batch.h"
+#include "progress_meter.h"
 
 namespace hfx::mesh {
 
@@ -42,9 +43,12 @@ ProjectResult project_to_surface(const std::shared_ptr<const Tape>& tape, std::v
   double before = 0, after = 0;
 
   tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(tape); });
+  detail::ProgressMeter meter(req.progress, "projecting", double(n));
+  meter.start();
   auto run_block = [&](size_t b) {
     Worker& w = workers.local();
     const size_t lo = b * kBlock, m = std::min(kBlock, n - lo);
+    req.progress.check();
     const size_t stride = 4 * kBlock;
     w.x.assign(size_t(xd) * stride, 0.0);
     w.f.resize(stride);
@@ -116,9 +120,12 @@ ProjectResult project_to_surface(const std::shared_ptr<const Tape>& tape, std::v
     }
     moved += block_moved;
     stuck += long(m) - block_moved;
-    std::lock_guard<std::mutex> lock(stats_mutex);
-    before = std::max(before, block_before);
-    after = std::max(after, block_after);
+    {
+      std::lock_guard<std::mutex> lock(stats_mutex);
+      before = std::max(before, block_before);
+      after = std::max(after, block_after);
+    }
+    meter.add(double(m));
   };
   const size_t blocks = (n + kBlock - 1) / kBlock;
   auto run_all = [&] { tbb::parallel_for(size_t(0), blocks, run_block); };
@@ -126,6 +133,7 @@ ProjectResult project_to_surface(const std::shared_ptr<const Tape>& tape, std::v
     tbb::task_arena(req.threads).execute(run_all);
   else
     run_all();
+  meter.finish();
   result.moved = moved;
   result.stuck = stuck;
   result.max_abs_f_before = before;

@@ -20,6 +20,7 @@
 #include <string>
 
 #include "hfx/mesh/mesh.h"
+#include "hfx/progress.h"
 
 namespace hfx::mesh {
 
@@ -47,6 +48,9 @@ enum class ColorType { UChar, Float };
 struct WriteOptions {
   // PLY: bytes or floats. OBJ colours are decimal text either way, clamped to 0..1 for UChar.
   ColorType color_type = ColorType::UChar;
+  // Checked before the temporary file is renamed over `path`: set, the write throws
+  // hfx::Cancelled and leaves no file (an old one as it was).
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 // Writes `mesh` (its colours, when it has them) atomically. Colours are written as given,

@@ -18,6 +18,7 @@
 
 #include "hfx/color.h"
 #include "hfx/mesh/mesh.h"
+#include "hfx/progress.h"
 #include "hfx/source.h"
 #include "hfx/tape.h"
 
@@ -49,7 +50,10 @@ struct PaintRequest {
   std::optional<std::array<double, 12>> transform;
   // From the model's colour space to the file's; nullptr: the numbers are written as they are.
   const hfx::color::Converter* converter = nullptr;
-  int threads = 0;  // 0: all cores
+  int threads = 0;  // N: an arena of N threads of the call's own; 0: the caller's arena
+  // ("painting", fraction of the vertices); the cancel flag is checked before every batch of
+  // vertices and every 64k colour conversions: hfx::Cancelled, the colours unfinished.
+  Progress progress;
 };
 
 struct PaintResult {

@@ -16,6 +16,7 @@
 #include <memory>
 #include <vector>
 
+#include "hfx/progress.h"
 #include "hfx/tape.h"
 
 namespace hfx::mesh {
@@ -25,7 +26,10 @@ struct ProjectRequest {
   double max_distance = 0;  // the largest total move (0: 2 * max_step)
   int iterations = 4;
   std::vector<double> at;  // the value of every coordinate; the first three come from the points
-  int threads = 0;         // 0: all cores
+  int threads = 0;         // N: an arena of N threads of the call's own; 0: the caller's arena
+  // ("projecting", fraction of the vertices); the cancel flag is checked before every batch of
+  // 64 vertices: hfx::Cancelled, the points partly moved.
+  Progress progress;
 };
 
 struct ProjectResult {
