@@ -1,6 +1,5 @@
 // `hfx mesh MODEL -o out.ply|out.obj`: the surface F = 0 as polygons (OpenVDB's volumeToMesh
 // on the sampled F, vertices then moved onto F = 0) with vertex colours from the attributes.
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -9,10 +8,7 @@
 #include "args.h"
 #include "common.h"
 #include "vdb_commands.h"
-#include "hfx/bounds.h"
-#include "hfx/region.h"
-#include "hfx/mesh/project.h"
-#include "hfx/mesh/polygonize.h"
+#include "hfx/mesh/make_mesh.h"
 #include "mesh_options.h"
 
 namespace hfx::cli {
@@ -20,7 +16,6 @@ namespace hfx::cli {
 namespace {
 
 constexpr int kDefaultRes = 128;
-constexpr long kMaxPointsPerAxis = 100000;
 
 double ms_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
@@ -47,102 +42,52 @@ int run_mesh(const std::vector<std::string>& words) {
   } catch (const hfx::mesh::MeshError& e) {
     throw usage_error(e.what());
   }
-  std::optional<std::array<double, 6>> bbox;
-  if (auto b = args.get("--bbox")) bbox = parse_bbox(*b);
+  hfx::mesh::MeshJob job;
+  job.output = *out_path;
+  if (auto b = args.get("--bbox")) job.box = parse_bbox(*b);
   if (args.get("--voxel-size") && args.get("--res")) throw usage_error("mesh: give --voxel-size or --res, not both");
-  std::optional<double> voxel;
-  if (auto h = args.get("--voxel-size")) voxel = parse_positive("--voxel-size", *h);
-  int res = kDefaultRes;
+  if (auto h = args.get("--voxel-size")) job.voxel_size = parse_positive("--voxel-size", *h);
+  job.res = kDefaultRes;
   if (auto r = args.get("--res")) {
     double v;
     if (!parse_number(*r, v) || v != std::floor(v) || v < 2 || v > 65536)
       throw usage_error("--res: '" + *r + "' must be a whole number of voxels, 2..65536");
-    res = static_cast<int>(v);
+    job.res = static_cast<int>(v);
   }
-  hfx::mesh::PolygonizeOptions options;
   if (auto a = args.get("--adaptivity")) {
     double v;
     if (!parse_number(*a, v) || v < 0 || v > 1) throw usage_error("--adaptivity: '" + *a + "' must be 0..1");
-    options.adaptivity = v;
+    job.polygonize.adaptivity = v;
   }
-  const int threads = mesh_threads(args);
+  job.threads = mesh_threads(args);
+  job.project = !args.has("--no-project");
 
   auto t0 = std::chrono::steady_clock::now();
   Model model = load_model(args.positionals()[0]);
   int object = select_object(model, args.get("--object"));
   const ObjectInfo& info = model.program->objects()[object];
-  std::vector<double> at = mesh_fixed_coordinates(args, info, "mesh");
+  job.object = info.name;
+  job.at = mesh_fixed_coordinates(args, info, "mesh");
   MeshColours colours = mesh_colours(args, model, info);
   mesh_output_format(*out_path, colours);
-  auto tape = compile_object(model, object, args.get("--a"));
+  job.colors = colours.colors;
+  job.converter = colours.converter ? &*colours.converter : nullptr;
+  job.tape = compile_object(model, object, args.get("--a"));
+  job.on_notice = print_mesh_notice;
+  double prepare_ms = ms_since(t0);  // reading and compiling (the bounds search is added below)
 
-  // The box: --bbox as given, else the object's bounds found by interval culling, widened by
-  // a few voxels so that the narrow band around the surface fits.
-  RegionRequest rr;
-  rr.box = bbox;
-  rr.at = at;
-  rr.on_bounds = [](size_t, const Bounds& b) {
-    if (b.status == Bounds::Found) std::cerr << "hfx: " << b.describe() << "\n";
-  };
-  if (voxel) rr.voxel_size = voxel;
-  else rr.res = res;
-  rr.widen_cells = options.half_width_voxels + 1;
-  rr.max_points_per_axis = kMaxPointsPerAxis;
-  rr.threads = threads;
-  rr.object = info.name;
-  rr.messages.unbounded = "cannot find where object '{object}' ends (it may reach the search box [-1000, 1000]^3, or "
-                          "intervals cannot bound it); give the box to mesh with --bbox x0,y0,z0,x1,y1,z1";
-  rr.messages.empty = "object '{object}' is empty (F < 0 everywhere in [-1000, 1000]^3): nothing to mesh";
-  rr.messages.too_many_points = "mesh: voxel size {h} gives {whole_points} points along axis {axis_number} (at most " +
-                                std::to_string(kMaxPointsPerAxis) + "); choose a larger --voxel-size or a smaller --res";
-  const Region region = resolve_region_or_fail(tape, rr);
-  const double h = region.h;
-  BoxRequest box = region.box();
-  box.at = at;
-  box.threads = threads;
-  double prepare_ms = ms_since(t0);  // reading, compiling, finding the bounds
-
-  hfx::mesh::PolygonizeStats pstats;
-  hfx::mesh::Mesh mesh = hfx::mesh::polygonize(tape, box, options, &pstats);
-  if (pstats.sample.errors > 0)
-    std::cerr << "hfx: warning: " << pstats.sample.errors
-              << " grid points had runtime errors (counted as outside); the first: "
-              << runtime_error_text(*tape, pstats.first_error, pstats.first_error_loc) << "\n";
-  if (mesh.points.empty())
-    throw model_error("no surface of object '" + info.name + "' in the box (" + std::to_string(box.nx) + "x" +
-                      std::to_string(box.ny) + "x" + std::to_string(box.nz) +
-                      " points): check --bbox, or use a smaller --voxel-size for thin parts");
-
-  // volumeToMesh interpolates F linearly between grid points, so its vertices can be most of a
-  // voxel off a curved surface: a few Newton steps put them on the model's own F = 0.
-  hfx::mesh::ProjectResult projected;
-  if (!args.has("--no-project")) {
-    hfx::mesh::ProjectRequest project;
-    project.max_step = 0.5 * h;
-    project.max_distance = h;
-    project.at = at;
-    project.threads = threads;
-    projected = hfx::mesh::project_to_surface(tape, mesh.points, project);
-  }
-
-  hfx::mesh::PaintRequest paint;
-  paint.map = colours.map;
-  paint.at = at;
-  paint.threads = threads;
-  paint.converter = colours.converter ? &*colours.converter : nullptr;
-  hfx::mesh::PaintResult painted = hfx::mesh::paint_vertices(tape, mesh, paint);
-  warn_vertex_errors(painted, mesh.points.size(), *tape);
-
-  auto t1 = std::chrono::steady_clock::now();
-  write_mesh_or_fail(*out_path, mesh, colours.write);
+  hfx::mesh::MeshOutput out;
+  run_mesh_operation([&] { out = hfx::mesh::make_mesh(job); });
   if (args.has("--stats")) {
+    const BoxRequest box = out.region.box();
     char line[400];
     std::snprintf(line, sizeof line,
                   "grid=%dx%dx%d voxel=%.6g vertices=%zu faces=%zu active_voxels=%ld errors=%ld prepare_ms=%.2f "
                   "sample_ms=%.2f mesh_ms=%.2f project_ms=%.2f paint_ms=%.2f write_ms=%.2f\n",
-                  box.nx, box.ny, box.nz, h, mesh.points.size(), mesh.face_count(), pstats.active_voxels,
-                  pstats.sample.errors + painted.errors, prepare_ms, pstats.sample_ms, pstats.mesh_ms, projected.ms,
-                  painted.eval_ms, ms_since(t1));
+                  box.nx, box.ny, box.nz, out.region.h, out.mesh.points.size(), out.mesh.face_count(),
+                  out.polygonize.active_voxels, out.polygonize.sample.errors + out.paint.errors,
+                  prepare_ms + out.bounds_ms, out.polygonize.sample_ms, out.polygonize.mesh_ms, out.project.ms,
+                  out.paint.eval_ms, out.write_ms);
     std::cerr << line;
   }
   return kExitOk;

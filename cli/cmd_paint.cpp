@@ -1,6 +1,6 @@
 // `hfx paint MESH MODEL -o out.ply`: an existing mesh coloured with a model's attributes at
 // its vertices (texturing a BRep model, as in the paper's Fig. 9).
-#include <chrono>
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -13,10 +13,6 @@ namespace hfx::cli {
 
 namespace {
 
-double ms_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
-
 int run_paint(const std::vector<std::string>& words) {
   std::vector<OptionSpec> specs = {{"-o", true, "--output"}, {"--object"},  {"--a"},           {"--at"},
                                    {"--transform"},          {"--threads"}, {"--stats", false}};
@@ -24,16 +20,17 @@ int run_paint(const std::vector<std::string>& words) {
   Args args("paint", words, specs);
   if (args.positionals().size() != 2)
     throw usage_error("paint: give a mesh and a model; usage: hfx paint MESH MODEL -o out.ply");
-  const std::string mesh_path = args.positionals()[0];
+  hfx::mesh::PaintJob job;
+  job.input = args.positionals()[0];
   auto out_path = args.get("-o");
   if (!out_path || out_path->empty()) throw usage_error("paint: no output file; add -o out.ply (or out.obj)");
+  job.output = *out_path;
   try {
-    hfx::mesh::format_of(*out_path, true);
-    hfx::mesh::format_of(mesh_path, false);
+    hfx::mesh::format_of(job.output, true);
+    hfx::mesh::format_of(job.input, false);
   } catch (const hfx::mesh::MeshError& e) {
     throw usage_error(e.what());
   }
-  hfx::mesh::PaintRequest request;
   if (auto t = args.get("--transform")) {
     std::vector<double> v = parse_number_list("--transform", *t);
     if (v.size() != 12)
@@ -41,56 +38,37 @@ int run_paint(const std::vector<std::string>& words) {
           "--transform: give 12 numbers, the rows of a 3x4 matrix [M | t] that maps mesh points to "
           "model points (got " +
           std::to_string(v.size()) + ")");
-    request.transform.emplace();
-    std::copy(v.begin(), v.end(), request.transform->begin());
+    job.transform.emplace();
+    std::copy(v.begin(), v.end(), job.transform->begin());
   }
-  request.threads = mesh_threads(args);
+  job.threads = mesh_threads(args);
 
   Model model = load_model(args.positionals()[1]);
   int object = select_object(model, args.get("--object"));
   const ObjectInfo& info = model.program->objects()[object];
-  request.at = mesh_fixed_coordinates(args, info, "paint");
+  job.object = info.name;
+  job.at = mesh_fixed_coordinates(args, info, "paint");
   MeshColours colours = mesh_colours(args, model, info);
-  mesh_output_format(*out_path, colours);
-  if (colours.map.empty())
+  mesh_output_format(job.output, colours);
+  if (colours.colors.map.empty())
     throw usage_error("paint: object '" + info.name + "' " +
                       (info.s_dim == 0 ? std::string("declares no s[] attributes: there is nothing to paint with")
                                        : "has s[" + std::to_string(info.s_dim) +
                                              "], fewer than three for a default colour; give --map sI=color (grey) "
                                              "or --map sI,sJ,sK=color"));
-  request.map = colours.map;
-  request.converter = colours.converter ? &*colours.converter : nullptr;
-  auto tape = compile_object(model, object, args.get("--a"));
+  job.colors = colours.colors;
+  job.converter = colours.converter ? &*colours.converter : nullptr;
+  job.tape = compile_object(model, object, args.get("--a"));
+  job.on_notice = print_mesh_notice;
 
-  auto t0 = std::chrono::steady_clock::now();
-  hfx::mesh::Mesh mesh;
-  hfx::mesh::ReadInfo read;
-  try {
-    mesh = hfx::mesh::read_mesh(mesh_path, &read);
-  } catch (const hfx::mesh::MeshError& e) {
-    throw model_error(e.what());
-  }
-  double read_ms = ms_since(t0);
-  if (read.split_faces > 0)
-    std::cerr << "hfx: note: " << read.split_faces << " non-manifold face(s) of '" << mesh_path
-              << "' were kept with copies of their vertices\n";
-
-  hfx::mesh::PaintResult painted;
-  try {
-    painted = hfx::mesh::paint_vertices(tape, mesh, request);
-  } catch (const std::invalid_argument& e) {
-    throw usage_error(e.what());
-  }
-  warn_vertex_errors(painted, mesh.points.size(), *tape);
-
-  auto t1 = std::chrono::steady_clock::now();
-  write_mesh_or_fail(*out_path, mesh, colours.write);
+  hfx::mesh::PaintOutput out;
+  run_mesh_operation([&] { out = hfx::mesh::paint(std::move(job)); });
   if (args.has("--stats")) {
     char line[256];
     std::snprintf(line, sizeof line,
                   "vertices=%zu faces=%zu errors=%ld out_of_range=%ld read_ms=%.2f eval_ms=%.2f write_ms=%.2f\n",
-                  mesh.points.size(), mesh.face_count(), painted.errors, painted.clamped, read_ms, painted.eval_ms,
-                  ms_since(t1));
+                  out.mesh.points.size(), out.mesh.face_count(), out.paint.errors, out.paint.clamped, out.read_ms,
+                  out.paint.eval_ms, out.write_ms);
     std::cerr << line;
   }
   return kExitOk;

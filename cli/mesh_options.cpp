@@ -13,12 +13,12 @@ std::vector<OptionSpec> mesh_colour_options() {
 MeshColours mesh_colours(const Args& args, const Model& model, const ObjectInfo& info) {
   MeshColours c;
   try {
-    c.map = hfx::mesh::parse_color_map(args.all("--map"), info.s_dim, info.name);
+    c.colors.map = hfx::mesh::parse_color_map(args.all("--map"), info.s_dim, info.name);
   } catch (const std::invalid_argument& e) {
     throw usage_error(e.what());
   }
-  if (args.has("--float-colors")) c.write.color_type = hfx::mesh::ColorType::Float;
-  if (c.map.empty()) {
+  if (args.has("--float-colors")) c.colors.color_type = hfx::mesh::ColorType::Float;
+  if (c.colors.map.empty()) {
     if (args.get("--colorspace") || args.get("--target-colorspace") || args.has("--float-colors"))
       throw usage_error("object '" + info.name + "' has no colour to write (" +
                         (info.s_dim == 0 ? std::string("it declares no s[]")
@@ -27,12 +27,11 @@ MeshColours mesh_colours(const Args& args, const Model& model, const ObjectInfo&
     return c;
   }
   // Colours are authored in --colorspace, else the model's `-- colorspace:` line, else sRGB.
-  std::string from = args.get("--colorspace").value_or(model.program->declared_colorspace());
-  if (from.empty()) from = hfx::color::kModelSpace;
-  std::string to = args.get("--target-colorspace").value_or(kMeshTargetSpace);
+  c.colors.colorspace = args.get("--colorspace").value_or(model.program->declared_colorspace());
+  if (auto to = args.get("--target-colorspace")) c.colors.target_colorspace = *to;
+  c.colors.ocio_config = args.get("--ocio-config").value_or("");
   try {
-    hfx::color::Config config = hfx::color::Config::load(args.get("--ocio-config").value_or(""));
-    c.converter = config.converter(from, to);
+    c.converter = hfx::mesh::color_converter(c.colors);  // here, so that a bad name is a usage error first
   } catch (const hfx::color::ColorError& e) {
     throw usage_error(e.what());
   }
@@ -46,7 +45,7 @@ hfx::mesh::MeshFormat mesh_output_format(const std::string& path, const MeshColo
   } catch (const hfx::mesh::MeshError& e) {
     throw usage_error(e.what());
   }
-  if (format == hfx::mesh::MeshFormat::Obj && colours.map.opacity >= 0)
+  if (format == hfx::mesh::MeshFormat::Obj && colours.colors.map.opacity >= 0)
     throw usage_error("'" + path + "': OBJ vertex colours have no alpha; write the opacity map to a .ply file");
   return format;
 }
@@ -76,18 +75,26 @@ int mesh_threads(const Args& args) {
   return static_cast<int>(v);
 }
 
-void warn_vertex_errors(const hfx::mesh::PaintResult& r, size_t vertices, const Tape& tape) {
-  if (r.errors == 0) return;
-  std::cerr << "hfx: warning: " << r.errors << " of " << vertices
-            << " vertices had runtime errors (painted magenta); the first: "
-            << runtime_error_text(tape, r.first_error, r.first_error_loc) << "\n";
+void print_mesh_notice(hfx::mesh::Notice kind, const std::string& text) {
+  switch (kind) {
+    case hfx::mesh::Notice::Bounds: std::cerr << "hfx: " << text << "\n"; break;
+    case hfx::mesh::Notice::Note: std::cerr << "hfx: note: " << text << "\n"; break;
+    case hfx::mesh::Notice::Warning: std::cerr << "hfx: warning: " << text << "\n"; break;
+  }
 }
 
-void write_mesh_or_fail(const std::string& path, const hfx::mesh::Mesh& mesh, const hfx::mesh::WriteOptions& write) {
+void run_mesh_operation(const std::function<void()>& operation) {
   try {
-    hfx::mesh::write_mesh(path, mesh, write);
+    operation();
+  } catch (const RegionError& e) {
+    if (e.kind == RegionError::Unbounded || e.kind == RegionError::Empty) throw model_error(e.what());
+    throw usage_error(e.what());
   } catch (const hfx::mesh::MeshError& e) {
     throw model_error(e.what());
+  } catch (const hfx::color::ColorError& e) {
+    throw usage_error(e.what());
+  } catch (const std::invalid_argument& e) {
+    throw usage_error(e.what());
   }
 }
 

@@ -1,7 +1,9 @@
 // What `hfx mesh` and `hfx paint` share: the colour options (--map, --colorspace,
-// --target-colorspace, --ocio-config, --float-colors), --at, --threads, and the warning
-// about vertices whose evaluation failed.
+// --target-colorspace, --ocio-config, --float-colors), --at, --threads, the printing of the
+// operations' notices and the mapping of their errors to exit codes. The operations
+// themselves are library calls (hfx/mesh/make_mesh.h).
 #pragma once
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -9,23 +11,19 @@
 #include "args.h"
 #include "common.h"
 #include "hfx/color.h"
-#include "hfx/mesh/mesh_io.h"
-#include "hfx/mesh/paint.h"
+#include "hfx/mesh/make_mesh.h"
 
 namespace hfx::cli {
 
 // The option specs both commands accept (each command adds its own).
 std::vector<OptionSpec> mesh_colour_options();
 
-// The display sRGB that mesh viewers assume for vertex colours.
-inline constexpr const char* kMeshTargetSpace = "sRGB";
-
 // --map (default s1,s2,s3) and the colour conversion from the model's space (--colorspace,
-// else the model's `-- colorspace:` line, else sRGB) to --target-colorspace (default sRGB).
+// else the model's `-- colorspace:` line, else sRGB) to --target-colorspace (default sRGB,
+// the display sRGB that mesh viewers assume for vertex colours).
 struct MeshColours {
-  hfx::mesh::ColorMap map;
+  hfx::mesh::MeshColors colors;
   std::optional<hfx::color::Converter> converter;  // set when the map is not empty
-  hfx::mesh::WriteOptions write;
 };
 // Throws usage errors for a bad --map or an unknown colour space.
 MeshColours mesh_colours(const Args& args, const Model& model, const ObjectInfo& info);
@@ -41,9 +39,12 @@ std::vector<double> mesh_fixed_coordinates(const Args& args, const ObjectInfo& i
 // --threads N (0: all cores).
 int mesh_threads(const Args& args);
 
-// "hfx: warning: 3 of 1200 vertices had runtime errors (painted magenta); the first: ..."
-void warn_vertex_errors(const hfx::mesh::PaintResult& r, size_t vertices, const Tape& tape);
-// hfx::mesh::write_mesh with its failures as model errors (exit 1).
-void write_mesh_or_fail(const std::string& path, const hfx::mesh::Mesh& mesh, const hfx::mesh::WriteOptions& write);
+// The operations' notices on stderr: "hfx: <bounds>", "hfx: note: ...", "hfx: warning: ...".
+void print_mesh_notice(hfx::mesh::Notice kind, const std::string& text);
+
+// Runs a mesh operation with its errors as CLI errors: a region that cannot be found or is
+// empty, a mesh file that cannot be read or written, no surface: exit 1; too many points, a
+// bad request: exit 2.
+void run_mesh_operation(const std::function<void()>& operation);
 
 }  // namespace hfx::cli

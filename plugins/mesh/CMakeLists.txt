@@ -1,6 +1,7 @@
 # hfx_mesh: polygonising a model's surface (OpenVDB's volumeToMesh behind
 # include/hfx/mesh/polygonize.h), moving vertices onto F = 0 (project.h), painting meshes with a
-# model's attributes (paint.h), and mesh files (OpenMesh behind mesh_io.h). OpenVDB and OpenMesh are private: only src/polygonize.cpp
+# model's attributes (paint.h), mesh files (OpenMesh behind mesh_io.h), and the
+# whole chain as one request (make_mesh.h). OpenVDB and OpenMesh are private: only src/polygonize.cpp
 # includes OpenVDB (~30 s to build), only src/mesh_io.cpp OpenMesh. The sampling is the bake's
 # first phase (plugins/vdb_export's internal level_set.h, hfx_vdb).
 list(APPEND CMAKE_MODULE_PATH "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB")

@@ -9,3 +9,6 @@ target_include_directories(hfx_mesh_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_compile_options(hfx_mesh_tests PRIVATE ${HFX_WARNINGS})
 target_compile_definitions(hfx_mesh_tests PRIVATE HFX_SHARED_DIR="${HFX_SHARED_DIR}" HFX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(hfx_mesh_tests TEST_PREFIX mesh. DISCOVERY_TIMEOUT 60)
+# make_mesh_test compares the library's files with the hfx command's.
+target_compile_definitions(hfx_mesh_tests PRIVATE HFX_CLI="$<TARGET_FILE:hfx_cli>")
+add_dependencies(hfx_mesh_tests hfx_cli)
