@@ -7,7 +7,7 @@
 //   module), write PLY or OBJ atomically (mesh_io.h) -- or hand back the arrays.
 //   paint: colour an existing mesh file, or an array of points, with a model's attributes.
 //
-//   auto tape = hfx::compile(*program, object, a, diagnostics);     // hfx/compile.h
+//   auto tape = hfx::compile(*program, object, options, diagnostics);  // hfx/compile.h (a[] in options)
 //   hfx::mesh::MeshJob job;
 //   job.tape = tape;
 //   job.res = 256;                                   // or job.voxel_size = 0.01
