@@ -180,6 +180,11 @@ void check_mesh(const std::string& path, const Mesh& mesh) {
                       std::to_string(mesh.points.size()));
 }
 
+// Throws Cancelled when the write's cancel flag is set (checked every 64k elements).
+void check_cancel(const WriteOptions& options, size_t i) {
+  if ((i & 0xffff) == 0 && options.cancel && options.cancel->load(std::memory_order_relaxed)) throw Cancelled();
+}
+
 void write_ply(std::ostream& out, const Mesh& mesh, const WriteOptions& options) {
   OMesh om;
   const int channels = mesh.color_channels;
@@ -197,12 +202,14 @@ void write_ply(std::ostream& out, const Mesh& mesh, const WriteOptions& options)
     return c;
   };
   for (size_t v = 0; v < mesh.points.size(); ++v) {
+    check_cancel(options, v);
     const auto& p = mesh.points[v];
     auto h = om.add_vertex(OMesh::Point(p[0], p[1], p[2]));
     if (channels) om.set_color(h, color_of(v));
   }
   std::vector<OMesh::VertexHandle> corners;
   for (size_t f = 0; f < mesh.face_count(); ++f) {
+    check_cancel(options, f);
     corners.clear();
     for (uint32_t v : mesh.face(f)) corners.push_back(OMesh::VertexHandle(static_cast<int>(v)));
     if (om.add_face(corners).is_valid()) continue;
@@ -242,6 +249,7 @@ void write_obj(std::ostream& out, const Mesh& mesh, const WriteOptions& options)
     p = std::to_chars(p, line + sizeof line, finite_or_zero(x)).ptr;  // shortest round-trip form
   };
   for (size_t v = 0; v < mesh.points.size(); ++v) {
+    check_cancel(options, v);
     char* p = line;
     *p++ = 'v';
     for (float x : mesh.points[v]) put(p, x);
@@ -253,6 +261,7 @@ void write_obj(std::ostream& out, const Mesh& mesh, const WriteOptions& options)
     out.write(line, p - line);
   }
   for (size_t f = 0; f < mesh.face_count(); ++f) {
+    check_cancel(options, f);
     out << 'f';
     for (uint32_t v : mesh.face(f)) out << ' ' << (v + 1);
     out << '\n';

@@ -31,9 +31,9 @@
 // space), std::invalid_argument (a bad request), hfx::Cancelled. Whatever is thrown, no file
 // is left behind and an old output is as it was. Each operation runs on a tbb::task_arena of
 // its own (`threads` wide; 0: all cores), never a process-wide global_control, and checks the
-// cancel flag at every octree node and every batch of vertices (the two library calls that
-// cannot be interrupted, volumeToMesh and writing the temporary file, are checked before and
-// after).
+// cancel flag at every octree node, every batch of vertices and every 64k written elements
+// (the two library calls that cannot be interrupted, volumeToMesh and OpenMesh's PLY writer,
+// are checked before and after: ~0.1 s each at 400k faces).
 #pragma once
 #include <array>
 #include <functional>

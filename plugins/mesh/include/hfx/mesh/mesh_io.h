@@ -48,8 +48,9 @@ enum class ColorType { UChar, Float };
 struct WriteOptions {
   // PLY: bytes or floats. OBJ colours are decimal text either way, clamped to 0..1 for UChar.
   ColorType color_type = ColorType::UChar;
-  // Checked before the temporary file is renamed over `path`: set, the write throws
-  // hfx::Cancelled and leaves no file (an old one as it was).
+  // Checked every 64k vertices and faces while the temporary file is written (OpenMesh's own
+  // PLY writer, the last step, is not interruptible) and before it is renamed over `path`:
+  // set, the write throws hfx::Cancelled and leaves no file (an old one as it was).
   const std::atomic<bool>* cancel = nullptr;
 };
 
