@@ -3,7 +3,7 @@
 # are exported; the C++ inside stays private to the library.
 file(GLOB HFX_CAPI_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 add_library(hfx SHARED ${HFX_CAPI_SOURCES})
-target_link_libraries(hfx PRIVATE hfx_core hfx_color hfx_povray hfx_vdb)
+target_link_libraries(hfx PRIVATE hfx_core hfx_color hfx_povray hfx_vdb hfx_mesh)
 target_include_directories(hfx PUBLIC include)
 target_compile_definitions(hfx PRIVATE HFX_BUILDING_LIBRARY=1)
 target_compile_options(hfx PRIVATE ${HFX_WARNINGS})

@@ -43,6 +43,23 @@ def hfx_libraries(lib):
     return found
 
 
+def load_order(libs):
+    """The libraries' names with every library after the hfx libraries it needs."""
+    deps = {name: [n for n in needed(path) if n in libs] for name, path in libs.items()}
+    order, seen = [], set()
+
+    def visit(name):
+        if name in seen:
+            return
+        seen.add(name)
+        for d in deps[name]:
+            visit(d)
+        order.append(name)
+    for name in sorted(libs):
+        visit(name)
+    return order
+
+
 def main():
     out, addon, package, lib = sys.argv[1:5]
     tmp = out + '.tmp'
@@ -56,6 +73,8 @@ def main():
         libs = hfx_libraries(lib)
         for name, path in sorted(libs.items()):  # under the names the loader asks for
             z.write(path, f'hfx_blender/hfx/_lib/{name}')
+        # The load order, dependencies first: the package loads them so before libhfx.
+        z.writestr('hfx_blender/hfx/_lib/order.txt', '\n'.join(load_order(libs)) + '\n')
     os.replace(tmp, out)
     print(f'make_zip: {out} ({len(libs)} libraries)')
 

@@ -9,6 +9,9 @@ Pure Python (ctypes) and numpy: it runs with Debian's /usr/bin/python3 and insid
     f, s = ev.eval(np.array([[0, 0, 0], [0, 0, 1.5]]))  # F (> 0 inside) and s[] per point
     img = ev.slice(256, 256, region=(-1.6, 1.6, -1.6, 1.6)).f
     hfx.pov_include(ev, "out/block.inc")                # what `hfx pov` writes
+    hfx.bake_vdb(ev, "out/block.vdb", res=128)          # what `hfx vdb` writes
+    m = hfx.mesh(ev, res=96)                            # arrays (m.points, m.triangles, m.colors)
+    rgb = hfx.paint(ev, points)                         # the model's colour at points
 
 Long operations take `progress` (a callable progress(fraction, stage); a true return
 cancels) and `cancel` (an hfx.CancelToken another thread may set); a cancelled operation
@@ -32,6 +35,7 @@ api_version = _lib.hfx_api_version()
 
 __all__ = ['load', 'parse', 'Model', 'ObjectInfo', 'Diagnostic', 'Evaluator', 'Bounds', 'Slice', 'PovResult',
            'CancelToken', 'HfxError', 'ModelError', 'RuntimeEvalError', 'Cancelled', 'pov_include',
+           'bake_vdb', 'VdbResult', 'mesh', 'Mesh', 'paint', 'paint_file',
            'library_path', 'api_version']
 
 
@@ -391,3 +395,191 @@ def pov_include(evaluator: Evaluator, path, mode='auto', prefix=None, box=None, 
                                    C.byref(run.run)), 'pov_include')
     return PovResult('sdl' if res.mode == _capi.POV_SDL else 'df3', res.files, res.max_gradient, res.band,
                      np.array(res.box[:]), res.errors, res.note.decode(errors='replace'))
+
+
+def _strings(keep, value):
+    if value is None:
+        return None
+    keep.append(os.fspath(value).encode() if not isinstance(value, bytes) else value)
+    return keep[-1]
+
+
+def _color_indices(color, s_dim):
+    """None: the default (s1..s3 with three attributes or more); False: none; else 3 indices."""
+    if color is None:
+        return [-1, -1, -1]
+    if color is False:
+        return [-2, -2, -2]
+    c = [int(v) for v in color]
+    if len(c) != 3:
+        raise HfxError(f'color: give three 0-based attribute indices (e.g. (0, 1, 2)), not {color!r}')
+    return c
+
+
+@dataclass
+class VdbResult:
+    files: int
+    box: np.ndarray
+    voxel_size: float
+    points: tuple
+    surface_voxels: int
+    errors: int
+
+
+def bake_vdb(evaluator: Evaluator, path, res=128, voxel_size=None, box=None, band=3, grids=None, maps=None,
+             color_name=None, colorspace=None, to=None, ocio_config=None, half=False, at=None, frames=None,
+             times=(0.0, 1.0), progress=None, cancel=None, threads=0, **_ignored) -> VdbResult:
+    """Bakes the object into an OpenVDB file, as `hfx vdb` does (docs/vdb.md): a level set
+    `surface`, a fog `density` and a grid per map. maps: {"color": (0, 1, 2), "heat": (3,)}
+    (0-based s[]; default: colour from s1..s3 when there are three or more; {} none); `to`:
+    the space the colour is written in (default lin_rec709; "Linear" in Blender's config);
+    frames=(first, last) bakes a sequence with x[4] running over `times`, path's '#' run (or
+    .#### before the extension) naming each frame."""
+    run = _Run(progress, cancel, threads)
+    o = _capi.VdbOptions()
+    _lib.hfx_vdb_options_init(C.byref(o))
+    keep = []
+    o.res = int(res)
+    if voxel_size is not None:
+        o.voxel_size = float(voxel_size)
+    if box is not None:
+        o.has_box = 1
+        o.box[:] = [float(v) for v in box]
+    o.band = int(band)
+    if grids is not None:
+        o.grids = _strings(keep, ','.join(grids))
+    if maps is not None:
+        o.maps = _strings(keep, ';'.join(f"{name}={','.join(f's{int(i) + 1}' for i in idx)}"
+                                         for name, idx in maps.items()))
+    o.color_name = _strings(keep, color_name)
+    o.colorspace = _strings(keep, colorspace)
+    o.target_colorspace = _strings(keep, to)
+    o.ocio_config = _strings(keep, ocio_config)
+    o.half = 1 if half else 0
+    av, n = _doubles(at)
+    o.at, o.at_count = av, n
+    if frames is not None:
+        o.has_frames = 1
+        o.frame_first, o.frame_last = int(frames[0]), int(frames[1])
+        o.t0, o.t1 = float(times[0]), float(times[1])
+    res_ = _capi.VdbResult()
+    res_.size = C.sizeof(res_)
+    run.check(_lib.hfx_bake_vdb(evaluator._h, os.fspath(path).encode(), C.byref(o), C.byref(res_), C.byref(run.run)),
+              'bake_vdb')
+    return VdbResult(res_.files, np.array(res_.box[:]), res_.voxel_size, tuple(res_.points[:]), res_.surface_voxels,
+                     res_.errors)
+
+
+@dataclass
+class Mesh:
+    points: np.ndarray           # (n, 3) float32
+    face_starts: np.ndarray      # (faces + 1,) uint32: face f is face_vertices[face_starts[f]:face_starts[f + 1]]
+    face_vertices: np.ndarray    # uint32
+    triangles: np.ndarray        # (m, 3) uint32: the faces as triangle fans
+    colors: Optional[np.ndarray]  # (n, 3 or 4) float32, or None
+
+
+def _array(ptr, count, dtype):
+    if not ptr or count == 0:
+        return np.zeros(0, dtype=dtype)
+    return np.ctypeslib.as_array(ptr, shape=(count,)).astype(dtype, copy=True)
+
+
+def mesh(evaluator: Evaluator, path=None, res=128, voxel_size=None, box=None, adaptivity=0.0, project=True,
+         color=None, opacity=None, colorspace=None, to=None, ocio_config=None, float_colors=False, at=None,
+         progress=None, cancel=None, threads=0) -> Mesh:
+    """The object's surface as a mesh, as `hfx mesh` makes it (docs/mesh.md): written to `path`
+    (.ply/.obj) when given, and returned as arrays. Colours from s[] (color: three 0-based
+    indices, default s1..s3; False: none) converted to `to` (default sRGB; "Linear" in
+    Blender's config)."""
+    run = _Run(progress, cancel, threads)
+    o = _capi.MeshOptions()
+    _lib.hfx_mesh_options_init(C.byref(o))
+    keep = []
+    o.res = int(res)
+    if voxel_size is not None:
+        o.voxel_size = float(voxel_size)
+    if box is not None:
+        o.has_box = 1
+        o.box[:] = [float(v) for v in box]
+    o.adaptivity = float(adaptivity)
+    o.project = 1 if project else 0
+    o.color[:] = _color_indices(color, evaluator.s_dim)
+    o.opacity = -1 if opacity is None else int(opacity)
+    o.colorspace = _strings(keep, colorspace)
+    o.target_colorspace = _strings(keep, to)
+    o.ocio_config = _strings(keep, ocio_config)
+    o.float_colors = 1 if float_colors else 0
+    av, n = _doubles(at)
+    o.at, o.at_count = av, n
+    h = C.c_void_p()
+    run.check(_lib.hfx_make_mesh(evaluator._h, os.fspath(path).encode() if path else None, C.byref(o), C.byref(h),
+                                 C.byref(run.run)), 'mesh')
+    try:
+        npts = _lib.hfx_mesh_point_count(h)
+        nf = _lib.hfx_mesh_face_count(h)
+        starts = _array(_lib.hfx_mesh_face_starts(h), nf + 1, np.uint32)
+        verts = _array(_lib.hfx_mesh_face_vertices(h), int(starts[-1]) if nf else 0, np.uint32)
+        ntri = _lib.hfx_mesh_triangle_count(h)
+        ch = _lib.hfx_mesh_color_channels(h)
+        return Mesh(_array(_lib.hfx_mesh_points(h), npts * 3, np.float32).reshape(-1, 3), starts, verts,
+                    _array(_lib.hfx_mesh_triangles(h), ntri * 3, np.uint32).reshape(-1, 3),
+                    _array(_lib.hfx_mesh_colors(h), npts * ch, np.float32).reshape(-1, ch) if ch else None)
+    finally:
+        _lib.hfx_mesh_free(h)
+
+
+def _paint_options(evaluator, color, opacity, colorspace, to, ocio_config, at, transform, float_colors, keep):
+    o = _capi.PaintOptions()
+    _lib.hfx_paint_options_init(C.byref(o))
+    o.color[:] = _color_indices(color, evaluator.s_dim)
+    o.opacity = -1 if opacity is None else int(opacity)
+    o.colorspace = _strings(keep, colorspace)
+    o.target_colorspace = _strings(keep, to)
+    o.ocio_config = _strings(keep, ocio_config)
+    av, n = _doubles(at)
+    keep.append(av)
+    o.at, o.at_count = av, n
+    if transform is not None:
+        t = np.asarray(transform, dtype=np.float64)
+        if t.shape == (4, 4):
+            t = t[:3]
+        if t.shape != (3, 4):
+            raise HfxError('transform: give a 3x4 [M | t] or a 4x4 matrix')
+        o.has_transform = 1
+        o.transform[:] = list(t.ravel())
+    o.float_colors = 1 if float_colors else 0
+    return o
+
+
+def paint(evaluator: Evaluator, points, color=None, opacity=None, colorspace=None, to=None, ocio_config=None,
+          at=None, transform=None, progress=None, cancel=None, threads=0, errors=False):
+    """The model's colour at points ((n, 3): x, y, z; more columns are ignored), as `hfx paint`
+    colours vertices: an (n, 3) array (n, 4 with an opacity), in `to` (default sRGB; "Linear"
+    in Blender's config). Points with runtime errors are magenta; errors=True also returns
+    their count."""
+    p = np.ascontiguousarray(np.asarray(points, dtype=np.float64)[:, :3])
+    run = _Run(progress, cancel, threads)
+    keep = []
+    o = _paint_options(evaluator, color, opacity, colorspace, to, ocio_config, at, transform, False, keep)
+    out = np.zeros((len(p), 4), dtype=np.float32)
+    ch, err = C.c_int(), C.c_long()
+    run.check(_lib.hfx_paint_points(evaluator._h, len(p), p.ctypes.data_as(C.POINTER(C.c_double)), C.byref(o),
+                                    out.ctypes.data_as(C.POINTER(C.c_float)), C.byref(ch), C.byref(err),
+                                    C.byref(run.run)), 'paint')
+    colors = out.ravel()[:len(p) * ch.value].reshape(len(p), ch.value).copy()
+    return (colors, err.value) if errors else colors
+
+
+def paint_file(evaluator: Evaluator, input, output, color=None, opacity=None, colorspace=None, to=None,
+               ocio_config=None, at=None, transform=None, float_colors=False, progress=None, cancel=None,
+               threads=0) -> int:
+    """Colours a mesh file's vertices (.ply, .obj, .off, .stl) and writes `output` (.ply or
+    .obj), as `hfx paint`; returns the number of vertices with runtime errors."""
+    run = _Run(progress, cancel, threads)
+    keep = []
+    o = _paint_options(evaluator, color, opacity, colorspace, to, ocio_config, at, transform, float_colors, keep)
+    err = C.c_long()
+    run.check(_lib.hfx_paint_file(evaluator._h, os.fspath(input).encode(), os.fspath(output).encode(), C.byref(o),
+                                  C.byref(err), C.byref(run.run)), 'paint_file')
+    return err.value

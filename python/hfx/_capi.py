@@ -43,6 +43,35 @@ class PovResult(C.Structure):
                 ('band', C.c_double), ('box', C.c_double * 6), ('errors', C.c_long), ('note', C.c_char * 512)]
 
 
+class VdbOptions(C.Structure):
+    _fields_ = [('size', C.c_size_t), ('res', C.c_int), ('voxel_size', C.c_double), ('has_box', C.c_int),
+                ('box', C.c_double * 6), ('band', C.c_int), ('grids', C.c_char_p), ('maps', C.c_char_p),
+                ('color_name', C.c_char_p), ('colorspace', C.c_char_p), ('target_colorspace', C.c_char_p),
+                ('ocio_config', C.c_char_p), ('half', C.c_int), ('at', C.POINTER(C.c_double)), ('at_count', C.c_int),
+                ('has_frames', C.c_int), ('frame_first', C.c_int), ('frame_last', C.c_int), ('t0', C.c_double),
+                ('t1', C.c_double)]
+
+
+class VdbResult(C.Structure):
+    _fields_ = [('size', C.c_size_t), ('files', C.c_int), ('box', C.c_double * 6), ('voxel_size', C.c_double),
+                ('points', C.c_int * 3), ('surface_voxels', C.c_long), ('errors', C.c_long)]
+
+
+class MeshOptions(C.Structure):
+    _fields_ = [('size', C.c_size_t), ('res', C.c_int), ('voxel_size', C.c_double), ('has_box', C.c_int),
+                ('box', C.c_double * 6), ('adaptivity', C.c_double), ('project', C.c_int), ('color', C.c_int * 3),
+                ('opacity', C.c_int), ('colorspace', C.c_char_p), ('target_colorspace', C.c_char_p),
+                ('ocio_config', C.c_char_p), ('float_colors', C.c_int), ('at', C.POINTER(C.c_double)),
+                ('at_count', C.c_int)]
+
+
+class PaintOptions(C.Structure):
+    _fields_ = [('size', C.c_size_t), ('color', C.c_int * 3), ('opacity', C.c_int), ('colorspace', C.c_char_p),
+                ('target_colorspace', C.c_char_p), ('ocio_config', C.c_char_p), ('at', C.POINTER(C.c_double)),
+                ('at_count', C.c_int), ('has_transform', C.c_int), ('transform', C.c_double * 12),
+                ('float_colors', C.c_int)]
+
+
 def _candidates():
     env = os.environ.get('HFX_LIBRARY')
     if env:
@@ -63,19 +92,17 @@ def _candidates():
 
 
 def _preload_bundled(folder):
-    """The hfx libraries bundled beside a libhfx (the add-on's _lib/), loaded first so that
-    libhfx finds them by soname whatever RUNPATH they were built with."""
-    pending = sorted(n for n in os.listdir(folder) if n.startswith('libhfx_') and '.so' in n)
-    for _ in range(len(pending)):  # each round loads those whose own dependencies are in
-        left = []
-        for name in pending:
-            try:
-                C.CDLL(os.path.join(folder, name), mode=C.RTLD_GLOBAL)
-            except OSError:
-                left.append(name)
-        if not left or left == pending:
-            break
-        pending = left
+    """The hfx libraries bundled beside a libhfx (the add-on's _lib/), loaded first in the
+    order of _lib/order.txt (dependencies first), so that each finds the others by soname,
+    whatever RUNPATH they were built with."""
+    try:
+        with open(os.path.join(folder, 'order.txt')) as f:
+            names = [n.strip() for n in f if n.strip()]
+    except OSError:
+        return
+    for name in names:
+        if name.startswith('libhfx_'):
+            C.CDLL(os.path.join(folder, name), mode=C.RTLD_GLOBAL)
 
 
 def load_library():
@@ -146,6 +173,26 @@ def _declare(lib):
         'hfx_pov_options_init': (None, [C.POINTER(PovOptions)]),
         'hfx_pov_include': (C.c_int, [C.c_void_p, C.c_char_p, C.POINTER(PovOptions), C.POINTER(PovResult),
                                       C.POINTER(Run)]),
+        'hfx_vdb_options_init': (None, [C.POINTER(VdbOptions)]),
+        'hfx_bake_vdb': (C.c_int, [C.c_void_p, C.c_char_p, C.POINTER(VdbOptions), C.POINTER(VdbResult), C.POINTER(Run)]),
+        'hfx_mesh_options_init': (None, [C.POINTER(MeshOptions)]),
+        'hfx_make_mesh': (C.c_int, [C.c_void_p, C.c_char_p, C.POINTER(MeshOptions), C.POINTER(C.c_void_p),
+                                    C.POINTER(Run)]),
+        'hfx_mesh_free': (None, [C.c_void_p]),
+        'hfx_mesh_point_count': (C.c_size_t, [C.c_void_p]),
+        'hfx_mesh_points': (C.POINTER(C.c_float), [C.c_void_p]),
+        'hfx_mesh_face_count': (C.c_size_t, [C.c_void_p]),
+        'hfx_mesh_face_starts': (C.POINTER(C.c_uint32), [C.c_void_p]),
+        'hfx_mesh_face_vertices': (C.POINTER(C.c_uint32), [C.c_void_p]),
+        'hfx_mesh_triangle_count': (C.c_size_t, [C.c_void_p]),
+        'hfx_mesh_triangles': (C.POINTER(C.c_uint32), [C.c_void_p]),
+        'hfx_mesh_color_channels': (C.c_int, [C.c_void_p]),
+        'hfx_mesh_colors': (C.POINTER(C.c_float), [C.c_void_p]),
+        'hfx_paint_options_init': (None, [C.POINTER(PaintOptions)]),
+        'hfx_paint_points': (C.c_int, [C.c_void_p, C.c_size_t, d, C.POINTER(PaintOptions), C.POINTER(C.c_float),
+                                       C.POINTER(C.c_int), C.POINTER(C.c_long), C.POINTER(Run)]),
+        'hfx_paint_file': (C.c_int, [C.c_void_p, C.c_char_p, C.c_char_p, C.POINTER(PaintOptions),
+                                     C.POINTER(C.c_long), C.POINTER(Run)]),
     }
     for name, (res, args) in sigs.items():
         fn = getattr(lib, name)

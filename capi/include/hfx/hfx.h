@@ -267,6 +267,71 @@ typedef struct hfx_vdb_result {
 HFX_API int hfx_bake_vdb(hfx_evaluator* evaluator, const char* path, const hfx_vdb_options* options,
                          hfx_vdb_result* result, const hfx_run* run);
 
+/* ---- meshes ---- */
+/* A mesh made by hfx: arrays owned by the handle, valid until hfx_mesh_free. */
+typedef struct hfx_mesh hfx_mesh;
+typedef struct hfx_mesh_options {
+  size_t size;
+  int res;                  /* voxels along the box's longest side (default 128) */
+  double voxel_size;        /* > 0: the spacing instead of res */
+  int has_box;              /* nonzero: box[]; else the object's bounds found by interval culling */
+  double box[6];
+  double adaptivity;        /* 0 (default): every voxel's polygon; up to 1: flat parts merged */
+  int project;              /* nonzero (default): vertices moved onto F = 0 */
+  int color[3];             /* 0-based s[] of r, g, b; -1 (default): s1..s3 when the object has three
+                               attributes or more; -2: no colour */
+  int opacity;              /* 0-based s[] of the alpha channel; -1: none */
+  const char* colorspace;   /* the model's colours' space; NULL: its `-- colorspace:` line, else sRGB */
+  const char* target_colorspace; /* the colours' space in the result; NULL: sRGB (what viewers expect) */
+  const char* ocio_config;  /* NULL: $OCIO, else the bundled hfx.ocio */
+  int float_colors;         /* PLY files: float colours instead of bytes */
+  const double* at;         /* values of x[1..at_count] (x[4..] of a 4-D model) */
+  int at_count;
+} hfx_mesh_options;
+HFX_API void hfx_mesh_options_init(hfx_mesh_options* options);
+/* Polygonises the object's surface, moves the vertices onto it and colours them: written to
+ * `path` (.ply or .obj, atomically) when path is not NULL or "", and handed back in *mesh
+ * when mesh is not NULL (free it with hfx_mesh_free). */
+HFX_API int hfx_make_mesh(hfx_evaluator* evaluator, const char* path, const hfx_mesh_options* options, hfx_mesh** mesh,
+                          const hfx_run* run);
+HFX_API void hfx_mesh_free(hfx_mesh* mesh);
+HFX_API size_t hfx_mesh_point_count(const hfx_mesh* mesh);
+HFX_API const float* hfx_mesh_points(const hfx_mesh* mesh); /* x, y, z per point */
+HFX_API size_t hfx_mesh_face_count(const hfx_mesh* mesh);
+/* Face f has the vertices face_vertices[face_starts[f] .. face_starts[f + 1]) (quads, then
+ * triangles), counter-clockwise seen from outside. */
+HFX_API const uint32_t* hfx_mesh_face_starts(const hfx_mesh* mesh); /* face_count + 1 */
+HFX_API const uint32_t* hfx_mesh_face_vertices(const hfx_mesh* mesh);
+/* The faces as triangles (each polygon a fan from its first vertex), 3 indices each. */
+HFX_API size_t hfx_mesh_triangle_count(const hfx_mesh* mesh);
+HFX_API const uint32_t* hfx_mesh_triangles(const hfx_mesh* mesh);
+HFX_API int hfx_mesh_color_channels(const hfx_mesh* mesh);  /* 0, 3 (RGB) or 4 (RGBA) */
+HFX_API const float* hfx_mesh_colors(const hfx_mesh* mesh); /* channels per point, nominally 0..1 */
+
+/* ---- painting ---- */
+typedef struct hfx_paint_options {
+  size_t size;
+  int color[3];             /* as hfx_mesh_options (default s1..s3); painting needs a colour or an opacity */
+  int opacity;
+  const char* colorspace;
+  const char* target_colorspace; /* NULL: sRGB */
+  const char* ocio_config;
+  const double* at;         /* values of x[1..at_count]; x[1..3] come from the points */
+  int at_count;
+  int has_transform;        /* nonzero: point p is evaluated at M p + t, transform = [M | t] row-major 3x4 */
+  double transform[12];
+  int float_colors;         /* PLY output: float colours */
+} hfx_paint_options;
+HFX_API void hfx_paint_options_init(hfx_paint_options* options);
+/* The model's colour at n points (x, y, z each): colors[n * channels] (room for n * 4 floats),
+ * *channels 3 or 4 (may be NULL); points with a runtime error get magenta and are counted in
+ * *errors (may be NULL; the first one's message in run->error). */
+HFX_API int hfx_paint_points(hfx_evaluator* evaluator, size_t n, const double* points, const hfx_paint_options* options,
+                             float* colors, int* channels, long* errors, const hfx_run* run);
+/* Colours the vertices of a mesh file (.ply, .obj, .off, .stl) and writes `output` (.ply or .obj). */
+HFX_API int hfx_paint_file(hfx_evaluator* evaluator, const char* input, const char* output,
+                           const hfx_paint_options* options, long* errors, const hfx_run* run);
+
 #ifdef __cplusplus
 }
 #endif
