@@ -193,3 +193,67 @@ TEST(CApiHost, PovIncludeWritesTheSameAsTheCommand) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CApiHost, BakeMeshAndPaint) {
+  Compiled c(kBall, 0.8);
+  const std::string dir = testing::TempDir() + "capi_hosts_" + std::to_string(getpid());
+  std::filesystem::create_directories(dir);
+  RunBuf r;
+  // A VDB bake with its result; a bad map is an error naming it, and writes nothing.
+  hfx_vdb_options vo;
+  hfx_vdb_options_init(&vo);
+  vo.res = 32;
+  hfx_vdb_result vr;
+  vr.size = sizeof vr;
+  ASSERT_EQ(hfx_bake_vdb(c.e, (dir + "/ball.vdb").c_str(), &vo, &vr, &r.run), HFX_OK) << r.msg;
+  EXPECT_EQ(vr.files, 1);
+  EXPECT_GT(vr.surface_voxels, 100);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/ball.vdb"));
+  vo.maps = "heat=s9";
+  EXPECT_EQ(hfx_bake_vdb(c.e, (dir + "/bad.vdb").c_str(), &vo, nullptr, &r.run), HFX_INVALID);
+  EXPECT_NE(std::string(r.msg).find("s9"), std::string::npos) << r.msg;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/bad.vdb"));
+  // A mesh as arrays: points on the sphere of radius 0.8, colours s1..s3 (sRGB to sRGB).
+  hfx_mesh_options mo;
+  hfx_mesh_options_init(&mo);
+  mo.res = 24;
+  hfx_mesh* m = nullptr;
+  ASSERT_EQ(hfx_make_mesh(c.e, nullptr, &mo, &m, &r.run), HFX_OK) << r.msg;
+  ASSERT_NE(m, nullptr);
+  const size_t n = hfx_mesh_point_count(m);
+  ASSERT_GT(n, 100u);
+  const float* p = hfx_mesh_points(m);
+  const float* col = hfx_mesh_colors(m);
+  ASSERT_EQ(hfx_mesh_color_channels(m), 3);
+  for (size_t i = 0; i < n; ++i) {
+    const double rad = std::sqrt(p[3 * i] * p[3 * i] + p[3 * i + 1] * p[3 * i + 1] + p[3 * i + 2] * p[3 * i + 2]);
+    ASSERT_NEAR(rad, 0.8, 1e-3);
+    ASSERT_NEAR(col[3 * i], 0.5 + 0.5 * p[3 * i], 2e-3);  // stored as written: bytes are for files only
+  }
+  const size_t tris = hfx_mesh_triangle_count(m);
+  EXPECT_GE(tris, hfx_mesh_face_count(m));
+  const uint32_t* t = hfx_mesh_triangles(m);
+  for (size_t i = 0; i < 3 * tris; ++i) ASSERT_LT(t[i], n);
+  hfx_mesh_free(m);
+  EXPECT_EQ(hfx_make_mesh(c.e, nullptr, &mo, nullptr, &r.run), HFX_INVALID);  // neither a file nor arrays
+  // Painting points.
+  const double pts[6] = {0.5, 0, 0, -0.5, 0.1, 0};
+  float rgb[8];
+  int channels = 0;
+  long errors = -1;
+  hfx_paint_options po;
+  hfx_paint_options_init(&po);
+  ASSERT_EQ(hfx_paint_points(c.e, 2, pts, &po, rgb, &channels, &errors, &r.run), HFX_OK) << r.msg;
+  EXPECT_EQ(channels, 3);
+  EXPECT_EQ(errors, 0);
+  EXPECT_NEAR(rgb[0], 0.75, 1e-6);
+  EXPECT_NEAR(rgb[3], 0.25, 1e-6);
+  EXPECT_NEAR(rgb[5], 0.25, 1e-6);
+  po.color[0] = 7;
+  EXPECT_EQ(hfx_paint_points(c.e, 2, pts, &po, rgb, &channels, &errors, &r.run), HFX_INVALID);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
