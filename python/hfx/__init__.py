@@ -428,7 +428,7 @@ class VdbResult:
 
 def bake_vdb(evaluator: Evaluator, path, res=128, voxel_size=None, box=None, band=3, grids=None, maps=None,
              color_name=None, colorspace=None, to=None, ocio_config=None, half=False, at=None, frames=None,
-             times=(0.0, 1.0), progress=None, cancel=None, threads=0, **_ignored) -> VdbResult:
+             times=(0.0, 1.0), progress=None, cancel=None, threads=0) -> VdbResult:
     """Bakes the object into an OpenVDB file, as `hfx vdb` does (docs/vdb.md): a level set
     `surface`, a fog `density` and a grid per map. maps: {"color": (0, 1, 2), "heat": (3,)}
     (0-based s[]; default: colour from s1..s3 when there are three or more; {} none); `to`:

@@ -103,6 +103,210 @@ def text_block_run_moves_the_cursor_to_the_error():
     del override
 
 
+# A sphere whose colour runs along x and y: s[1..3] in sRGB.
+BALL = os.path.join(WORK, 'ball.hf')
+with open(BALL, 'w') as f:
+    f.write('-- colorspace: sRGB\nmy_model(x[3], a[1], s[3])\n{\n  array c[3];\n  c = [0, 0, 0];\n'
+            '  s[1] = 0.5 + 0.4*x[1]; s[2] = 0.5 + 0.4*x[2]; s[3] = 0.2;\n'
+            '  my_model = hfSphere(x, c, 0.6 + a[1]);\n}\n')
+
+
+def srgb_to_linear(v):
+    return v / 12.92 if v <= 0.04045 else ((v + 0.055) / 1.055) ** 2.4
+
+
+def import_ball(output, a='0.2', resolution=32):
+    bpy.ops.import_scene.hyperfun(filepath=BALL, output=output, a_values=a, resolution=resolution)
+    return bpy.context.view_layer.objects.active
+
+
+@check
+def surface_import_has_the_models_colours_at_its_vertices():
+    empty_scene()
+    obj = import_ball('SURFACE')
+    me = obj.data
+    assert obj.hfx.enabled and len(me.vertices) > 200, len(me.vertices)
+    attr = me.color_attributes['hfx_color']
+    pts = [tuple(v.co) for v in me.vertices]
+    want = hfx_eval(BALL, pts, a=[0.2])
+    worst = 0.0
+    for i, (p, w) in enumerate(zip(pts, want)):
+        r = (p[0] ** 2 + p[1] ** 2 + p[2] ** 2) ** 0.5
+        assert abs(r - 0.8) < 2e-3, f'vertex {i} at radius {r}'
+        got = attr.data[i].color
+        for c in range(3):
+            worst = max(worst, abs(got[c] - srgb_to_linear(w[1][c])))
+    assert worst < 1e-5, worst  # OCIO through Blender's config, in float
+    print(f'  {len(pts)} vertices, worst colour difference {worst:.2e}')
+
+
+@check
+def volume_import_bakes_a_vdb_with_density_and_colour_and_renders():
+    empty_scene()
+    obj = import_ball('VOLUME')
+    vol = obj.data
+    assert os.path.exists(bpy.path.abspath(vol.filepath)), vol.filepath
+    names = {g.name for g in vol.grids}
+    assert {'density', 'color', 'surface'} <= names, names
+    mat = vol.materials[0]
+    pv = mat.node_tree.nodes['Principled Volume']
+    assert pv.inputs['Color Attribute'].default_value == 'color'
+    scene = bpy.context.scene
+    cam = bpy.data.objects.new('cam', bpy.data.cameras.new('cam'))
+    cam.data.type = 'ORTHO'
+    cam.data.ortho_scale = 2.4
+    cam.location = (0, 0, 5)
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    scene.render.engine = 'CYCLES'
+    scene.cycles.device = 'CPU'
+    scene.cycles.samples = 8
+    scene.cycles.use_denoising = False
+    scene.render.resolution_x = scene.render.resolution_y = 32
+    scene.render.film_transparent = True
+    scene.render.image_settings.file_format = 'PNG'
+    scene.render.image_settings.color_mode = 'RGBA'
+    scene.render.filepath = os.path.join(WORK, 'volume.png')
+    bpy.ops.render.render(write_still=True)
+    img = bpy.data.images.load(scene.render.filepath)
+    px = list(img.pixels)
+    alpha = lambda x, y: px[(y * 32 + x) * 4 + 3]
+    assert alpha(16, 16) > 0.5 and alpha(0, 0) < 0.05, (alpha(16, 16), alpha(0, 0))
+
+
+def ortho_render(path, size=32, scale=2.4):
+    scene = bpy.context.scene
+    cam = bpy.data.objects.new('cam', bpy.data.cameras.new('cam'))
+    cam.data.type = 'ORTHO'
+    cam.data.ortho_scale = scale
+    cam.location = (0, 0, 5)  # looking down -z
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    scene.render.engine = 'CYCLES'
+    scene.cycles.device = 'CPU'
+    scene.cycles.samples = 16
+    scene.cycles.use_denoising = False
+    scene.view_settings.view_transform = 'Standard'
+    scene.render.resolution_x = scene.render.resolution_y = size
+    scene.render.film_transparent = True
+    scene.render.image_settings.file_format = 'PNG'
+    scene.render.image_settings.color_mode = 'RGBA'
+    scene.render.filepath = path
+    bpy.ops.render.render(write_still=True)
+    img = bpy.data.images.load(path)
+    px = list(img.pixels)
+    return lambda x, y: px[(y * size + x) * 4:(y * size + x) * 4 + 4]  # row 0 at the bottom
+
+
+@check
+def surface_render_shows_the_models_colours_at_chosen_pixels():
+    empty_scene()
+    obj = import_ball('SURFACE')
+    # An emission shader of the colour attribute: a pixel is the colour itself (Standard view).
+    mat = obj.data.materials[0]
+    nt = mat.node_tree
+    em = nt.nodes.new('ShaderNodeEmission')
+    nt.links.new(nt.nodes['Attribute'].outputs['Color'], em.inputs['Color'])
+    nt.links.new(em.outputs['Emission'], nt.nodes['Material Output'].inputs['Surface'])
+    at = ortho_render(os.path.join(WORK, 'surface.png'))
+    for x, y in ((16, 16), (8, 16), (16, 24), (22, 10)):
+        # The ray through the pixel's centre meets the sphere (radius 0.8) at its front.
+        u, v = ((x + 0.5) / 32 - 0.5) * 2.4, ((y + 0.5) / 32 - 0.5) * 2.4
+        z = (0.64 - u * u - v * v) ** 0.5
+        f, s_ = hfx_eval(BALL, [(u, v, z)], a=[0.2])[0]
+        got = at(x, y)
+        assert got[3] > 0.99, (x, y, got)
+        for c in range(3):
+            assert abs(got[c] - s_[c]) < 0.03, (x, y, got, s_)
+    assert at(0, 0)[3] < 0.01
+
+
+@check
+def changing_a_parameter_bakes_again():
+    empty_scene()
+    obj = import_ball('SURFACE', a='0.0')
+    r0 = max(v.co.length for v in obj.data.vertices)
+    key0 = obj.hfx.baked_key
+    obj.hfx.a[0].value = 0.3  # the update callback bakes again (at once in background mode)
+    r1 = max(v.co.length for v in obj.data.vertices)
+    assert obj.hfx.baked_key != key0 and abs(r0 - 0.6) < 5e-3 and abs(r1 - 0.9) < 5e-3, (r0, r1)
+
+
+@check
+def keyframed_parameters_bake_each_frame():
+    empty_scene()
+    obj = import_ball('VOLUME', a='0.0')
+    scene = bpy.context.scene
+    obj.hfx.a[0].value = 0.0
+    obj.hfx.a[0].keyframe_insert('value', frame=1)
+    obj.hfx.a[0].value = 0.3
+    obj.hfx.a[0].keyframe_insert('value', frame=10)
+    scene.frame_set(1)
+    f1 = obj.data.filepath
+    scene.frame_set(10)
+    f10 = obj.data.filepath
+    scene.frame_set(1)
+    assert f1 != f10 and obj.data.filepath == f1, (f1, f10)  # the cache serves frame 1 again
+
+
+@check
+def a_time_dependent_model_follows_the_timeline():
+    empty_scene()
+    bpy.ops.import_scene.hyperfun(filepath=os.path.join(EX, 'sphere_to_torus.hf'), output='SURFACE', resolution=24)
+    obj = bpy.context.view_layer.objects.active
+    scene = bpy.context.scene
+    obj.hfx.time_step = 0.1
+    scene.frame_set(1)
+    n1 = len(obj.data.vertices)
+    scene.frame_set(9)
+    n9 = len(obj.data.vertices)
+    assert n1 != n9, (n1, n9)
+
+
+@check
+def texturing_the_monkey_matches_hfx_eval_at_its_vertices():
+    empty_scene()
+    bpy.ops.mesh.primitive_monkey_add(size=1.0)
+    monkey = bpy.context.view_layer.objects.active
+    monkey.select_set(True)
+    bpy.ops.object.hyperfun_texture(filepath=BALL, a_values='0.2', space='OBJECT')
+    attr = monkey.data.color_attributes['hfx_color']
+    pts = [tuple(v.co) for v in monkey.data.vertices]
+    want = hfx_eval(BALL, pts, a=[0.2])
+    worst = max(abs(attr.data[i].color[c] - srgb_to_linear(w[1][c])) for i, w in enumerate(want) for c in range(3))
+    assert worst < 1e-5, worst
+    assert monkey.data.materials and monkey.data.materials[0].name.startswith('HyperFun')
+    print(f'  {len(pts)} monkey vertices, worst colour difference {worst:.2e}')
+
+
+@check
+def a_cancelled_bake_keeps_the_last_one():
+    empty_scene()
+    obj = import_ball('VOLUME')
+    old = obj.data.filepath
+    from hfx_blender import engine
+    obj.hfx.resolution = 32  # unchanged key for the old bake ...
+    job = engine.Job.__new__(engine.Job)
+    job.__init__(obj)
+    job.requests = [engine.Request(obj, resolution=400)]  # ... and a long one, cancelled at once
+    job.cancel.cancel()
+    job.run()
+    assert job.error and 'cancelled' in job.error, job.error
+    job.apply()
+    assert obj.data.filepath == old and os.path.exists(bpy.path.abspath(old))
+
+
+@check
+def opening_an_hfx_vdb_bake_sets_up_its_material():
+    empty_scene()
+    path = os.path.join(WORK, 'cli_ball.vdb')
+    subprocess.run([HFX, 'vdb', BALL, '-o', path, '--res', '24', '--a', '0.2'], check=True, capture_output=True)
+    bpy.ops.import_scene.hyperfun_vdb(filepath=path)
+    obj = [o for o in bpy.data.objects if o.type == 'VOLUME'][0]
+    assert {'density', 'color'} <= {g.name for g in obj.data.grids}
+    assert obj.data.materials[0].node_tree.nodes['Principled Volume'].inputs['Color Attribute'].default_value == 'color'
+
+
 passed = sum(1 for _, e in results if e is None)
 failed = len(results) - passed
 print(f'{passed} passed, {failed} failed')

@@ -144,10 +144,8 @@ def bake_volume(req, progress=None, cancel=None):
     maps = {}
     if req.color:
         maps['color'] = tuple(req.color)
-    hfx.bake_vdb(ev, path, res=req.resolution, box=req.box, at=req.at, maps=maps, density=True,
-                 colorspace=req.colorspace, to='Linear', ocio_config=req.ocio_config,
-                 metadata={'hfx_model': req.name, 'hfx_object': req.info.name},
-                 progress=progress, cancel=cancel, threads=req.threads)
+    hfx.bake_vdb(ev, path, res=req.resolution, box=req.box, at=req.at, maps=maps, colorspace=req.colorspace,
+                 to='Linear', ocio_config=req.ocio_config, progress=progress, cancel=cancel, threads=req.threads)
     return path
 
 
