@@ -120,6 +120,50 @@ def import_ball(output, a='0.2', resolution=32):
     return bpy.context.view_layer.objects.active
 
 
+def ortho_render(path, size=32, scale=2.4):
+    scene = bpy.context.scene
+    cam = bpy.data.objects.new('cam', bpy.data.cameras.new('cam'))
+    cam.data.type = 'ORTHO'
+    cam.data.ortho_scale = scale
+    cam.location = (0, 0, 5)  # looking down -z
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    scene.render.engine = 'CYCLES'
+    scene.cycles.device = 'CPU'
+    scene.cycles.samples = 16
+    scene.cycles.use_denoising = False
+    scene.view_settings.view_transform = 'Standard'
+    scene.render.resolution_x = scene.render.resolution_y = size
+    scene.render.film_transparent = True  # the world lights the scene, unseen
+    if scene.world is None:
+        scene.world = bpy.data.worlds.new('white')
+    scene.world.use_nodes = True
+    scene.world.node_tree.nodes['Background'].inputs['Strength'].default_value = 1.0
+    scene.render.image_settings.file_format = 'PNG'
+    scene.render.image_settings.color_mode = 'RGBA'
+    scene.render.filepath = path
+    bpy.ops.render.render(write_still=True)
+    img = bpy.data.images.load(path)
+    px = list(img.pixels)
+    shot(os.path.splitext(os.path.basename(path))[0])
+    return lambda x, y: px[(y * size + x) * 4:(y * size + x) * 4 + 4]  # row 0 at the bottom
+
+
+def shot(name, size=320):
+    """With HFX_BLENDER_SHOTS=DIR, the scene again at `size` pixels into DIR/blender_NAME.png
+    (docs/blender.md's pictures are these scenes)."""
+    folder = os.environ.get('HFX_BLENDER_SHOTS')
+    if not folder:
+        return
+    scene = bpy.context.scene
+    keep = (scene.render.resolution_x, scene.render.resolution_y, scene.render.filepath, scene.cycles.samples)
+    scene.render.resolution_x = scene.render.resolution_y = size
+    scene.cycles.samples = 64
+    scene.render.filepath = os.path.join(folder, f'blender_{name}.png')
+    bpy.ops.render.render(write_still=True)
+    scene.render.resolution_x, scene.render.resolution_y, scene.render.filepath, scene.cycles.samples = keep
+
+
 @check
 def surface_import_has_the_models_colours_at_its_vertices():
     empty_scene()
@@ -151,51 +195,10 @@ def volume_import_bakes_a_vdb_with_density_and_colour_and_renders():
     mat = vol.materials[0]
     pv = mat.node_tree.nodes['Principled Volume']
     assert pv.inputs['Color Attribute'].default_value == 'color'
-    scene = bpy.context.scene
-    cam = bpy.data.objects.new('cam', bpy.data.cameras.new('cam'))
-    cam.data.type = 'ORTHO'
-    cam.data.ortho_scale = 2.4
-    cam.location = (0, 0, 5)
-    scene.collection.objects.link(cam)
-    scene.camera = cam
-    scene.render.engine = 'CYCLES'
-    scene.cycles.device = 'CPU'
-    scene.cycles.samples = 8
-    scene.cycles.use_denoising = False
-    scene.render.resolution_x = scene.render.resolution_y = 32
-    scene.render.film_transparent = True
-    scene.render.image_settings.file_format = 'PNG'
-    scene.render.image_settings.color_mode = 'RGBA'
-    scene.render.filepath = os.path.join(WORK, 'volume.png')
-    bpy.ops.render.render(write_still=True)
-    img = bpy.data.images.load(scene.render.filepath)
-    px = list(img.pixels)
-    alpha = lambda x, y: px[(y * 32 + x) * 4 + 3]
-    assert alpha(16, 16) > 0.5 and alpha(0, 0) < 0.05, (alpha(16, 16), alpha(0, 0))
-
-
-def ortho_render(path, size=32, scale=2.4):
-    scene = bpy.context.scene
-    cam = bpy.data.objects.new('cam', bpy.data.cameras.new('cam'))
-    cam.data.type = 'ORTHO'
-    cam.data.ortho_scale = scale
-    cam.location = (0, 0, 5)  # looking down -z
-    scene.collection.objects.link(cam)
-    scene.camera = cam
-    scene.render.engine = 'CYCLES'
-    scene.cycles.device = 'CPU'
-    scene.cycles.samples = 16
-    scene.cycles.use_denoising = False
-    scene.view_settings.view_transform = 'Standard'
-    scene.render.resolution_x = scene.render.resolution_y = size
-    scene.render.film_transparent = True
-    scene.render.image_settings.file_format = 'PNG'
-    scene.render.image_settings.color_mode = 'RGBA'
-    scene.render.filepath = path
-    bpy.ops.render.render(write_still=True)
-    img = bpy.data.images.load(path)
-    px = list(img.pixels)
-    return lambda x, y: px[(y * size + x) * 4:(y * size + x) * 4 + 4]  # row 0 at the bottom
+    at = ortho_render(os.path.join(WORK, 'volume.png'))
+    assert at(16, 16)[3] > 0.5 and at(0, 0)[3] < 0.05, (at(16, 16), at(0, 0))
+    # The colour grid colours the volume: more red to the right (s1 grows with x).
+    assert at(24, 16)[0] > at(8, 16)[0], (at(24, 16), at(8, 16))
 
 
 @check
@@ -276,6 +279,12 @@ def texturing_the_monkey_matches_hfx_eval_at_its_vertices():
     worst = max(abs(attr.data[i].color[c] - srgb_to_linear(w[1][c])) for i, w in enumerate(want) for c in range(3))
     assert worst < 1e-5, worst
     assert monkey.data.materials and monkey.data.materials[0].name.startswith('HyperFun')
+    if os.environ.get('HFX_BLENDER_SHOTS'):
+        light = bpy.data.objects.new('sun', bpy.data.lights.new('sun', 'SUN'))
+        light.rotation_euler = (0.6, 0.2, 0.3)
+        bpy.context.scene.collection.objects.link(light)
+        monkey.rotation_euler = (1.2, 0, 0)
+        ortho_render(os.path.join(WORK, 'monkey.png'), scale=2.6)
     print(f'  {len(pts)} monkey vertices, worst colour difference {worst:.2e}')
 
 

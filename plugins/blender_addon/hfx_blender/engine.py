@@ -169,7 +169,13 @@ def volume_material(name):
     vol = nt.nodes.new('ShaderNodeVolumePrincipled')
     vol.inputs['Density Attribute'].default_value = 'density'
     vol.inputs['Color Attribute'].default_value = 'color'
-    vol.inputs['Density'].default_value = 5.0
+    vol.inputs['Density'].default_value = 2.0
+    # The colour also glows a little, so the texture shows whatever the lighting (Cycles
+    # scatters once in a volume by default, and a dense one looks dark).
+    attr = nt.nodes.new('ShaderNodeAttribute')
+    attr.attribute_name = 'color'
+    nt.links.new(attr.outputs['Color'], vol.inputs['Emission Color'])
+    vol.inputs['Emission Strength'].default_value = 0.5
     nt.links.new(vol.outputs['Volume'], out.inputs['Volume'])
     return mat
 
