@@ -10,6 +10,7 @@
 #include "vdb_commands.h"
 #include "hfx/mesh/make_mesh.h"
 #include "mesh_options.h"
+#include "progress.h"
 
 namespace hfx::cli {
 
@@ -32,6 +33,7 @@ int run_mesh(const std::vector<std::string>& words) {
       {"-o", true, "--output"}, {"--object"}, {"--a"},       {"--bbox"},         {"--voxel-size"},       {"--res"},
       {"--adaptivity"},         {"--at"},     {"--threads"}, {"--stats", false}, {"--no-project", false}};
   for (auto& s : mesh_colour_options()) specs.push_back(s);
+  for (auto& s : progress_options()) specs.push_back(s);
   Args args("mesh", words, specs);
   if (args.positionals().size() != 1)
     throw usage_error("mesh: give exactly one model; usage: hfx mesh MODEL -o out.ply (--voxel-size H | --res N)");
@@ -77,7 +79,10 @@ int run_mesh(const std::vector<std::string>& words) {
   double prepare_ms = ms_since(t0);  // reading and compiling (the bounds search is added below)
 
   hfx::mesh::MeshOutput out;
-  run_mesh_operation([&] { out = hfx::mesh::make_mesh(job); });
+  if (!run_cancellable(args, "mesh", job.output, job.progress, [&] {
+        run_mesh_operation([&] { out = hfx::mesh::make_mesh(job); });
+      }))
+    return kExitCancelled;
   if (args.has("--stats")) {
     const BoxRequest box = out.region.box();
     char line[400];
@@ -127,6 +132,8 @@ const Command kMeshCommand = {
     "  --no-project        keep volumeToMesh's vertices (F interpolated linearly, up to a\n"
     "                      voxel off a curved surface) instead of moving them onto F = 0\n"
     "  --threads N         worker threads (default: all cores)\n"
+    "  --progress          show the progress bar even when stderr is not a terminal\n"
+    "  --quiet             no progress bar (default: one on a terminal after a second)\n"
     "  --stats             one line of key=value figures on stderr\n",
     run_mesh};
 

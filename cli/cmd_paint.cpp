@@ -8,6 +8,7 @@
 #include "common.h"
 #include "vdb_commands.h"
 #include "mesh_options.h"
+#include "progress.h"
 
 namespace hfx::cli {
 
@@ -17,6 +18,7 @@ int run_paint(const std::vector<std::string>& words) {
   std::vector<OptionSpec> specs = {{"-o", true, "--output"}, {"--object"},  {"--a"},           {"--at"},
                                    {"--transform"},          {"--threads"}, {"--stats", false}};
   for (auto& s : mesh_colour_options()) specs.push_back(s);
+  for (auto& s : progress_options()) specs.push_back(s);
   Args args("paint", words, specs);
   if (args.positionals().size() != 2)
     throw usage_error("paint: give a mesh and a model; usage: hfx paint MESH MODEL -o out.ply");
@@ -62,7 +64,10 @@ int run_paint(const std::vector<std::string>& words) {
   job.on_notice = print_mesh_notice;
 
   hfx::mesh::PaintOutput out;
-  run_mesh_operation([&] { out = hfx::mesh::paint(std::move(job)); });
+  if (!run_cancellable(args, "paint", job.output, job.progress, [&] {
+        run_mesh_operation([&] { out = hfx::mesh::paint(std::move(job)); });
+      }))
+    return kExitCancelled;
   if (args.has("--stats")) {
     char line[256];
     std::snprintf(line, sizeof line,
@@ -102,6 +107,8 @@ const Command kPaintCommand = {
     "  --transform M       12 numbers, the rows of [M | t]: mesh point p is evaluated at the\n"
     "                      model point M p + t (default: the mesh is in model coordinates)\n"
     "  --threads N         worker threads (default: all cores)\n"
+    "  --progress          show the progress bar even when stderr is not a terminal\n"
+    "  --quiet             no progress bar (default: one on a terminal after a second)\n"
     "  --stats             one line of key=value figures on stderr\n",
     run_paint};
 

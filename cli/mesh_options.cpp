@@ -1,8 +1,11 @@
 #include "mesh_options.h"
 
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <stdexcept>
+
+#include "progress.h"
 
 namespace hfx::cli {
 
@@ -96,6 +99,29 @@ void run_mesh_operation(const std::function<void()>& operation) {
   } catch (const std::invalid_argument& e) {
     throw usage_error(e.what());
   }
+}
+
+std::vector<OptionSpec> progress_options() { return {{"--quiet", false}, {"--progress", false}}; }
+
+bool run_cancellable(const Args& args, const char* command, const std::string& output, hfx::Progress& progress,
+                     const std::function<void()>& operation) {
+  ProgressBar bar(std::string("hfx ") + command, progress_mode(args));
+  bar.begin(output);
+  progress = bar.progress(&cancel_on_signals());
+  try {
+    operation();
+  } catch (const hfx::Cancelled&) {
+    bar.end();
+    std::error_code ec;
+    std::cerr << "hfx " << command << ": cancelled; " << output << " was not written"
+              << (std::filesystem::exists(output, ec) ? " (the old file is kept)" : "") << "\n";
+    return false;
+  } catch (...) {
+    bar.end();
+    throw;
+  }
+  bar.end();
+  return true;
 }
 
 }  // namespace hfx::cli

@@ -39,6 +39,15 @@ std::vector<double> mesh_fixed_coordinates(const Args& args, const ObjectInfo& i
 // --threads N (0: all cores).
 int mesh_threads(const Args& args);
 
+// --quiet and --progress (the progress bar, cli/progress.h).
+std::vector<OptionSpec> progress_options();
+
+// Runs `operation` with a progress bar for `output` (progress_mode(args)) and SIGINT/SIGTERM
+// as its cancel flag (`progress` is the request's, filled here). Returns false when it was
+// cancelled, after printing "hfx COMMAND: cancelled; OUTPUT was not written ...".
+bool run_cancellable(const Args& args, const char* command, const std::string& output, hfx::Progress& progress,
+                     const std::function<void()>& operation);
+
 // The operations' notices on stderr: "hfx: <bounds>", "hfx: note: ...", "hfx: warning: ...".
 void print_mesh_notice(hfx::mesh::Notice kind, const std::string& text);
 

@@ -85,4 +85,26 @@ ls "$T/s" | grep -q tmp && fail "SIGTERM: a temporary file was left"
 [ -f "$T/s/m.0001.vdb" ] || fail "SIGTERM: frame 1 is gone"
 [ -f "$T/s/m.0200.vdb" ] && fail "SIGTERM: the last frame was written"
 
+# hfx mesh and hfx paint: the bar with --progress, and SIGINT keeps the old file.
+run "$HFX" mesh "$FIG8" -o "$T/m.ply" --res 48 --progress
+expect 0 "mesh --progress"
+tr '\r' '\n' <"$T/err" | grep -qE '^hfx mesh .*m\.ply: (sampling|polygonising) +\[' || fail "mesh --progress: no line"
+run "$HFX" paint "$T/m.ply" "$FIG8" -o "$T/p.ply" --progress
+expect 0 "paint --progress"
+tr '\r' '\n' <"$T/err" | grep -qE '^hfx paint .*p\.ply: painting +\[' || fail "paint --progress: no line"
+mkdir -p "$T/mc"
+echo "the old mesh" >"$T/mc/out.ply"
+cp "$T/mc/out.ply" "$T/mc/old"
+"$HFX" mesh "$FIG8" -o "$T/mc/out.ply" --res 1000 --progress 2>"$T/mc.err" &
+pid=$!
+wait_for "$T/mc.err" "sampling" || fail "mesh SIGINT: never started"
+kill -INT "$pid"
+wait "$pid"
+rc=$?
+[ "$rc" = 130 ] || { fail "mesh SIGINT: exit $rc, expected 130"; tr '\r' '\n' <"$T/mc.err" | tail -5; }
+grep -q "^hfx mesh: cancelled; $T/mc/out.ply was not written (the old file is kept)$" "$T/mc.err" ||
+  { fail "mesh SIGINT: no cancelled line"; tr '\r' '\n' <"$T/mc.err" | tail -3; }
+cmp -s "$T/mc/out.ply" "$T/mc/old" || fail "mesh SIGINT: the old file changed"
+ls "$T/mc" | grep -q tmp && fail "mesh SIGINT: a temporary file was left"
+
 finish
