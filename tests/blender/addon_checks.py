@@ -306,6 +306,23 @@ def a_cancelled_bake_keeps_the_last_one():
 
 
 @check
+def the_interface_bakes_a_preview_then_the_full_resolution_on_a_thread():
+    empty_scene()
+    obj = import_ball('SURFACE', resolution=40)
+    from hfx_blender import engine
+    obj.hfx.preview_resolution = 12
+    obj.hfx.a[0].value = 0.25  # background mode bakes at once; the interface's Job is run here
+    job = engine.Job(obj)
+    assert [r.resolution for r in job.requests] == [12, 40]
+    job.thread.start()
+    job.thread.join(60)
+    assert job.done and job.error is None, job.error
+    job.apply()
+    assert obj.hfx.status == 'baked at 40', obj.hfx.status
+    assert abs(max(v.co.length for v in obj.data.vertices) - 0.85) < 5e-3
+
+
+@check
 def opening_an_hfx_vdb_bake_sets_up_its_material():
     empty_scene()
     path = os.path.join(WORK, 'cli_ball.vdb')

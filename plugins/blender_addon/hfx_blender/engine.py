@@ -115,7 +115,6 @@ class Request:
         self.box = None if s.auto_bounds else tuple(s.box_min) + tuple(s.box_max)
         sd = self.info.s_dim
         self.color = [c - 1 for c in s.color_attrs] if s.use_color and sd >= 3 and max(s.color_attrs) <= sd else None
-        self.density = s.density_attr - 1 if 0 < s.density_attr <= sd else None
         self.colorspace = s.colorspace or None
         self.ocio_config = prefs.ocio_config()
         self.threads = prefs.threads()
@@ -123,7 +122,7 @@ class Request:
 
     def key(self):
         blob = json.dumps([hashlib.sha1(self.text.encode()).hexdigest(), self.info.name, self.a, self.at, self.output,
-                           self.resolution, self.box, self.color, self.density, self.colorspace, self.ocio_config,
+                           self.resolution, self.box, self.color, self.colorspace, self.ocio_config,
                            hfx.__version__])
         return hashlib.sha1(blob.encode()).hexdigest()[:20]
 

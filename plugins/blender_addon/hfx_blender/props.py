@@ -44,8 +44,6 @@ class HFX_ObjectSettings(bpy.types.PropertyGroup):
                                               description="The quick bake shown first while editing")
     use_color: bpy.props.BoolProperty(name="Colour", default=True, update=_changed)
     color_attrs: bpy.props.IntVectorProperty(name="Colour s[]", size=3, default=(1, 2, 3), min=1, update=_changed)
-    density_attr: bpy.props.IntProperty(name="Density s[]", default=0, min=0, update=_changed,
-                                        description="s[] scaling the density (0: the fog volume of F alone)")
     colorspace: bpy.props.StringProperty(name="Colour Space", default="", update=_changed,
                                          description="The space the model's colours are authored in (empty: its "
                                                      "'-- colorspace:' line, else sRGB)")

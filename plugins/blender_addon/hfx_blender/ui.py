@@ -53,8 +53,6 @@ class HFX_PT_object(bpy.types.Panel):
         row.prop(s, "use_color")
         if s.use_color:
             row.prop(s, "color_attrs", text="")
-        if s.output == 'VOLUME':
-            layout.prop(s, "density_attr")
         layout.prop(s, "colorspace")
         row = layout.row()
         row.operator("object.hyperfun_rebake", icon='FILE_REFRESH')
