@@ -1,11 +1,16 @@
-/* The hfx C API: parse HyperFun models and evaluate their objects.
+/* The hfx C API (libhfx.so): parse HyperFun models, evaluate their objects, and every host
+ * operation of the hfx command — bounds, slices, OpenVDB bakes, meshes, painting, POV-Ray
+ * includes (see "host operations" below) — with progress reports and cancellation.
  *
- * Plain C (C99), usable from ctypes. No exception crosses it; every function is safe to
- * call with NULL handles (it then returns 0, NULL or -1). Strings returned by the API are
- * owned by the handle they come from and live until it is freed.
+ * Plain C (C99), usable from ctypes (python/hfx is a package over it). No exception crosses
+ * it; every function is safe to call with NULL handles (it then returns 0, NULL, -1 or
+ * HFX_INVALID). Strings returned by the API are owned by the handle they come from and live
+ * until it is freed.
  *
  * Threads: a program handle is immutable once made and may be shared; an evaluator may be
- * used by several threads at once (hfx_eval and hfx_eval_batch are thread-safe). */
+ * used by several threads at once (hfx_eval, hfx_eval_batch and the host operations are
+ * thread-safe). Host operations run on thread pools of their own (hfx_run.threads), so the
+ * caller's other threads are not limited. */
 #ifndef HFX_HFX_H
 #define HFX_HFX_H
 
