@@ -83,7 +83,5 @@ std::shared_ptr<const Tape> compile_object(const Model& model, int object, const
 Region resolve_region_or_fail(const std::shared_ptr<const Tape>& tape, const RegionRequest& request,
                               int unbounded_code = kExitModel);
 
-// "Division by zero at model.hf:3:7"
-std::string runtime_error_text(const Tape& tape, const std::string& message, SourceLoc loc);
 
 }  // namespace hfx::cli

@@ -84,7 +84,5 @@ class RunProgress {
   int threads_ = 0;
 };
 
-// "message at model.hf:3:7" for a runtime error of the tape.
-std::string runtime_error_text(const hfx::Tape& tape, const std::string& message, hfx::SourceLoc loc);
 
 }  // namespace hfx::capi

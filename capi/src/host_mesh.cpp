@@ -166,7 +166,7 @@ static int paint(hfx_evaluator* e, hfx::mesh::PaintJob& job, const hfx_paint_opt
   *out = hfx::mesh::paint(std::move(job));
   if (errors) *errors = out->paint.errors;
   if (out->paint.errors)
-    rp.fail(HFX_OK, hfx::mesh::runtime_error_text(*e->tape, out->paint.first_error, out->paint.first_error_loc));
+    rp.fail(HFX_OK, hfx::runtime_error_text(*e->tape, out->paint.first_error, out->paint.first_error_loc));
   return HFX_OK;
 }
 

@@ -53,20 +53,6 @@ int RunProgress::fail_current() const {
   }
 }
 
-std::string runtime_error_text(const hfx::Tape& tape, const std::string& message, hfx::SourceLoc loc) {
-  std::string s = message.empty() ? "runtime error" : message;
-  if (loc.line > 0) {
-    s += " at ";
-    s += tape.source_name;
-    s += ':';
-    s += std::to_string(loc.line);
-    if (loc.col > 0) {
-      s += ':';
-      s += std::to_string(loc.col);
-    }
-  }
-  return s;
-}
 
 namespace {
 
@@ -174,7 +160,7 @@ int hfx_slice(hfx_evaluator* e, const hfx_slice_options* options, float* f, floa
     if (s) std::copy(out.s.begin(), out.s.end(), s);
     if (errors) std::copy(out.error.begin(), out.error.end(), errors);
     if (error_count) *error_count = out.stats.errors;
-    rp.fail(HFX_OK, out.stats.errors ? hfx::capi::runtime_error_text(*e->tape, out.first_error, out.first_error_loc)
+    rp.fail(HFX_OK, out.stats.errors ? hfx::runtime_error_text(*e->tape, out.first_error, out.first_error_loc)
                                      : std::string());
     rp.progress()(1, "sampling");
     return HFX_OK;

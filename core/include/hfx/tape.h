@@ -66,4 +66,8 @@ struct Tape {
 // A text listing of the tape, one instruction a line (for `hfx info --tape` and tests).
 std::string disassemble(const Tape& tape);
 
+// A runtime error of the tape for users, with its place in the model:
+// "Division by zero at model.hf:3:7" ("runtime error" when the message is empty).
+std::string runtime_error_text(const Tape& tape, const std::string& message, SourceLoc loc);
+
 }  // namespace hfx

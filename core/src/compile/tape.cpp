@@ -73,4 +73,20 @@ std::string disassemble(const Tape& t) {
   return out;
 }
 
+std::string runtime_error_text(const Tape& tape, const std::string& message, SourceLoc loc) {
+  std::string s = message.empty() ? "runtime error" : message;
+  if (loc.line > 0) {
+    // Appends one piece at a time (GCC 12 gives a false -Wrestrict on "lit" + string).
+    s += " at ";
+    s += tape.source_name;
+    s += ':';
+    s += std::to_string(loc.line);
+    if (loc.col > 0) {
+      s += ':';
+      s += std::to_string(loc.col);
+    }
+  }
+  return s;
+}
+
 }  // namespace hfx

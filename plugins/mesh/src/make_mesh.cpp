@@ -249,19 +249,5 @@ PaintOutput paint(PaintJob job) {
   return out;
 }
 
-std::string runtime_error_text(const Tape& tape, const std::string& message, SourceLoc loc) {
-  std::string s = message.empty() ? "runtime error" : message;
-  if (loc.line > 0) {
-    s += " at ";
-    s += tape.source_name;
-    s += ':';
-    s += std::to_string(loc.line);
-    if (loc.col > 0) {
-      s += ':';
-      s += std::to_string(loc.col);
-    }
-  }
-  return s;
-}
 
 }  // namespace hfx::mesh

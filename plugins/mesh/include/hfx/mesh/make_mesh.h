@@ -157,7 +157,5 @@ struct PaintOutput {
 // map, x_dim < 3, an OBJ output with opacity), hfx::Cancelled.
 PaintOutput paint(PaintJob job);
 
-// "Division by zero at model.hf:3:7": a runtime error with the tape's source and location.
-std::string runtime_error_text(const Tape& tape, const std::string& message, SourceLoc loc);
 
 }  // namespace hfx::mesh
