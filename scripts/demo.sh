@@ -39,5 +39,14 @@ cp examples/povray/drilled_block.pov out/
 (cd out && povray +W160 +H120 -D +A0.3 +Odrilled_block.png drilled_block.pov 2>drilled_block.povray.log) ||
   { tail -5 out/drilled_block.povray.log; exit 1; }
 
+echo "== blender: the add-on imports examples/paper_fig8_textured_union.hf as a textured surface -> out/fig8_blender.png"
+# A private Blender user folder: the add-on is installed there, not in the user's own.
+bl=$(mktemp -d "${TMPDIR:-/tmp}/hfx-demo-blender.XXXXXX")
+BLENDER_USER_CONFIG=$bl/config BLENDER_USER_SCRIPTS=$bl/scripts blender -b --factory-startup --python-exit-code 1 \
+  --python scripts/blender_demo.py -- "$PWD/build/hfx_blender.zip" "$PWD/examples/paper_fig8_textured_union.hf" \
+  "$PWD/out/fig8_blender.png" >out/fig8_blender.log 2>&1 || { tail -20 out/fig8_blender.log; rm -rf "$bl"; exit 1; }
+rm -rf "$bl"
+grep '^blender_demo:' out/fig8_blender.log
+
 echo "== done: see out/"
 ls -l out/
