@@ -293,7 +293,9 @@ IncludeReport write_include(const std::shared_ptr<const Tape>& tape, const Inclu
             "      #local _C = _C + 1;\n    #end\n    #local _R = _R + 1;\n  #end\n  }\n#end\n";
   }
   (void)xd;
-  o.progress.check();
+  // df3 mode has written its files already (after its last cancel check): the include
+  // follows them whatever, so a cancel never leaves new df3 files under an old include.
+  if (o.mode == Mode::Sdl) o.progress.check();
   o.progress(0.95, "writing");
   write_file_atomic(o.path, text);
   o.progress(1, "writing");
