@@ -267,6 +267,18 @@ def a_time_dependent_model_follows_the_timeline():
 
 
 @check
+def a_six_dimensional_model_takes_its_extra_coordinates_as_properties():
+    empty_scene()
+    bpy.ops.import_scene.hyperfun(filepath=os.path.join(EX, 'paper_fig7_star6d.hf'), output='SURFACE',
+                                  resolution=24)
+    obj = bpy.context.view_layer.objects.active
+    assert len(obj.hfx.extra) == 2, len(obj.hfx.extra)  # x[5], x[6]
+    key = obj.hfx.baked_key
+    obj.hfx.extra[0].value = 0.9
+    assert obj.hfx.baked_key != key
+
+
+@check
 def texturing_the_monkey_matches_hfx_eval_at_its_vertices():
     empty_scene()
     bpy.ops.mesh.primitive_monkey_add(size=1.0)
