@@ -1,6 +1,8 @@
 // The 3-D box sampler against brute force (the scalar evaluator at every grid point), and
 // its block contract: every point in exactly one block, culled blocks really uniform.
+#include <array>
 #include <atomic>
+#include <map>
 #include <filesystem>
 #include <mutex>
 
@@ -378,4 +380,52 @@ TEST(BoxSampler, CancelFlagThrowsCancelled) {
   EXPECT_THROW(find_bounds(tape, br), Cancelled);
   stop = false;
   EXPECT_EQ(find_bounds(tape, br).status, Bounds::Found);
+}
+
+// A region of the grid gives exactly the whole grid's blocks that meet it (same culling,
+// same values), and no other: the contract hfx vdb's tiles rest on.
+TEST(BoxSampler, RegionGivesTheWholeGridsBlocks) {
+  auto tape = tape_of(
+      "my_model(x[3], a[1]) { sp = 1 - x[1]^2 - x[2]^2 - x[3]^2;"
+      " my_model = (sp & (0.7 - x[3])) | (0.04 - (x[1] - 1)^2 - x[2]^2 - x[3]^2); }");
+  ASSERT_TRUE(tape);
+  BoxRequest whole = BoxRequest::cube(-1.25, 1.25, 75);
+  whole.threads = 2;
+  whole.margin = 3;
+  whole.apron = 1;
+  using Key = std::array<int, 7>;
+  auto run = [&](const BoxRequest& r) {
+    std::map<Key, std::vector<float>> blocks;
+    std::mutex m;
+    sample_box(tape, r, [&](const BoxBlock& b) {
+      std::lock_guard<std::mutex> lock(m);
+      std::vector<float> v;
+      if (b.kind == BoxBlockKind::Evaluated) {
+        const size_t n = size_t(b.ni + 2 * b.apron) * (b.nj + 2 * b.apron) * (b.nk + 2 * b.apron);
+        v.assign(b.f, b.f + n);
+      } else {
+        v.push_back(b.value);
+      }
+      blocks[{b.i0, b.j0, b.k0, b.ni, b.nj, b.nk, int(b.kind)}] = v;
+    });
+    return blocks;
+  };
+  const auto all = run(whole);
+  BoxRequest part = whole;
+  const int lo[3] = {16, 8, 40}, hi[3] = {48, 75, 64};
+  for (int a = 0; a < 3; ++a) part.region_lo[a] = lo[a], part.region_hi[a] = hi[a];
+  const auto some = run(part);
+  size_t meeting = 0;
+  for (const auto& [key, values] : all) {
+    bool meets = true;
+    for (int a = 0; a < 3; ++a) meets = meets && key[a] < hi[a] && key[a] + key[3 + a] > lo[a];
+    if (!meets) continue;
+    ++meeting;
+    auto it = some.find(key);
+    ASSERT_NE(it, some.end()) << key[0] << "," << key[1] << "," << key[2];
+    EXPECT_EQ(it->second, values);
+  }
+  EXPECT_EQ(some.size(), meeting);
+  EXPECT_GT(meeting, 10u);
+  EXPECT_LT(meeting, all.size());
 }

@@ -72,6 +72,13 @@ struct BoxRequest {
   // Blocks are culled only where the interval proves |F| > band (F < -band or F > band), so
   // every point with |F| <= band is evaluated (POV-Ray's clamped isosurface function).
   double band = 0;
+  // Only the octree nodes that meet the index range [region_lo, region_hi) (per axis i, j, k)
+  // are visited; the rest of the grid gives no blocks. The octree, its culling and its pruned
+  // tapes stay the whole grid's, so every block reported is exactly the whole grid's block
+  // (hfx vdb's tiles). A culled block may reach beyond the range; evaluated blocks are whole
+  // leaves. Default: the whole grid.
+  int region_lo[3] = {0, 0, 0};
+  int region_hi[3] = {INT32_MAX, INT32_MAX, INT32_MAX};
 
   // n points per axis with the corners of the grid at lo and hi (h = (hi - lo) / (n - 1)).
   static BoxRequest cube(double lo, double hi, int n);

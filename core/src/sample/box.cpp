@@ -88,6 +88,8 @@ struct Job {
     const Tape& root = *tape;
     int hi[3];
     for (int a = 0; a < 3; ++a) hi[a] = std::min(lo[a] + size, n[a]);
+    for (int a = 0; a < 3; ++a)
+      if (hi[a] <= req.region_lo[a] || lo[a] >= req.region_hi[a]) return;  // outside the region asked for
     w.box.resize(root.x_dim);
     for (int c = 0; c < root.x_dim; ++c) w.box[c] = {fixed(c), fixed(c)};
     for (int a = 0; a < 3; ++a) w.box[req.axis[a]] = {coord(a, lo[a] - margin), coord(a, hi[a] - 1 + margin)};
