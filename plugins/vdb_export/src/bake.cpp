@@ -3,7 +3,7 @@
 #include "hfx/vdb/bake.h"
 
 #include <openvdb/io/File.h>
-#include <openvdb/tools/LevelSetUtil.h>
+#include <openvdb/tools/Prune.h>
 #include <openvdb/tree/LeafManager.h>
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -39,6 +39,10 @@ constexpr double kGeometryShare = 0.7, kAttributeShare = 0.25;
 // surface point below them, this deep: models often give attributes only where F > 0, and
 // a value taken just at F = 0 would flicker between the colour and 0.
 constexpr double kInsideDepth = 0.5;
+
+// A tile's halo, in voxels: what the attribute pass reads beyond a leaf (the level set's
+// central differences). See bake_in_arena.
+constexpr int kTileHalo = 1;
 
 // The request's Progress seen from the phases: fractions made non-decreasing and reported one
 // call at a time (the sampler's threads finish blocks in any order); a report from a worker
@@ -102,6 +106,11 @@ void check_request(const Tape& tape, const BakeRequest& req, const std::string& 
   }
   if (colors > 1) throw BakeError("more than one colour grid; map s[] to 'color' once");
   if (!(req.half_width >= 1 && req.half_width <= 100)) throw BakeError("the narrow band's half width must be 1..100 voxels");
+  if (req.tile && req.eikonal)
+    throw BakeError("an Eikonal bake cannot be tiled (fast sweeping is not local to a tile)", BakeError::BadRequest);
+  if (req.tile && (req.tile->count < 1 || req.tile->index < 1 || req.tile->index > req.tile->count))
+    throw BakeError("tile " + std::to_string(req.tile->index) + "/" + std::to_string(req.tile->count) +
+                    " does not exist", BakeError::BadRequest);
 }
 
 // The attribute grids: every active voxel of the band gets the attributes of its own point
@@ -116,7 +125,8 @@ struct AttributeGrids {
 
 AttributeGrids bake_attributes(const std::shared_ptr<const Tape>& tape, const BakeRequest& req,
                                const openvdb::FloatGrid& surface, const hfx::color::Converter* to_target,
-                               const std::function<void(double)>& progress, const std::atomic<bool>* cancel) {
+                               const std::function<void(double)>& progress, const std::atomic<bool>* cancel,
+                               const openvdb::CoordBBox* owned) {
   AttributeGrids out;
   // Every attribute any map wants, evaluated once per point.
   std::vector<int> wanted;
@@ -162,6 +172,8 @@ AttributeGrids bake_attributes(const std::shared_ptr<const Tape>& tape, const Ba
       // One leaf is at most 512 points: checked this often, a cancel stops the pass at once.
       if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
       const openvdb::FloatTree::LeafNodeType& leaf = leaves.leaf(li);
+      // A tile's halo leaves are clipped off before writing: no attributes for them.
+      if (owned && !owned->isInside(leaf.origin())) continue;
       w.xyz.clear();
       w.offsets.clear();
       double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
@@ -222,6 +234,39 @@ AttributeGrids bake_attributes(const std::shared_ptr<const Tape>& tape, const Ba
   return out;
 }
 
+// The fog volume of a level set: 0 outside (inactive), -d / half width inside (active), 1
+// in the inside tiles (active); the arithmetic of openvdb::tools::sdfToFogVolume, but its
+// ramp is always the band's half width: sdfToFogVolume ramps down to the grid's lowest
+// value, which is -half width wherever the object is thicker than the band but depends on
+// the whole grid, so that a tile of a bake (TileSpec) would get another ramp.
+openvdb::FloatGrid::Ptr fog_volume(const openvdb::FloatGrid& surface) {
+  openvdb::FloatGrid::Ptr fog = surface.deepCopy();
+  openvdb::FloatTree& tree = fog->tree();
+  const float cutoff = -std::fabs(surface.background());
+  const float weight = 1.0f / cutoff;
+  openvdb::tree::LeafManager<openvdb::FloatTree> leaves(tree);
+  leaves.foreach([weight](openvdb::FloatTree::LeafNodeType& leaf, size_t) {
+    leaf.setValuesOff();
+    float* v = leaf.buffer().data();
+    for (openvdb::Index i = 0; i < openvdb::FloatTree::LeafNodeType::SIZE; ++i) {
+      v[i] = v[i] > 0.0f ? 0.0f : v[i] * weight;
+      if (v[i] > 0.0f) leaf.setValueOn(i);
+    }
+  });
+  openvdb::FloatTree::ValueAllIter it = tree.beginValueAll();
+  it.setMaxDepth(openvdb::FloatTree::ValueAllIter::LEAF_DEPTH - 1);  // the tiles
+  for (; it; ++it) {
+    if (!it.isTileValue()) continue;
+    const bool inside = *it < 0.0f;
+    it.setValue(inside ? 1.0f : 0.0f);
+    it.setActiveState(inside);
+  }
+  // Every +width value (voxels and tiles) is 0 now: the background too.
+  tree.root().setBackground(0.0f, /*updateChildNodes=*/false);
+  openvdb::tools::prune(tree);
+  return fog;
+}
+
 template <class GridT>
 void describe(GridT& grid, const BakeRequest& req) {
   for (const auto& [key, value] : req.metadata) grid.insertMeta(key, openvdb::StringMetadata(value));
@@ -244,6 +289,24 @@ BakeStats bake_in_arena(const std::shared_ptr<const Tape>& tape, const BakeReque
   progress(0, "sampling", true);
   BoxRequest box = req.box;
   box.cancel = req.progress.cancel;
+  // A tile: the sampler visits the owned range and its halo only (the whole grid's octree, so
+  // every block is the one-piece bake's block). The level set's leaves need no halo (each is
+  // made from its own block and that block's sampled apron); the attribute extension reads the
+  // level set one voxel beyond a leaf (central differences), so the halo is kTileHalo voxels,
+  // which the sampler rounds up to the whole leaves around the range.
+  std::optional<openvdb::CoordBBox> owned;
+  if (req.tile) {
+    const TileSpec& t = *req.tile;
+    const int n[3] = {box.nx, box.ny, box.nz};
+    for (int a = 0; a < 3; ++a) {
+      if (t.lo[a] < 0 || t.hi[a] < t.lo[a] || t.hi[a] >= n[a])
+        throw BakeError("tile " + std::to_string(t.index) + "/" + std::to_string(t.count) +
+                        ": its owned range is not inside the grid", BakeError::BadRequest);
+      box.region_lo[a] = std::max(0, t.lo[a] - kTileHalo);
+      box.region_hi[a] = std::min(n[a], t.hi[a] + 1 + kTileHalo);
+    }
+    owned = openvdb::CoordBBox(openvdb::Coord(t.lo[0], t.lo[1], t.lo[2]), openvdb::Coord(t.hi[0], t.hi[1], t.hi[2]));
+  }
 
   BakeStats stats;
   openvdb::GridPtrVec grids;
@@ -280,7 +343,8 @@ BakeStats bake_in_arena(const std::shared_ptr<const Tape>& tape, const BakeReque
   if (!req.maps.empty()) {
     AttributeGrids attrs =
         bake_attributes(tape, req, *surface, to_target ? &*to_target : nullptr,
-                        progress.phase(kGeometryShare, kAttributeShare, "attributes"), req.progress.cancel);
+                        progress.phase(kGeometryShare, kAttributeShare, "attributes"), req.progress.cancel,
+                        owned ? &*owned : nullptr);
     stats.attribute_points = attrs.points;
     stats.attribute_errors = attrs.errors;
     for (size_t mi = 0; mi < req.maps.size(); ++mi) {
@@ -307,10 +371,15 @@ BakeStats bake_in_arena(const std::shared_ptr<const Tape>& tape, const BakeReque
   }
   stats.attribute_ms = ms_since(t_attr);
   progress.check();
+  if (owned) {
+    // Only the voxels the tile owns are written: the halo goes (it becomes background).
+    surface->clip(*owned);
+    for (auto& g : grids) g->clip(*owned);
+    stats.surface_voxels = static_cast<long>(surface->activeVoxelCount());
+    for (GridSummary& g : stats.grids) g.active_voxels = long(surface->activeVoxelCount());
+  }
   if (req.density) {
-    // The fog volume: 0 outside, a ramp across the inner half of the band, 1 inside.
-    openvdb::FloatGrid::Ptr fog = surface->deepCopy();
-    openvdb::tools::sdfToFogVolume(*fog);
+    openvdb::FloatGrid::Ptr fog = fog_volume(*surface);
     fog->setName("density");
     fog->setGridClass(openvdb::GRID_FOG_VOLUME);
     fog->setTransform(xform);
@@ -330,6 +399,18 @@ BakeStats bake_in_arena(const std::shared_ptr<const Tape>& tape, const BakeReque
   openvdb::MetaMap file_meta;
   for (const auto& [key, value] : req.metadata) file_meta.insertMeta(key, openvdb::StringMetadata(value));
   file_meta.insertMeta("hfx_version", openvdb::StringMetadata(HFX_VERSION_STRING));
+  if (req.tile) {
+    // The tile keys (the file's only): which tile, what it owns, of which grid (merge.h).
+    const TileSpec& t = *req.tile;
+    auto triple = [](int a, int b, int c) {
+      return std::to_string(a) + "," + std::to_string(b) + "," + std::to_string(c);
+    };
+    file_meta.insertMeta("hfx_tile", openvdb::StringMetadata(std::to_string(t.index) + "/" + std::to_string(t.count)));
+    file_meta.insertMeta("hfx_tile_owned", openvdb::StringMetadata(triple(t.lo[0], t.lo[1], t.lo[2]) + "," +
+                                                                   triple(t.hi[0], t.hi[1], t.hi[2])));
+    file_meta.insertMeta("hfx_tile_grid", openvdb::StringMetadata(triple(req.box.nx, req.box.ny, req.box.nz)));
+    file_meta.insertMeta("hfx_tile_alignment", openvdb::StringMetadata(std::to_string(t.alignment)));
+  }
   for (auto& g : grids) g->insertMeta("hfx_version", openvdb::StringMetadata(HFX_VERSION_STRING));
   try {
     AtomicFile out(path);

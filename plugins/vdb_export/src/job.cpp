@@ -9,9 +9,11 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <optional>
 
 #include "hfx/color.h"
 #include "hfx/compile.h"
+#include "hfx/version.h"
 
 namespace hfx::vdb {
 namespace {
@@ -59,7 +61,115 @@ std::shared_ptr<const Program> load(const BakeJob& job) {
   return program;
 }
 
+// The bisection of tile_box in units of the alignment: the box [lo, hi) of units cut into
+// `count` tiles; `index` 1-based. Returns false when some tile would be empty.
+bool split_units(int lo[3], int hi[3], int count, int index) {
+  if (count == 1) return true;
+  int axis = 0;
+  for (int a = 1; a < 3; ++a)
+    if (hi[a] - lo[a] > hi[axis] - lo[axis]) axis = a;
+  const int len = hi[axis] - lo[axis];
+  if (len < 2) return false;
+  const int first = count / 2, second = count - first;
+  int cut = lo[axis] + int(std::lround(double(len) * first / count));
+  cut = std::clamp(cut, lo[axis] + 1, hi[axis] - 1);
+  // Every tile must get at least one unit: check both halves when looking for feasibility.
+  int l2[3] = {lo[0], lo[1], lo[2]}, h2[3] = {hi[0], hi[1], hi[2]};
+  h2[axis] = cut;
+  int l3[3] = {lo[0], lo[1], lo[2]}, h3[3] = {hi[0], hi[1], hi[2]};
+  l3[axis] = cut;
+  if (index == 0) return split_units(l2, h2, first, 0) && split_units(l3, h3, second, 0);
+  if (index <= first) {
+    std::copy(l2, l2 + 3, lo), std::copy(h2, h2 + 3, hi);
+    return split_units(lo, hi, first, index);
+  }
+  std::copy(l3, l3 + 3, lo), std::copy(h3, h3 + 3, hi);
+  return split_units(lo, hi, second, index - first);
+}
+
+void hash_bytes(uint64_t& h, const std::string& text) {
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  h ^= 0xff;  // a separator, so that ("ab", "c") and ("a", "bc") differ
+  h *= 1099511628211ull;
+}
+
 }  // namespace
+
+TileSpec tile_box(const int n[3], int index, int count) {
+  if (count < 1 || count > kMaxTiles)
+    throw bad("--tile: " + std::to_string(count) + " tiles; give 1.." + std::to_string(kMaxTiles));
+  if (index < 1 || index > count)
+    throw bad("--tile: tile " + std::to_string(index) + " of " + std::to_string(count) + " does not exist; give i/N with 1 <= i <= N");
+  for (int u = 128; u >= 8; u /= 2) {
+    int lo[3] = {0, 0, 0}, hi[3];
+    for (int a = 0; a < 3; ++a) hi[a] = (std::max(n[a], 1) + u - 1) / u;
+    int flo[3] = {0, 0, 0}, fhi[3] = {hi[0], hi[1], hi[2]};
+    if (!split_units(flo, fhi, count, 0)) continue;
+    split_units(lo, hi, count, index);
+    TileSpec t;
+    t.index = index;
+    t.count = count;
+    t.alignment = u;
+    for (int a = 0; a < 3; ++a) {
+      t.lo[a] = lo[a] * u;
+      t.hi[a] = std::min(hi[a] * u, std::max(n[a], 1)) - 1;
+    }
+    return t;
+  }
+  throw bad("--tile: the grid of " + std::to_string(n[0]) + "x" + std::to_string(n[1]) + "x" + std::to_string(n[2]) +
+            " points is too small for " + std::to_string(count) +
+            " tiles of whole 8^3 leaves; use fewer tiles or a finer grid");
+}
+
+std::string tile_path(const std::string& path, int index, int count) {
+  std::string num = std::to_string(index), total = std::to_string(count);
+  if (num.size() < total.size()) num.insert(0, total.size() - num.size(), '0');
+  const std::string suffix = ".tile" + num + "of" + total;
+  size_t slash = path.find_last_of('/');
+  size_t dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path + suffix;
+  return path.substr(0, dot) + suffix + path.substr(dot);
+}
+
+std::string bake_id(const std::string& model_text, const BakeRequest& r) {
+  uint64_t h = 14695981039346656037ull;
+  char buf[64];
+  auto num = [&](double v) {
+    std::snprintf(buf, sizeof buf, "%.17g", v);
+    hash_bytes(h, buf);
+  };
+  hash_bytes(h, "hfx-bake-1");
+  hash_bytes(h, HFX_VERSION_STRING);
+  hash_bytes(h, model_text);
+  const BoxRequest& b = r.box;
+  for (double v : {double(b.nx), double(b.ny), double(b.nz), b.x0, b.y0, b.z0, b.h}) num(v);
+  for (int a = 0; a < 3; ++a) num(b.axis[a]);
+  hash_bytes(h, "at");
+  for (double v : b.at) num(v);
+  hash_bytes(h, "s_in");
+  for (double v : b.s_in) num(v);
+  hash_bytes(h, std::string(r.surface ? "S" : "-") + (r.density ? "D" : "-") + (r.half ? "H" : "-") +
+                    (r.eikonal ? "E" : "-"));
+  for (const GridMap& m : r.maps) {
+    hash_bytes(h, m.name);
+    for (int s : m.s) num(s);
+  }
+  hash_bytes(h, r.color_name);
+  hash_bytes(h, r.color_from);
+  hash_bytes(h, r.color_to);
+  hash_bytes(h, r.ocio_config);
+  num(r.half_width);
+  for (const auto& [key, value] : r.metadata) {
+    if (key == "hfx_bake_id") continue;
+    hash_bytes(h, key);
+    hash_bytes(h, value);
+  }
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
 
 std::string frame_path(const std::string& path, int frame) {
   size_t hash = path.find('#');
@@ -95,6 +205,13 @@ BakeJobResult bake(const BakeJob& job) {
   if (job.band < 1 || job.band > 100) throw bad("--band: '" + std::to_string(job.band) + "' must be a whole number in 1..100");
   if (job.color_name.empty() || job.color_name == "surface" || job.color_name == "density")
     throw bad("--color-name: '" + job.color_name + "' cannot name the colour grid (e.g. color or Cd)");
+  if (job.tile && job.eikonal)
+    throw bad("--tile: an --eikonal bake cannot be tiled (fast sweeping is not local to a tile); bake it in one "
+              "piece or without --eikonal");
+  if (job.tile && (job.tile->count < 1 || job.tile->count > kMaxTiles || job.tile->index < 1 ||
+                   job.tile->index > job.tile->count))
+    throw bad("--tile: '" + std::to_string(job.tile->index) + "/" + std::to_string(job.tile->count) +
+              "' must be i/N with 1 <= i <= N <= " + std::to_string(kMaxTiles));
   if (job.frames && (job.frames->first < 0 || job.frames->last < job.frames->first))
     throw bad("--frames: '" + std::to_string(job.frames->first) + ":" + std::to_string(job.frames->last) +
               "' must be whole frame numbers F0:F1 with 0 <= F0 <= F1");
@@ -289,6 +406,13 @@ BakeJobResult bake(const BakeJob& job) {
   std::snprintf(geometry, sizeof geometry, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", region.lo[0], region.lo[1],
                 region.lo[2], region.hi[0], region.hi[1], region.hi[2]);
   const std::string model_name = job.model_path.empty() ? tape->source_name : job.model_path;
+  // The model's text for the bake id: the program's source, else the compiled tape's listing.
+  const std::string model_text = program ? program->source().text() : disassemble(*tape);
+  std::optional<TileSpec> tile;
+  if (job.tile) {
+    const int n[3] = {box.nx, box.ny, box.nz};
+    tile = tile_box(n, job.tile->index, job.tile->count);
+  }
 
   const double share = (1.0 - frames_base) / double(jobs.size());
   for (size_t index = 0; index < jobs.size(); ++index) {
@@ -308,7 +432,8 @@ BakeJobResult bake(const BakeJob& job) {
     req.half = job.half;
     req.half_width = band;
     req.eikonal = job.eikonal;
-    req.allow_empty = job.frames.has_value();
+    req.allow_empty = job.frames.has_value() || tile.has_value();  // a tile may hold no surface
+    req.tile = tile;
     req.metadata = {{"hfx_model", model_name},
                     {"hfx_object", name},
                     {"hfx_a", join_numbers(a_values)},
@@ -325,11 +450,13 @@ BakeJobResult bake(const BakeJob& job) {
       req.metadata.push_back({"hfx_colorspace", color_to_name});
       req.metadata.push_back({"hfx_colorspace_authored", color_from});
     }
+    req.metadata.push_back({"hfx_bake_id", bake_id(model_text, req)});
     req.progress = progress.stage(frames_base + share * double(index), frames_base + share * double(index + 1));
     FrameResult fr;
     fr.frame = frame;
     fr.time = time;
     fr.path = job.frames ? frame_path(job.output, frame) : job.output;
+    if (tile) fr.path = tile_path(fr.path, tile->index, tile->count);
     if (job.on_frame_start) job.on_frame_start(index, jobs.size(), frame, fr.path);
     fr.box = req.box;
     fr.stats = bake_vdb(tape, req, fr.path);

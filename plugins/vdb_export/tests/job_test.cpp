@@ -131,6 +131,7 @@ TEST(BakeJob, EqualsTheCommandLinesBake) {
   req.metadata = {{"hfx_model", "ball.hf"},       {"hfx_object", "my_model"}, {"hfx_a", "1"},
                   {"hfx_units", "model units"},   {"hfx_bbox", geometry},     {"hfx_voxel_size", h},
                   {"hfx_colorspace", "lin_rec709"}, {"hfx_colorspace_authored", "sRGB"}};
+  req.metadata.push_back({"hfx_bake_id", bake_id(program->source().text(), req)});
   bake_vdb(tape, req, dir / "old.vdb");
 
   BakeJob job;

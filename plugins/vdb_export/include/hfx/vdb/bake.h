@@ -10,6 +10,7 @@
 #pragma once
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -38,6 +39,19 @@ struct GridMap {
   std::vector<int> s;
 };
 
+// One region tile of a bake split for a farm (hfx vdb --tile i/N; job.h's tile_box makes
+// them): the voxels it owns, an inclusive index range of the whole grid (BakeRequest::box
+// stays the whole bake's grid). bake_vdb samples the owned range plus a halo (the one voxel
+// the attribute extension's gradients read beyond it, in whole leaves), then clips every
+// grid to the owned range, so each owned voxel is the one-piece bake's voxel exactly; the file
+// gets the tile metadata (hfx_tile, hfx_tile_owned, hfx_tile_grid, hfx_tile_alignment) that
+// merge_tiles (merge.h) reads. A tile without surface is written with empty grids.
+struct TileSpec {
+  int index = 1, count = 1;                  // 1-based: tile `index` of `count`
+  int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};  // the owned index range, inclusive
+  int alignment = 128;                       // the tiles' boundaries are multiples of this
+};
+
 struct BakeRequest {
   BoxRequest box;                 // points, voxel size, axes, fixed coordinates (at), threads
   bool surface = true;            // the level set `surface`
@@ -53,6 +67,8 @@ struct BakeRequest {
   // A box with no surface in it (the object misses it, or fills it) is an error unless this
   // is set (a frame of a sequence where the object is gone): then the grids are empty.
   bool allow_empty = false;
+  // Bake one tile of the grid only (see TileSpec); none: the whole grid. Not with eikonal.
+  std::optional<TileSpec> tile;
   // Extra metadata written on the file and on every grid (e.g. hfx_model, hfx_object, hfx_a).
   std::vector<std::pair<std::string, std::string>> metadata;
   // Fraction done in [0, 1] (never decreasing; one call at a time, from any thread) with the

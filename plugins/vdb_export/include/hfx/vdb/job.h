@@ -48,6 +48,12 @@ struct FrameRange {
   double t0 = 0, t1 = 1;
 };
 
+// One of `count` region tiles of a bake (1-based index), for farms: see tile_box and
+// docs/vdb.md#tiles.
+struct Tile {
+  int index = 1, count = 1;
+};
+
 struct FrameResult {
   int frame = 0;       // the frame number (0 without frames)
   double time = 0;     // x[4] (0 for a 3-D object)
@@ -75,6 +81,9 @@ struct BakeJob {
   // x[4] is the time of `frames` and cannot be fixed with them.
   std::vector<std::pair<int, double>> at;
   std::optional<FrameRange> frames;       // none: one file, `output`
+  // Bake only this tile of the grid (every frame's): a partial file per frame, named by
+  // tile_path, that merge_tiles (merge.h) joins with the others into the one-piece bake.
+  std::optional<Tile> tile;
 
   // The box (x0,y0,z0,x1,y1,z1; grown by band + 1 voxels on every side), else found by
   // interval culling in [-1000, 1000]^3 over every frame. And the spacing: voxel_size in model
@@ -128,5 +137,24 @@ BakeJobResult bake(const BakeJob& job);
 
 // The file of `frame` for the output name `path` (see BakeJob::output).
 std::string frame_path(const std::string& path, int frame);
+
+// Tiles: the grid of n[0] x n[1] x n[2] points cut into `count` boxes by recursive bisection
+// along the longest side (in units of `alignment` voxels), so tiles are near-cubic. The
+// alignment is 128 (OpenVDB's lower internal nodes in the default 5-4-3 tree) when the grid
+// has room for `count` tiles of such nodes, else 64, 32, 16 or 8 (a leaf); a grid too small for
+// `count` leaf-aligned tiles is a BakeError (BadRequest). Tiles are disjoint and cover the
+// grid. `index` is 1-based.
+TileSpec tile_box(const int n[3], int index, int count);
+inline constexpr int kMaxTiles = 4096;
+
+// The file of tile `index` of `count` for the (frame's) file `path`: ".tileIIofNN" before
+// the extension, the index zero-padded to the digits of count (out.0007.vdb, tile 3 of 16 ->
+// out.0007.tile03of16.vdb).
+std::string tile_path(const std::string& path, int index, int count);
+
+// What determines a bake, hashed (64-bit FNV-1a, 16 hex digits): the model text, the object,
+// a[], the grid, the fixed coordinates and frame, every option and the metadata. Every bake
+// file carries it as hfx_bake_id; merge_tiles joins only tiles of one bake id.
+std::string bake_id(const std::string& model_text, const BakeRequest& request);
 
 }  // namespace hfx::vdb
