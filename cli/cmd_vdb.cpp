@@ -88,7 +88,8 @@ std::string cancelled_text(const vdb::BakeJob& job, const std::vector<std::strin
     std::error_code ec;
     return std::filesystem::exists(path, ec) ? " (the old file is kept)" : "";
   };
-  if (!job.frames) return "cancelled; " + job.output + " was not written" + kept(job.output);
+  auto path_of = [&](const std::string& p) { return job.tile ? vdb::tile_path(p, job.tile->index, job.tile->count) : p; };
+  if (!job.frames) return "cancelled; " + path_of(job.output) + " was not written" + kept(path_of(job.output));
   const int first = job.frames->first, last = job.frames->last, next = first + int(written.size());
   std::string s = "cancelled; ";
   if (written.empty()) s += "no frame was written";
@@ -97,7 +98,7 @@ std::string cancelled_text(const vdb::BakeJob& job, const std::vector<std::strin
     s += "frames " + std::to_string(first) + ".." + std::to_string(next - 1) + " were written (" + written.front() +
          " .. " + written.back() + ")";
   if (next <= last) {
-    const std::string path = vdb::frame_path(job.output, next);
+    const std::string path = path_of(vdb::frame_path(job.output, next));
     s += next == last ? "; frame " + std::to_string(next) + " was not" : "; frames " + std::to_string(next) + ".." + std::to_string(last) + " were not";
     s += " (" + path + " not written" + kept(path) + ")";
   }
@@ -108,7 +109,7 @@ int run_vdb(const std::vector<std::string>& words) {
   Args args("vdb", words,
             {{"-o", true, "--output"}, {"--object"}, {"--a"}, {"--bbox"}, {"--voxel-size"}, {"--res"}, {"--grids"},
              {"--map"}, {"--color-name"}, {"--half", false}, {"--colorspace"}, {"--target-colorspace"},
-             {"--ocio-config"}, {"--frames"}, {"--time"}, {"--at"}, {"--band"}, {"--eikonal", false}, {"--units"}, {"--threads"},
+             {"--ocio-config"}, {"--frames"}, {"--time"}, {"--at"}, {"--band"}, {"--eikonal", false}, {"--units"}, {"--threads"}, {"--tile"},
              {"--stats", false}, {"--quiet", false}, {"--progress", false}});
   if (args.positionals().size() != 1)
     throw usage_error("vdb: give exactly one model; usage: hfx vdb MODEL -o out.vdb (--voxel-size H | --res N)");
@@ -157,6 +158,16 @@ int run_vdb(const std::vector<std::string>& words) {
   job.eikonal = args.has("--eikonal");
   job.units = args.get("--units").value_or("model units");
   if (auto a = args.get("--a")) job.a = parse_number_list("--a", *a);
+  if (auto t = args.get("--tile")) {
+    // i/N, 1-based.
+    size_t slash = t->find('/');
+    double i, n;
+    if (slash == std::string::npos || !parse_number(t->substr(0, slash), i) || !parse_number(t->substr(slash + 1), n) ||
+        i != std::floor(i) || n != std::floor(n) || n < 1 || n > vdb::kMaxTiles || i < 1 || i > n)
+      throw usage_error("--tile: '" + *t + "' must be i/N, tile i (1-based) of N, with 1 <= i <= N <= " +
+                        std::to_string(vdb::kMaxTiles) + " (e.g. --tile 3/8)");
+    job.tile = vdb::Tile{static_cast<int>(i), static_cast<int>(n)};
+  }
   const ProgressMode mode = progress_mode(args);
 
   auto parse_start = std::chrono::steady_clock::now();
@@ -234,7 +245,8 @@ const Command kVdbCommand = {
     "usage: hfx vdb MODEL -o out.vdb (--voxel-size H | --res N) [--bbox x0,y0,z0,x1,y1,z1]\n"
     "               [--object NAME] [--a LIST] [--grids LIST] [--map s1,s2,s3=color --map s4=NAME ...]\n"
     "               [--color-name NAME] [--half] [--colorspace IN] [--target-colorspace OUT]\n"
-    "               [--frames F0:F1 [--time T0:T1]] [--at k=v,...] [--band N] [--threads N] [--stats]\n"
+    "               [--frames F0:F1 [--time T0:T1]] [--at k=v,...] [--band N] [--tile i/N]\n"
+    "               [--threads N] [--stats]\n"
     "               [--quiet | --progress]\n\n"
     "Samples the object on a regular grid (interval culling, pruned tapes, all cores; only\n"
     "the blocks near the surface are evaluated) and writes an OpenVDB file atomically:\n"
@@ -269,6 +281,9 @@ const Command kVdbCommand = {
     "  --band N                 the level set's half width in voxels (default 3)\n"
     "  --eikonal                exact distances by fast sweeping (CSG edges; 5-10x slower than\n"
     "                           the default first-order |F|/|grad F|)\n"
+    "  --tile i/N               bake only tile i (1-based) of N region tiles of the grid, for\n"
+    "                           farms: writes out.tileIofN.vdb (each frame's: out.0001.tile3of8.vdb);\n"
+    "                           hfx vdb-merge joins the N tiles into the one-piece bake, exactly\n"
     "  --units NAME             what one model unit is, for the metadata (e.g. m, cm)\n"
     "  --threads N              worker threads (default: all cores)\n"
     "  --progress               show the progress bar even when stderr is not a terminal\n"

@@ -14,7 +14,8 @@
 using namespace hfx::cli;
 
 static const Command* const kCommands[] = {&kCheckCommand, &kInfoCommand, &kEvalCommand, &kSliceCommand,
-                                           &kVdbCommand,   &kMeshCommand, &kPaintCommand, &kPovCommand};
+                                           &kVdbCommand,   &kVdbMergeCommand, &kMeshCommand, &kPaintCommand,
+                                           &kPovCommand};
 
 static const Command* find_command(const std::string& name) {
   for (const Command* c : kCommands)

@@ -13,6 +13,7 @@
 namespace hfx::cli {
 
 inline constexpr char kVdbSummary[] = "bake an object into OpenVDB grids (level set, fog, colour, attributes)";
+inline constexpr char kVdbMergeSummary[] = "merge the tiles of a bake (hfx vdb --tile i/N) into the one-piece bake";
 inline constexpr char kMeshSummary[] = "polygonise an object's surface, with vertex colours, as PLY or OBJ";
 inline constexpr char kPaintSummary[] = "colour an existing mesh with a model's attributes at its vertices";
 

@@ -87,6 +87,7 @@ int run_module(const char* name, const std::vector<std::string>& words) {
   return m.run(name, static_cast<int>(argv.size()), argv.data());
 }
 int run_vdb(const std::vector<std::string>& words) { return run_module("vdb", words); }
+int run_vdb_merge(const std::vector<std::string>& words) { return run_module("vdb-merge", words); }
 int run_mesh(const std::vector<std::string>& words) { return run_module("mesh", words); }
 int run_paint(const std::vector<std::string>& words) { return run_module("paint", words); }
 
@@ -100,6 +101,7 @@ const char* module_usage(const char* name) {
 
 // usage nullptr: main asks the module for the help text (module_usage).
 const Command kVdbCommand = {"vdb", kVdbSummary, nullptr, run_vdb};
+const Command kVdbMergeCommand = {"vdb-merge", kVdbMergeSummary, nullptr, run_vdb_merge};
 const Command kMeshCommand = {"mesh", kMeshSummary, nullptr, run_mesh};
 const Command kPaintCommand = {"paint", kPaintSummary, nullptr, run_paint};
 

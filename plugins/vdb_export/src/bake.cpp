@@ -234,8 +234,8 @@ AttributeGrids bake_attributes(const std::shared_ptr<const Tape>& tape, const Ba
   return out;
 }
 
-// The fog volume of a level set: 0 outside (inactive), -d / half width inside (active), 1
-// in the inside tiles (active); the arithmetic of openvdb::tools::sdfToFogVolume, but its
+// The fog volume of a level set: 0 outside (inactive), -d / half width inside (active, about
+// 1 deep inside, in tiles); the voxels' arithmetic of openvdb::tools::sdfToFogVolume, but its
 // ramp is always the band's half width: sdfToFogVolume ramps down to the grid's lowest
 // value, which is -half width wherever the object is thicker than the band but depends on
 // the whole grid, so that a tile of a bake (TileSpec) would get another ramp.
@@ -256,10 +256,12 @@ openvdb::FloatGrid::Ptr fog_volume(const openvdb::FloatGrid& surface) {
   openvdb::FloatTree::ValueAllIter it = tree.beginValueAll();
   it.setMaxDepth(openvdb::FloatTree::ValueAllIter::LEAF_DEPTH - 1);  // the tiles
   for (; it; ++it) {
+    // Tiles as voxels (a tile and a leaf of its value give the same fog, whatever the tree's
+    // structure; an inside tile -half width gives 1 within a float's rounding).
     if (!it.isTileValue()) continue;
-    const bool inside = *it < 0.0f;
-    it.setValue(inside ? 1.0f : 0.0f);
-    it.setActiveState(inside);
+    const float v = *it > 0.0f ? 0.0f : *it * weight;
+    it.setValue(v);
+    it.setActiveState(v > 0.0f);
   }
   // Every +width value (voxels and tiles) is 0 now: the background too.
   tree.root().setBackground(0.0f, /*updateChildNodes=*/false);
@@ -305,7 +307,9 @@ BakeStats bake_in_arena(const std::shared_ptr<const Tape>& tape, const BakeReque
       box.region_lo[a] = std::max(0, t.lo[a] - kTileHalo);
       box.region_hi[a] = std::min(n[a], t.hi[a] + 1 + kTileHalo);
     }
-    owned = openvdb::CoordBBox(openvdb::Coord(t.lo[0], t.lo[1], t.lo[2]), openvdb::Coord(t.hi[0], t.hi[1], t.hi[2]));
+    int lo[3], hi[3];
+    tile_reach(t, n, lo, hi);
+    owned = openvdb::CoordBBox(openvdb::Coord(lo[0], lo[1], lo[2]), openvdb::Coord(hi[0], hi[1], hi[2]));
   }
 
   BakeStats stats;

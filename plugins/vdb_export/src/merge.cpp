@@ -26,7 +26,8 @@ struct Part {
   std::string path;
   int index = 0, count = 0;
   std::string bake_id;
-  openvdb::CoordBBox owned;
+  openvdb::CoordBBox owned;  // the declared range (hfx_tile_owned)
+  openvdb::CoordBBox reach;  // what its grids may hold: tile_reach
   std::array<long long, 3> grid{};
   openvdb::MetaMap::Ptr meta;
   openvdb::GridPtrVecPtr grids;
@@ -87,6 +88,11 @@ Part read_part(const std::string& path) {
   p.owned = openvdb::CoordBBox(openvdb::Coord(int(o[0]), int(o[1]), int(o[2])), openvdb::Coord(int(o[3]), int(o[4]), int(o[5])));
   for (int a = 0; a < 3; ++a) p.grid[a] = (*grid)[a];
   if (p.owned.empty()) throw refused("'" + path + "': its owned range is empty");
+  TileSpec t;
+  int dims[3], lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) t.lo[a] = int(o[a]), t.hi[a] = int(o[3 + a]), dims[a] = int(p.grid[a]);
+  tile_reach(t, dims, lo, hi);
+  p.reach = openvdb::CoordBBox(openvdb::Coord(lo[0], lo[1], lo[2]), openvdb::Coord(hi[0], hi[1], hi[2]));
   return p;
 }
 
@@ -100,7 +106,7 @@ void copy_into(GridT& dst, const GridT& src, const Part& part) {
   const auto background = src.tree().background();
   for (auto leaf = src.tree().cbeginLeaf(); leaf; ++leaf) {
     const openvdb::CoordBBox bb = leaf->getNodeBoundingBox();
-    if (!part.owned.isInside(bb))
+    if (!part.reach.isInside(bb))
       throw refused("'" + part.path + "': grid '" + src.getName() + "' has voxels outside the tile's owned range");
     if (out.probeConstLeaf(bb.min()))
       throw refused("'" + part.path + "': grid '" + src.getName() + "' overlaps another tile");
@@ -113,7 +119,7 @@ void copy_into(GridT& dst, const GridT& src, const Part& part) {
     if (!it.isValueOn() && openvdb::math::isExactlyEqual(*it, background)) continue;
     openvdb::CoordBBox bb;
     it.getBoundingBox(bb);
-    if (!part.owned.isInside(bb))
+    if (!part.reach.isInside(bb))
       throw refused("'" + part.path + "': grid '" + src.getName() + "' has values outside the tile's owned range");
     out.addTile(it.getLevel(), bb.min(), *it, it.isValueOn());
   }
@@ -123,6 +129,8 @@ template <class GridT>
 openvdb::GridBase::Ptr merge_grid(const std::vector<Part>& parts, size_t g) {
   auto first = openvdb::gridPtrCast<GridT>((*parts[0].grids)[g]);
   typename GridT::Ptr out = first->copyWithNewTree();
+  // The part's transform itself: a copy may rebuild the map (the voxel size 1 ulp off).
+  out->setTransform(first->transformPtr());
   for (const Part& p : parts) {
     auto src = openvdb::gridPtrCast<GridT>((*p.grids)[g]);
     if (!src) throw refused("'" + p.path + "': grid '" + first->getName() + "' has another type than in '" + parts[0].path + "'");

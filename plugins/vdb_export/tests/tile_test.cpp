@@ -111,6 +111,10 @@ void expect_same_bake(const std::string& one, const std::string& merged) {
     EXPECT_EQ(ga->type(), gb->type()) << what;
     EXPECT_EQ(ga->getGridClass(), gb->getGridClass()) << what;
     EXPECT_TRUE(ga->transform() == gb->transform()) << what;
+    EXPECT_EQ(ga->transform().mapType(), gb->transform().mapType()) << what;
+    for (const openvdb::Vec3d& p : {openvdb::Vec3d(0, 0, 0), openvdb::Vec3d(1, 2, 3), openvdb::Vec3d(-7, 100, 31)})
+      EXPECT_TRUE(same(ga->transform().indexToWorld(p), gb->transform().indexToWorld(p))) << what << " at " << p;
+    EXPECT_TRUE(same(ga->transform().voxelSize(), gb->transform().voxelSize())) << what;
     EXPECT_EQ(strings(*ga), strings(*gb)) << what;
     EXPECT_GT(ga->activeVoxelCount(), 0) << what;
     if (ga->isType<openvdb::FloatGrid>()) equal_grids<openvdb::FloatGrid>(ga, gb, what);

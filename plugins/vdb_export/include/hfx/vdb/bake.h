@@ -52,6 +52,17 @@ struct TileSpec {
   int alignment = 128;                       // the tiles' boundaries are multiples of this
 };
 
+// What a tile keeps of its grids: the owned range, and at the grid's far faces (hi = n - 1)
+// beyond them too (the last leaves reach past the grid's last point; their voxels there are
+// the one-piece bake's, outside).
+inline constexpr int kTileBeyond = 1 << 20;
+inline void tile_reach(const TileSpec& t, const int n[3], int lo[3], int hi[3]) {
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = t.lo[a];
+    hi[a] = t.hi[a] >= n[a] - 1 ? t.hi[a] + kTileBeyond : t.hi[a];
+  }
+}
+
 struct BakeRequest {
   BoxRequest box;                 // points, voxel size, axes, fixed coordinates (at), threads
   bool surface = true;            // the level set `surface`
