@@ -5,6 +5,7 @@
 
 #include "capi_internal.h"
 #include "hfx/vdb/job.h"
+#include "hfx/vdb/merge.h"
 
 namespace {
 
@@ -92,6 +93,11 @@ int hfx_bake_vdb(hfx_evaluator* e, const char* path, const hfx_vdb_options* opti
     if (o.target_colorspace) job.target_colorspace = o.target_colorspace;
     if (o.ocio_config) job.ocio_config = o.ocio_config;
     job.half = o.half != 0;
+    if (o.tile_count > 1) {
+      if (o.tile_index < 1 || o.tile_index > o.tile_count)
+        return rp.fail(HFX_INVALID, "hfx_bake_vdb: tile_index must be 1.." + std::to_string(o.tile_count));
+      job.tile = hfx::vdb::Tile{o.tile_index, o.tile_count};
+    }
     job.threads = rp.threads();
     job.output = path;
     job.progress = rp.progress();
@@ -108,6 +114,23 @@ int hfx_bake_vdb(hfx_evaluator* e, const char* path, const hfx_vdb_options* opti
       if (!r.frames.empty()) out.surface_voxels = r.frames.back().stats.surface_voxels;
       std::memcpy(static_cast<void*>(result), &out, std::min(result->size, sizeof out));
     }
+    return HFX_OK;
+  } catch (...) {
+    return rp.fail_current();
+  }
+}
+
+int hfx_merge_vdb_tiles(const char* const* parts, int part_count, const char* output, const hfx_run* run) {
+  hfx::capi::RunProgress rp(run);
+  try {
+    if (!parts || part_count < 1 || !output || !*output)
+      return rp.fail(HFX_INVALID, "hfx_merge_vdb_tiles: give the parts (at least one) and the output");
+    std::vector<std::string> names;
+    for (int i = 0; i < part_count; ++i) {
+      if (!parts[i]) return rp.fail(HFX_INVALID, "hfx_merge_vdb_tiles: part " + std::to_string(i) + " is NULL");
+      names.push_back(parts[i]);
+    }
+    hfx::vdb::merge_tiles(names, output, rp.progress());
     return HFX_OK;
   } catch (...) {
     return rp.fail_current();

@@ -35,7 +35,7 @@ api_version = _lib.hfx_api_version()
 
 __all__ = ['load', 'parse', 'Model', 'ObjectInfo', 'Diagnostic', 'Evaluator', 'Bounds', 'Slice', 'PovResult',
            'CancelToken', 'HfxError', 'ModelError', 'RuntimeEvalError', 'Cancelled', 'pov_include',
-           'bake_vdb', 'VdbResult', 'mesh', 'Mesh', 'paint', 'paint_file',
+           'bake_vdb', 'VdbResult', 'merge_vdb_tiles', 'mesh', 'Mesh', 'paint', 'paint_file',
            'library_path', 'api_version']
 
 
@@ -428,13 +428,14 @@ class VdbResult:
 
 def bake_vdb(evaluator: Evaluator, path, res=128, voxel_size=None, box=None, band=3, grids=None, maps=None,
              color_name=None, colorspace=None, to=None, ocio_config=None, half=False, at=None, frames=None,
-             times=(0.0, 1.0), progress=None, cancel=None, threads=0) -> VdbResult:
+             times=(0.0, 1.0), tile=None, progress=None, cancel=None, threads=0) -> VdbResult:
     """Bakes the object into an OpenVDB file, as `hfx vdb` does (docs/vdb.md): a level set
     `surface`, a fog `density` and a grid per map. maps: {"color": (0, 1, 2), "heat": (3,)}
     (0-based s[]; default: colour from s1..s3 when there are three or more; {} none); `to`:
     the space the colour is written in (default lin_rec709; "Linear" in Blender's config);
     frames=(first, last) bakes a sequence with x[4] running over `times`, path's '#' run (or
-    .#### before the extension) naming each frame."""
+    .#### before the extension) naming each frame; tile=(i, n) bakes region tile i of n only
+    (a partial file, path.tileIofN.vdb, that merge_vdb_tiles joins exactly)."""
     run = _Run(progress, cancel, threads)
     o = _capi.VdbOptions()
     _lib.hfx_vdb_options_init(C.byref(o))
@@ -462,12 +463,24 @@ def bake_vdb(evaluator: Evaluator, path, res=128, voxel_size=None, box=None, ban
         o.has_frames = 1
         o.frame_first, o.frame_last = int(frames[0]), int(frames[1])
         o.t0, o.t1 = float(times[0]), float(times[1])
+    if tile is not None:
+        o.tile_index, o.tile_count = int(tile[0]), int(tile[1])
     res_ = _capi.VdbResult()
     res_.size = C.sizeof(res_)
     run.check(_lib.hfx_bake_vdb(evaluator._h, os.fspath(path).encode(), C.byref(o), C.byref(res_), C.byref(run.run)),
               'bake_vdb')
     return VdbResult(res_.files, np.array(res_.box[:]), res_.voxel_size, tuple(res_.points[:]), res_.surface_voxels,
                      res_.errors)
+
+
+def merge_vdb_tiles(parts, output, progress=None, cancel=None):
+    """Joins every tile of one bake (bake_vdb(..., tile=(i, n))) into `output`, the one-piece
+    bake voxel for voxel; parts of other bakes, duplicates or missing tiles raise HfxError."""
+    run = _Run(progress, cancel)
+    names = [os.fspath(p).encode() for p in parts]
+    arr = (C.c_char_p * max(1, len(names)))(*names)
+    run.check(_lib.hfx_merge_vdb_tiles(arr, len(names), os.fspath(output).encode(), C.byref(run.run)),
+              'merge_vdb_tiles')
 
 
 @dataclass

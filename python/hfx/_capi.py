@@ -49,7 +49,7 @@ class VdbOptions(C.Structure):
                 ('color_name', C.c_char_p), ('colorspace', C.c_char_p), ('target_colorspace', C.c_char_p),
                 ('ocio_config', C.c_char_p), ('half', C.c_int), ('at', C.POINTER(C.c_double)), ('at_count', C.c_int),
                 ('has_frames', C.c_int), ('frame_first', C.c_int), ('frame_last', C.c_int), ('t0', C.c_double),
-                ('t1', C.c_double)]
+                ('t1', C.c_double), ('tile_index', C.c_int), ('tile_count', C.c_int)]
 
 
 class VdbResult(C.Structure):
@@ -175,6 +175,7 @@ def _declare(lib):
                                       C.POINTER(Run)]),
         'hfx_vdb_options_init': (None, [C.POINTER(VdbOptions)]),
         'hfx_bake_vdb': (C.c_int, [C.c_void_p, C.c_char_p, C.POINTER(VdbOptions), C.POINTER(VdbResult), C.POINTER(Run)]),
+        'hfx_merge_vdb_tiles': (C.c_int, [C.POINTER(C.c_char_p), C.c_int, C.c_char_p, C.POINTER(Run)]),
         'hfx_mesh_options_init': (None, [C.POINTER(MeshOptions)]),
         'hfx_make_mesh': (C.c_int, [C.c_void_p, C.c_char_p, C.POINTER(MeshOptions), C.POINTER(C.c_void_p),
                                     C.POINTER(Run)]),

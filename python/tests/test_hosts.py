@@ -81,3 +81,17 @@ def test_paint_points_and_files(tmp_path):
     n = hfx.paint_file(hfx.load(FIG8).compile(), tmp_path / 'block.ply', tmp_path / 'painted.ply')
     cli('paint', tmp_path / 'block.ply', FIG8, '-o', tmp_path / 'painted_cli.ply')
     assert n == 0 and (tmp_path / 'painted.ply').read_bytes() == (tmp_path / 'painted_cli.ply').read_bytes()
+
+
+def test_tiles_merge_to_the_one_piece_bake(tmp_path):
+    ev = hfx.load(FIG8).compile()
+    hfx.bake_vdb(ev, tmp_path / 'whole.vdb', res=48)
+    for i in (1, 2, 3):
+        hfx.bake_vdb(ev, tmp_path / 'part.vdb', res=48, tile=(i, 3))
+    parts = sorted(str(p) for p in tmp_path.glob('part.tile*of3.vdb'))
+    assert len(parts) == 3
+    hfx.merge_vdb_tiles(parts, tmp_path / 'merged.vdb')
+    assert grids(tmp_path / 'merged.vdb') == grids(tmp_path / 'whole.vdb')
+    with pytest.raises(hfx.HfxError, match='tile'):
+        hfx.merge_vdb_tiles(parts[:2], tmp_path / 'bad.vdb')
+    assert not (tmp_path / 'bad.vdb').exists()

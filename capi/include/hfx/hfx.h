@@ -256,6 +256,9 @@ typedef struct hfx_vdb_options {
                                path's run of '#' (else ".####" before the extension) is the frame */
   int frame_first, frame_last;
   double t0, t1;
+  int tile_index, tile_count; /* tile_count > 1: only region tile tile_index (1-based) of that many,
+                               a partial file per frame (".tileIofN" before the extension) that
+                               hfx_merge_vdb_tiles joins exactly; 0 or 1: the whole grid */
 } hfx_vdb_options;
 HFX_API void hfx_vdb_options_init(hfx_vdb_options* options);
 typedef struct hfx_vdb_result {
@@ -271,6 +274,11 @@ typedef struct hfx_vdb_result {
  * its old file intact; frames finished before a cancel stay written). `result` may be NULL. */
 HFX_API int hfx_bake_vdb(hfx_evaluator* evaluator, const char* path, const hfx_vdb_options* options,
                          hfx_vdb_result* result, const hfx_run* run);
+
+/* Joins every tile 1..N of one bake (hfx_vdb_options.tile_*) into `output`: the one-piece
+ * bake, voxel for voxel. Parts of different bakes, duplicates or missing tiles: HFX_FAILED
+ * naming them. */
+HFX_API int hfx_merge_vdb_tiles(const char* const* parts, int part_count, const char* output, const hfx_run* run);
 
 /* ---- meshes ---- */
 /* A mesh made by hfx: arrays owned by the handle, valid until hfx_mesh_free. */

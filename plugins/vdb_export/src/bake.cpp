@@ -243,13 +243,14 @@ openvdb::FloatGrid::Ptr fog_volume(const openvdb::FloatGrid& surface) {
   openvdb::FloatGrid::Ptr fog = surface.deepCopy();
   openvdb::FloatTree& tree = fog->tree();
   const float cutoff = -std::fabs(surface.background());
-  const float weight = 1.0f / cutoff;
+  // Divided, not multiplied by 1 / cutoff: the deep inside (-half width) is exactly 1.
+  auto ramp = [cutoff](float d) { return d > 0.0f ? 0.0f : std::min(1.0f, d / cutoff); };
   openvdb::tree::LeafManager<openvdb::FloatTree> leaves(tree);
-  leaves.foreach([weight](openvdb::FloatTree::LeafNodeType& leaf, size_t) {
+  leaves.foreach([ramp](openvdb::FloatTree::LeafNodeType& leaf, size_t) {
     leaf.setValuesOff();
     float* v = leaf.buffer().data();
     for (openvdb::Index i = 0; i < openvdb::FloatTree::LeafNodeType::SIZE; ++i) {
-      v[i] = v[i] > 0.0f ? 0.0f : v[i] * weight;
+      v[i] = ramp(v[i]);
       if (v[i] > 0.0f) leaf.setValueOn(i);
     }
   });
@@ -257,9 +258,9 @@ openvdb::FloatGrid::Ptr fog_volume(const openvdb::FloatGrid& surface) {
   it.setMaxDepth(openvdb::FloatTree::ValueAllIter::LEAF_DEPTH - 1);  // the tiles
   for (; it; ++it) {
     // Tiles as voxels (a tile and a leaf of its value give the same fog, whatever the tree's
-    // structure; an inside tile -half width gives 1 within a float's rounding).
+    // structure; an inside tile -half width gives 1).
     if (!it.isTileValue()) continue;
-    const float v = *it > 0.0f ? 0.0f : *it * weight;
+    const float v = ramp(*it);
     it.setValue(v);
     it.setActiveState(v > 0.0f);
   }
