@@ -38,7 +38,7 @@ struct Command {
   int (*run)(const std::vector<std::string>& words);
 };
 extern const Command kCheckCommand, kInfoCommand, kEvalCommand, kSliceCommand, kVdbCommand;
-extern const Command kMeshCommand, kPaintCommand, kPovCommand, kVdbMergeCommand;
+extern const Command kMeshCommand, kPaintCommand, kPovCommand, kVdbMergeCommand, kFarmCommand;
 
 // Parses a whole string as one finite number.
 bool parse_number(std::string_view text, double& out);

@@ -14,7 +14,7 @@
 using namespace hfx::cli;
 
 static const Command* const kCommands[] = {&kCheckCommand, &kInfoCommand, &kEvalCommand, &kSliceCommand,
-                                           &kVdbCommand,   &kVdbMergeCommand, &kMeshCommand, &kPaintCommand,
+                                           &kVdbCommand,   &kVdbMergeCommand, &kFarmCommand, &kMeshCommand, &kPaintCommand,
                                            &kPovCommand};
 
 static const Command* find_command(const std::string& name) {

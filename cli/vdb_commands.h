@@ -14,6 +14,7 @@ namespace hfx::cli {
 
 inline constexpr char kVdbSummary[] = "bake an object into OpenVDB grids (level set, fog, colour, attributes)";
 inline constexpr char kVdbMergeSummary[] = "merge the tiles of a bake (hfx vdb --tile i/N) into the one-piece bake";
+inline constexpr char kFarmSummary[] = "bake on a Slurm cluster: frames and tiles as a job array, merged, watched to the end";
 inline constexpr char kMeshSummary[] = "polygonise an object's surface, with vertex colours, as PLY or OBJ";
 inline constexpr char kPaintSummary[] = "colour an existing mesh with a model's attributes at its vertices";
 

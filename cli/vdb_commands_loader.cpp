@@ -88,6 +88,7 @@ int run_module(const char* name, const std::vector<std::string>& words) {
 }
 int run_vdb(const std::vector<std::string>& words) { return run_module("vdb", words); }
 int run_vdb_merge(const std::vector<std::string>& words) { return run_module("vdb-merge", words); }
+int run_farm(const std::vector<std::string>& words) { return run_module("farm", words); }
 int run_mesh(const std::vector<std::string>& words) { return run_module("mesh", words); }
 int run_paint(const std::vector<std::string>& words) { return run_module("paint", words); }
 
@@ -102,6 +103,7 @@ const char* module_usage(const char* name) {
 // usage nullptr: main asks the module for the help text (module_usage).
 const Command kVdbCommand = {"vdb", kVdbSummary, nullptr, run_vdb};
 const Command kVdbMergeCommand = {"vdb-merge", kVdbMergeSummary, nullptr, run_vdb_merge};
+const Command kFarmCommand = {"farm", kFarmSummary, nullptr, run_farm};
 const Command kMeshCommand = {"mesh", kMeshSummary, nullptr, run_mesh};
 const Command kPaintCommand = {"paint", kPaintSummary, nullptr, run_paint};
 

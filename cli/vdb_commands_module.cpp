@@ -13,7 +13,7 @@ namespace {
 
 const Command* find(const char* name) {
   if (!name) return nullptr;
-  for (const Command* c : {&kVdbCommand, &kVdbMergeCommand, &kMeshCommand, &kPaintCommand})
+  for (const Command* c : {&kVdbCommand, &kVdbMergeCommand, &kFarmCommand, &kMeshCommand, &kPaintCommand})
     if (!std::strcmp(c->name, name)) return c;
   return nullptr;
 }

@@ -396,6 +396,7 @@ BakeJobResult bake(const BakeJob& job) {
     throw BakeError(e.what(), e.kind == RegionError::Unbounded || e.kind == RegionError::Empty ? BakeError::Failed
                                                                                              : BakeError::BadRequest);
   }
+  if (job.bounds_only) return result;
   const Region& region = result.region;
   const double h = region.h;
   BoxRequest box = region.box();

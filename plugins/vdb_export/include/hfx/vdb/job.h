@@ -109,6 +109,9 @@ struct BakeJob {
   bool eikonal = false;                  // exact distances by fast sweeping (slower)
   std::string units = "model units";     // hfx_units metadata
   int threads = 0;                       // 0: all cores (an arena of the job's own)
+  // Only find the box and the grid (BakeJobResult::region, over every frame) and bake
+  // nothing: a farm finds the bounds once and gives them to every task (hfx farm slurm).
+  bool bounds_only = false;
 
   // The file: with frames, a run of '#' becomes the zero-padded frame number, else ".####"
   // goes before the extension (out.vdb -> out.0001.vdb); see frame_path.
