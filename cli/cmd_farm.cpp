@@ -100,7 +100,7 @@ int run_farm(const std::vector<std::string>& words) {
   static const char* kFlags[] = {"--half", "--eikonal"};
   std::vector<OptionSpec> specs = {{"-o", true, "--output"}, {"--tiles"},      {"--frames"},   {"--time"},
                                    {"--per-task"},           {"--partition"},  {"--account"},  {"--cpus-per-task"},
-                                   {"--deadline"},           {"--workdir"},    {"--job-name"}, {"--dry-run", false},
+                                   {"--deadline"}, {"--merge-cpus"},           {"--workdir"},    {"--job-name"}, {"--dry-run", false},
                                    {"--resume", false},      {"--quiet", false}};
   for (const char* o : kValueOptions) specs.push_back({o});
   for (const char* o : kFlags) specs.push_back({o, false});
@@ -131,6 +131,7 @@ int run_farm(const std::vector<std::string>& words) {
   r.tiles = args.get("--tiles") ? whole("--tiles", *args.get("--tiles"), 1, vdb::kMaxTiles) : 1;
   r.per_task = args.get("--per-task") ? whole("--per-task", *args.get("--per-task"), 1, 1e6) : 1;
   r.cpus_per_task = args.get("--cpus-per-task") ? whole("--cpus-per-task", *args.get("--cpus-per-task"), 1, 4096) : 1;
+  if (auto m = args.get("--merge-cpus")) r.merge_cpus_per_task = whole("--merge-cpus", *m, 1, 4096);
   r.partition = args.get("--partition").value_or("");
   r.account = args.get("--account").value_or("");
   r.job_name = args.get("--job-name").value_or("hfx");
@@ -414,7 +415,8 @@ const Command kFarmCommand = {
     "farm", kFarmSummary,
     "usage: hfx farm slurm MODEL -o out.vdb (--voxel-size H | --res N) [hfx vdb options]\n"
     "               [--tiles N] [--frames F0:F1 [--time T0:T1]] [--per-task K]\n"
-    "               [--partition P] [--account A] [--cpus-per-task C] [--job-name NAME]\n"
+    "               [--partition P] [--account A] [--cpus-per-task C] [--merge-cpus C]\n"
+    "               [--job-name NAME]\n"
     "               [--deadline SECONDS] [--workdir DIR] [--resume] [--dry-run] [--quiet]\n\n"
     "Bakes on a Slurm cluster: every frame and every tile of it is an item (hfx vdb --frames f:f\n"
     "--time t:t --tile i/N); a job array runs K items per task, with threads from\n"
@@ -434,6 +436,7 @@ const Command kFarmCommand = {
     "  --per-task K             items per array task (default 1)\n"
     "  --partition P, --account A, --cpus-per-task C (default 1), --job-name NAME (default hfx)\n"
     "                           passed to sbatch\n"
+    "  --merge-cpus C           the merge tasks' CPUs (default: --cpus-per-task)\n"
     "  --deadline SECONDS       give up (and scancel the jobs) after this long (default 86400)\n"
     "  --workdir DIR            scripts, logs and tiles (default: beside the output, OUT.farm)\n"
     "  --resume                 submit only the items whose files are missing and the merges of\n"

@@ -51,6 +51,7 @@ PATH=$PATH:/usr/sbin
 mkdir -p "$DIR"/{munge,state,spool,log}
 DIR=$(cd "$DIR" && pwd)
 id munge >/dev/null 2>&1 || skip "no munge user"
+su -s /bin/sh munge -c "test -x '$DIR'" || skip "the munge user cannot reach $DIR (every folder above it must be searchable)"
 
 # munge: a private socket, its folder owned by munge (0755), a 1024-byte key (0600).
 chown munge: "$DIR/munge" && chmod 0755 "$DIR/munge"

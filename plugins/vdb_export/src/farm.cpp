@@ -29,12 +29,12 @@ std::string join_words(const std::vector<std::string>& words) {
 
 // The #SBATCH lines both scripts share.
 void header(std::ostringstream& s, const SlurmRequest& r, const std::string& name, size_t tasks,
-            const std::string& log) {
+            const std::string& log, int cpus) {
   s << "#!/bin/bash\n";
   s << "#SBATCH --job-name=" << shell_quote(name) << "\n";
   s << "#SBATCH --array=0-" << tasks - 1 << "\n";
   s << "#SBATCH --output=" << shell_quote(log) << "\n";
-  s << "#SBATCH --cpus-per-task=" << r.cpus_per_task << "\n";
+  s << "#SBATCH --cpus-per-task=" << cpus << "\n";
   if (!r.chdir.empty()) s << "#SBATCH --chdir=" << shell_quote(r.chdir) << "\n";
   if (!r.partition.empty()) s << "#SBATCH --partition=" << shell_quote(r.partition) << "\n";
   if (!r.account.empty()) s << "#SBATCH --account=" << shell_quote(r.account) << "\n";
@@ -76,6 +76,7 @@ SlurmPlan plan_slurm(const SlurmRequest& r, const std::function<bool(const std::
   if (r.tiles < 1 || r.tiles > kMaxTiles)
     throw std::invalid_argument("--tiles: " + std::to_string(r.tiles) + " must be in 1.." + std::to_string(kMaxTiles));
   if (r.per_task < 1) throw std::invalid_argument("--per-task: " + std::to_string(r.per_task) + " must be at least 1");
+  if (r.merge_cpus_per_task < 0) throw std::invalid_argument("--merge-cpus must be at least 1");
   if (r.cpus_per_task < 1) throw std::invalid_argument("--cpus-per-task must be at least 1");
   if (r.first_frame.has_value() != r.last_frame.has_value() ||
       (r.first_frame && (*r.first_frame < 0 || *r.last_frame < *r.first_frame)))
@@ -118,7 +119,7 @@ SlurmPlan plan_slurm(const SlurmRequest& r, const std::function<bool(const std::
 
   if (!plan.tasks.empty()) {
     std::ostringstream s;
-    header(s, r, r.job_name + "-bake", plan.tasks.size(), plan.log_dir + "/bake_%A_%a.log");
+    header(s, r, r.job_name + "-bake", plan.tasks.size(), plan.log_dir + "/bake_%A_%a.log", r.cpus_per_task);
     s << "threads=${SLURM_CPUS_PER_TASK:-1}\n";
     s << "case \"${SLURM_ARRAY_TASK_ID:?}\" in\n";
     for (size_t k = 0; k < plan.tasks.size(); ++k) {
@@ -141,7 +142,8 @@ SlurmPlan plan_slurm(const SlurmRequest& r, const std::function<bool(const std::
   }
   if (!plan.merges.empty()) {
     std::ostringstream s;
-    header(s, r, r.job_name + "-merge", plan.merges.size(), plan.log_dir + "/merge_%A_%a.log");
+    header(s, r, r.job_name + "-merge", plan.merges.size(), plan.log_dir + "/merge_%A_%a.log",
+           r.merge_cpus_per_task > 0 ? r.merge_cpus_per_task : r.cpus_per_task);
     s << "case \"${SLURM_ARRAY_TASK_ID:?}\" in\n";
     for (size_t k = 0; k < plan.merges.size(); ++k) {
       const Merge& m = plan.merges[k];

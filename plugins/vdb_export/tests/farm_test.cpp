@@ -50,6 +50,11 @@ TEST(Farm, FramesAndTilesIntoTasks) {
                                 "/out/ball.0012.vdb"),
             std::string::npos);
   EXPECT_EQ(p.bake_log("42", 3), "/w/logs/bake_42_3.log");
+  r.cpus_per_task = 8;
+  r.merge_cpus_per_task = 2;
+  p = plan_slurm(r);
+  EXPECT_NE(p.bake_script.find("#SBATCH --cpus-per-task=8\n"), std::string::npos);
+  EXPECT_NE(p.merge_script.find("#SBATCH --cpus-per-task=2\n"), std::string::npos);
 }
 
 TEST(Farm, NoTilesNoMerge) {

@@ -26,6 +26,7 @@ struct SlurmRequest {
   std::string chdir;                     // the tasks' working directory
   std::string partition, account;        // "" : the site's default
   int cpus_per_task = 1;
+  int merge_cpus_per_task = 0;           // the merge tasks' (0: cpus_per_task)
   std::string job_name = "hfx";
 };
 
