@@ -288,59 +288,60 @@ int run_farm(const std::vector<std::string>& words) {
   auto cancel_all = [&] { run_command("scancel " + bake_job + " " + merge_job); };
   auto describe = [&](const std::pair<std::string, int>& t, const Watched& w) {
     const bool bake = t.first == bake_job;
+    const std::string state = w.state == "UNKNOWN" ? "ended unseen (in neither squeue nor sacct)" : w.state;
     std::string s = std::string(bake ? "bake task " : "merge task ") + t.first + "_" + std::to_string(t.second) + " (" +
                     (bake ? task_text(plan, plan.tasks[t.second], r.tiles, bool(frames))
                           : "frame " + std::to_string(plan.merges[t.second].frame)) +
-                    ") " + w.state + " on " + (w.node.empty() ? "no node" : w.node);
+                    ") " + state + " on " + (w.node.empty() ? "no node" : w.node);
     const std::string log = bake ? plan.bake_log(t.first, t.second) : plan.merge_log(t.first, t.second);
     s += "; its log: " + log;
     std::string tail = tail_of(log, 3);
     if (!tail.empty()) s += tail;
     return s;
   };
-  int missing_polls = 0;
-  while (true) {
-    auto [rc, text] = run_command("squeue -h -r -t all -j " + ids + " -o '%i|%T|%N'");
+  // Polls in a row that a task not ended yet was in neither squeue nor sacct.
+  std::map<std::pair<std::string, int>, int> absent;
+  auto absorb = [&](const std::string& text, std::set<std::pair<std::string, int>>& reported) {
     std::istringstream lines(text);
     for (std::string l; std::getline(lines, l);) {
       TaskState ts;
-      if (parse_task_state(l, ts) && (ts.job == bake_job || ts.job == merge_job))
-        if (!is_final_state(seen[{ts.job, ts.task}].state)) seen[{ts.job, ts.task}] = {ts.state, ts.node};
+      if (!parse_task_state(l, ts) || (ts.job != bake_job && ts.job != merge_job)) continue;
+      reported.insert({ts.job, ts.task});
+      Watched& w = seen[{ts.job, ts.task}];
+      if (!is_final_state(w.state)) w = {ts.state, ts.node};
     }
-    size_t done = 0, bakes_done = 0, merges_done = 0, failed = 0, unknown = 0;
-    for (const auto& t : expected) {
-      auto it = seen.find(t);
-      if (it == seen.end()) {
-        ++unknown;
-        continue;
-      }
-      if (is_final_state(it->second.state)) {
-        ++done;
-        if (!is_completed(it->second.state)) ++failed;
-        else (t.first == bake_job ? bakes_done : merges_done)++;
-      }
-    }
-    if (unknown > 0) {
-      // Forgotten by the controller before we saw it end: ask the accounting.
+  };
+  while (true) {
+    std::set<std::pair<std::string, int>> reported;
+    absorb(run_command("squeue -h -r -t all -j " + ids + " -o '%i|%T|%N'").second, reported);
+    std::vector<std::pair<std::string, int>> lost;
+    for (const auto& t : expected)
+      if (!reported.count(t) && !is_final_state(seen[t].state)) lost.push_back(t);
+    if (!lost.empty()) {
+      // The controller forgot them (MinJobAge) before we saw them end: ask the accounting.
       auto [arc, atext] = run_command("sacct -n -P -X -j " + ids + " -o JobID,State,NodeList");
-      std::istringstream al(atext);
-      if (arc == 0)
-        for (std::string l; std::getline(al, l);) {
-          TaskState ts;
-          if (parse_task_state(l, ts) && !seen.count({ts.job, ts.task})) seen[{ts.job, ts.task}] = {ts.state, ts.node};
-        }
-      if (++missing_polls > 20 && rc != 0) {
-        cancel_all();
-        throw model_error("farm slurm: squeue and sacct do not know the jobs " + ids + " any more (squeue: " +
-                          trim(text) + "); the logs are in " + plan.log_dir);
+      if (arc == 0) absorb(atext, reported);
+      for (const auto& t : lost) {
+        if (reported.count(t)) continue;
+        if (++absent[t] >= 10) seen[t] = {"UNKNOWN", seen[t].node};  // failed: in neither squeue nor sacct
       }
-    } else {
-      missing_polls = 0;
+    }
+    for (const auto& t : expected)
+      if (reported.count(t)) absent.erase(t);
+    size_t done = 0, bakes_done = 0, merges_done = 0, failed = 0;
+    for (const auto& t : expected) {
+      const Watched& w = seen[t];
+      if (!is_final_state(w.state) && w.state != "UNKNOWN") continue;
+      ++done;
+      if (is_completed(w.state)) (t.first == bake_job ? bakes_done : merges_done)++;
+      // The merges hfx cancelled itself (a bake task failed) are not failures of their own.
+      else if (!(t.first == merge_job && merge_cancelled && w.state == "CANCELLED")) ++failed;
     }
     // A failed bake task: the merges can never run (afterok); the other bake tasks finish.
     if (failed > 0 && !merge_job.empty() && !merge_cancelled) {
       run_command("scancel " + merge_job);
       merge_cancelled = true;
+      if (!quiet) std::cerr << "hfx farm: a bake task failed: cancelled the merge array " << merge_job << "\n";
     }
     if (!quiet) {
       std::string status = "hfx farm: " + std::to_string(bakes_done) + "/" + std::to_string(plan.tasks.size()) +
@@ -365,7 +366,7 @@ int run_farm(const std::vector<std::string>& words) {
         auto it = seen.find(t);
         if (it == seen.end() || !is_final_state(it->second.state))
           left += "\n  " + std::string(t.first == bake_job ? "bake task " : "merge task ") + t.first + "_" +
-                  std::to_string(t.second) + " " + (it == seen.end() ? "UNKNOWN" : it->second.state);
+                  std::to_string(t.second) + " " + (it == seen.end() || it->second.state.empty() ? "not seen yet" : it->second.state);
       }
       throw model_error("farm slurm: the deadline of " + number17(deadline_s) + " s passed; cancelled the jobs " + ids +
                         "; not finished:" + left + "\n(hfx farm slurm --resume submits what is missing)");
@@ -389,8 +390,9 @@ int run_farm(const std::vector<std::string>& words) {
       failures += "\n  " + std::to_string(failed_merges) + " merge task" + (failed_merges > 1 ? "s" : "") +
                   " cancelled (a bake task failed, afterok cannot hold)";
     throw model_error("farm slurm: the bake failed:" + failures +
-                      "\nthe final files of the failed frames were not written; fix the cause and run again with "
-                      "--resume (it submits only what is missing)");
+                      (r.tiles > 1 ? "\nno frame was merged (the merges wait for every bake task); "
+                                   : "\nthe frames of the failed tasks were not written; ") +
+                      "fix the cause and run again with --resume (it submits only what is missing)");
   }
   // Every task COMPLETED: every final file is there.
   for (const auto& m : plan.merges)

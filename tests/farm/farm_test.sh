@@ -116,6 +116,13 @@ err_has "$((16 - left)) items in 1 tasks" "--resume submits the items the killed
 run "$HFX" vdb "$MORPH" -o "$T/ref/k.vdb" --bbox -1.2,-1.2,-1.2,1.2,1.2,1.2 --res 64 --frames 1:8 --threads 2 --quiet
 for f in 0001 0004 0008; do same "$T/ref/k.$f.vdb" "$T/kill/m.$f.vdb" "killed and resumed, frame $f"; done
 
+# The deadline: the jobs are cancelled, the unfinished tasks listed.
+run "$HFX" farm slurm "$MORPH" -o "$T/late/m.vdb" "${B[@]}" --per-task 1 --cpus-per-task 2 --deadline 1
+expect 1 "a bake past its deadline fails"
+err_has "the deadline of 1 s passed; cancelled the jobs" "the deadline"
+sleep 0.5
+[ -z "$(squeue -h -t pending,running -o %i)" ] || fail "jobs left after the deadline: $(squeue -h -o '%i %T')"
+
 # --dry-run prints the scripts and submits nothing.
 before=$(jobs_now)
 run "$HFX" farm slurm "$MORPH" -o "$T/dry/m.vdb" "${B[@]}" --tiles 3 --per-task 4 --dry-run
