@@ -221,4 +221,24 @@ run "$HFX" paint "$T/cube.obj" "$T/ball.hf" -o "$T/ro/nodir/x.ply"
 expect 1 "an output folder that does not exist"
 ls "$T" | grep -q '\.tmp\.' && fail "temporary files left behind: $(ls "$T" | grep '\.tmp\.')"
 
+# A binary PLY cut anywhere in its header: a clear error at once, never a hang (OpenMesh's
+# reader loops for ever on some cuts; hfx checks the header first).
+run "$HFX" paint "$T/cube.obj" "$T/ball.hf" -o "$T/whole.ply"
+expect 0 "a PLY to cut"
+hdr=$(grep -abo end_header "$T/whole.ply" | head -1 | cut -d: -f1)
+hung=0
+for n in $(seq 1 "$hdr"); do
+  head -c "$n" "$T/whole.ply" >"$T/cut.ply"
+  timeout 10 "$HFX" paint "$T/cut.ply" "$T/ball.hf" -o "$T/cut_out.ply" >/dev/null 2>"$T/cut.err"
+  c=$?
+  if [ "$c" = 124 ]; then hung=$((hung + 1)); elif [ "$c" != 1 ] || ! grep -q "header is cut or malformed\|holds no vertices\|cannot read" "$T/cut.err"; then
+    fail "a PLY cut after $n bytes: exit $c: $(head -c 300 "$T/cut.err")"
+  fi
+done
+[ "$hung" = 0 ] || fail "$hung cuts of a PLY header hung"
+head -c 100 "$T/whole.ply" >"$T/cut.ply"
+run "$HFX" paint "$T/cut.ply" "$T/ball.hf" -o "$T/cut_out.ply"
+expect 1 "a cut PLY header"
+err_has "its header is cut or malformed (line" "a cut PLY header"
+
 finish

@@ -107,10 +107,64 @@ MeshFormat format_of(const std::string& path, bool for_writing) {
   throw MeshError("'" + path + "' " + what + "; hfx reads meshes from .ply, .obj, .off and .stl files");
 }
 
+namespace {
+
+// OpenMesh's PLY reader loops for ever on some cut headers (a property line cut within its
+// type): the header is checked here first. It must start with "ply", end with "end_header"
+// within 64 KB, and have only the keywords and property types of the PLY format.
+void check_ply_header(const std::string& path, std::istream& in) {
+  std::string head(65536, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  in.clear();
+  in.seekg(0);
+  auto bad = [&](int line, const std::string& why) {
+    throw MeshError("cannot read '" + path + "' as a ply mesh: its header is cut or malformed" +
+                    (line > 0 ? " (line " + std::to_string(line) + ": " + why + ")" : " (" + why + ")") +
+                    "; repair or re-export the mesh");
+  };
+  static const char* const types[] = {"char",  "uchar",  "short", "ushort", "int",    "uint",  "float",
+                                      "double", "int8",  "uint8", "int16",  "uint16", "int32", "uint32",
+                                      "float32", "float64"};
+  auto known = [&](const std::string& t) {
+    for (const char* k : types)
+      if (t == k) return true;
+    return false;
+  };
+  std::istringstream lines(head);
+  std::string line;
+  for (int n = 1; std::getline(lines, line); ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (lines.eof()) bad(n, "it ends before 'end_header'");
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (n == 1) {
+      if (key != "ply") bad(1, "a PLY file starts with 'ply'");
+      continue;
+    }
+    if (key == "end_header") return;
+    if (key == "format" || key == "comment" || key == "obj_info" || key == "element") continue;
+    if (key != "property") bad(n, "unknown keyword '" + key + "'");
+    std::string type, a, b;
+    words >> type;
+    if (type == "list") {
+      words >> a >> b;
+      if (!known(a) || !known(b)) bad(n, "a list property needs two known types");
+    } else if (!known(type)) {
+      bad(n, "unknown property type '" + type + "'");
+    }
+  }
+  bad(0, head.size() == 65536 ? "no 'end_header' in its first 64 KB" : "it ends before 'end_header'");
+}
+
+}  // namespace
+
 Mesh read_mesh(const std::string& path, ReadInfo* info) {
   MeshFormat format = format_of(path, false);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw MeshError("cannot read '" + path + "': " + std::strerror(errno));
+  if (format == MeshFormat::Ply) check_ply_header(path, in);
   OMesh om;
   om.request_vertex_colors();
   OpenMesh::IO::Options options = OpenMesh::IO::Options::VertexColor;
