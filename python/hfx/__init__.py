@@ -416,6 +416,16 @@ def _color_indices(color, s_dim):
     return c
 
 
+def _grid_options(o, res, voxel_size, box):
+    """The grid fields bakes and meshes share: res, or voxel_size; a given box, else found."""
+    o.res = int(res)
+    if voxel_size is not None:
+        o.voxel_size = float(voxel_size)
+    if box is not None:
+        o.has_box = 1
+        o.box[:] = [float(v) for v in box]
+
+
 @dataclass
 class VdbResult:
     files: int
@@ -440,12 +450,7 @@ def bake_vdb(evaluator: Evaluator, path, res=128, voxel_size=None, box=None, ban
     o = _capi.VdbOptions()
     _lib.hfx_vdb_options_init(C.byref(o))
     keep = []
-    o.res = int(res)
-    if voxel_size is not None:
-        o.voxel_size = float(voxel_size)
-    if box is not None:
-        o.has_box = 1
-        o.box[:] = [float(v) for v in box]
+    _grid_options(o, res, voxel_size, box)
     o.band = int(band)
     if grids is not None:
         o.grids = _strings(keep, ','.join(grids))
@@ -509,12 +514,7 @@ def mesh(evaluator: Evaluator, path=None, res=128, voxel_size=None, box=None, ad
     o = _capi.MeshOptions()
     _lib.hfx_mesh_options_init(C.byref(o))
     keep = []
-    o.res = int(res)
-    if voxel_size is not None:
-        o.voxel_size = float(voxel_size)
-    if box is not None:
-        o.has_box = 1
-        o.box[:] = [float(v) for v in box]
+    _grid_options(o, res, voxel_size, box)
     o.adaptivity = float(adaptivity)
     o.project = 1 if project else 0
     o.color[:] = _color_indices(color, evaluator.s_dim)

@@ -53,21 +53,27 @@ wait_for() {
   return 1
 }
 
-# Ctrl-C during a bake: exit 130, one line, the old file as it was, no temporary file.
-mkdir -p "$T/c"
-echo "the old file" >"$T/c/out.vdb"
-cp "$T/c/out.vdb" "$T/c/old"
-"$HFX" vdb "$FIG8" -o "$T/c/out.vdb" --res 1200 --progress 2>"$T/c.err" &
-pid=$!
-wait_for "$T/c.err" "sampling" || fail "SIGINT: the bake never started"
-kill -INT "$pid"
-wait "$pid"
-rc=$?
-[ "$rc" = 130 ] || { fail "SIGINT: exit $rc, expected 130"; tr '\r' '\n' <"$T/c.err" | tail -5; }
-grep -q "^hfx vdb: cancelled; $T/c/out.vdb was not written (the old file is kept)$" "$T/c.err" ||
-  { fail "SIGINT: no cancelled line"; tr '\r' '\n' <"$T/c.err" | tail -3; }
-cmp -s "$T/c/out.vdb" "$T/c/old" || fail "SIGINT: the old file changed"
-ls "$T/c" | grep -q tmp && fail "SIGINT: a temporary file was left: $(ls "$T/c")"
+# interrupted COMMAND DIR OUT ARGS...: `hfx COMMAND ARGS... -o DIR/OUT --progress` gets SIGINT
+# once it samples: exit 130, one "cancelled" line, the old file as it was, no temporary file.
+interrupted() {
+  local cmd=$1 dir=$2 out=$3
+  shift 3
+  mkdir -p "$dir"
+  echo "the old file" >"$dir/$out"
+  cp "$dir/$out" "$dir/old"
+  "$HFX" "$cmd" "$@" -o "$dir/$out" --progress 2>"$dir.err" &
+  local pid=$!
+  wait_for "$dir.err" "sampling" || fail "$cmd SIGINT: never started"
+  kill -INT "$pid"
+  wait "$pid"
+  local c=$?
+  [ "$c" = 130 ] || { fail "$cmd SIGINT: exit $c, expected 130"; tr '\r' '\n' <"$dir.err" | tail -5; }
+  grep -q "^hfx $cmd: cancelled; $dir/$out was not written (the old file is kept)$" "$dir.err" ||
+    { fail "$cmd SIGINT: no cancelled line"; tr '\r' '\n' <"$dir.err" | tail -3; }
+  cmp -s "$dir/$out" "$dir/old" || fail "$cmd SIGINT: the old file changed"
+  ls "$dir" | grep -q tmp && fail "$cmd SIGINT: a temporary file was left: $(ls "$dir")"
+}
+interrupted vdb "$T/c" out.vdb "$FIG8" --res 1200
 
 # SIGTERM during a sequence, after its first frame: the frames written are named.
 mkdir -p "$T/s"
@@ -92,19 +98,6 @@ tr '\r' '\n' <"$T/err" | grep -qE '^hfx mesh .*m\.ply: (sampling|polygonising) +
 run "$HFX" paint "$T/m.ply" "$FIG8" -o "$T/p.ply" --progress
 expect 0 "paint --progress"
 tr '\r' '\n' <"$T/err" | grep -qE '^hfx paint .*p\.ply: painting +\[' || fail "paint --progress: no line"
-mkdir -p "$T/mc"
-echo "the old mesh" >"$T/mc/out.ply"
-cp "$T/mc/out.ply" "$T/mc/old"
-"$HFX" mesh "$FIG8" -o "$T/mc/out.ply" --res 1000 --progress 2>"$T/mc.err" &
-pid=$!
-wait_for "$T/mc.err" "sampling" || fail "mesh SIGINT: never started"
-kill -INT "$pid"
-wait "$pid"
-rc=$?
-[ "$rc" = 130 ] || { fail "mesh SIGINT: exit $rc, expected 130"; tr '\r' '\n' <"$T/mc.err" | tail -5; }
-grep -q "^hfx mesh: cancelled; $T/mc/out.ply was not written (the old file is kept)$" "$T/mc.err" ||
-  { fail "mesh SIGINT: no cancelled line"; tr '\r' '\n' <"$T/mc.err" | tail -3; }
-cmp -s "$T/mc/out.ply" "$T/mc/old" || fail "mesh SIGINT: the old file changed"
-ls "$T/mc" | grep -q tmp && fail "mesh SIGINT: a temporary file was left"
+interrupted mesh "$T/mc" out.ply "$FIG8" --res 1000
 
 finish

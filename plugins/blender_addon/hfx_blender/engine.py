@@ -159,12 +159,17 @@ def bake_surface(req, progress=None, cancel=None):
 # ---- applying results (main thread) ----------------------------------------------------------------------
 
 
-def volume_material(name):
+def _empty_material(name):
+    """The material `name` (made if missing) with only an output node: (material, tree, output)."""
     mat = bpy.data.materials.get(name) or bpy.data.materials.new(name)
     mat.use_nodes = True
     nt = mat.node_tree
     nt.nodes.clear()
-    out = nt.nodes.new('ShaderNodeOutputMaterial')
+    return mat, nt, nt.nodes.new('ShaderNodeOutputMaterial')
+
+
+def volume_material(name):
+    mat, nt, out = _empty_material(name)
     vol = nt.nodes.new('ShaderNodeVolumePrincipled')
     vol.inputs['Density Attribute'].default_value = 'density'
     vol.inputs['Color Attribute'].default_value = 'color'
@@ -180,11 +185,7 @@ def volume_material(name):
 
 
 def surface_material(name):
-    mat = bpy.data.materials.get(name) or bpy.data.materials.new(name)
-    mat.use_nodes = True
-    nt = mat.node_tree
-    nt.nodes.clear()
-    out = nt.nodes.new('ShaderNodeOutputMaterial')
+    mat, nt, out = _empty_material(name)
     bsdf = nt.nodes.new('ShaderNodeBsdfPrincipled')
     attr = nt.nodes.new('ShaderNodeAttribute')
     attr.attribute_name = 'hfx_color'
