@@ -1,5 +1,5 @@
 # The language and its evaluator; knows no renderer.
-file(GLOB_RECURSE HFX_CORE_SOURCES CONFIGURE_DEPENDS src/lang/*.cpp src/compile/*.cpp src/eval/*.cpp
+file(GLOB_RECURSE HFX_CORE_SOURCES CONFIGURE_DEPENDS src/ir/*.cpp src/lang/*.cpp src/compile/*.cpp src/eval/*.cpp
      src/library/*.cpp src/sample/*.cpp src/io/*.cpp)
 # The batch evaluator: its lane loops must vectorise and agree with the scalar path bit for
 # bit (no FMA contraction; no errno from libm, which nothing reads and which keeps sqrt

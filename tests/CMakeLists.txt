@@ -98,3 +98,6 @@ add_test(NAME install.tree COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/inst
 find_program(HFX_CPACK cpack HINTS ${CMAKE_COMMAND}/..)
 add_test(NAME install.deb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/deb_test.sh ${CMAKE_BINARY_DIR}
                                   ${CMAKE_SOURCE_DIR} ${HFX_CPACK})
+
+# The core's folders include only the layers below them (tests/layers.sh).
+add_test(NAME tidy.layers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers.sh ${CMAKE_SOURCE_DIR})

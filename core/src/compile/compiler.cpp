@@ -10,11 +10,11 @@
 #include <set>
 #include <tuple>
 
-#include "emitter.h"
+#include "ir/emitter.h"
 #include "lower.h"
 #include "lower_colorspace.h"
 #include "library/color_lut.h"
-#include "eval/kernels.h"
+#include "ir/kernels.h"
 #include "hfx/library.h"
 #include "lang/ast.h"
 

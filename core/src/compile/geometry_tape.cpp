@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "hfx/compile.h"
-#include "operands.h"
+#include "ir/operands.h"
 
 namespace hfx {
 

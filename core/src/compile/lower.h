@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "emitter.h"
+#include "ir/emitter.h"
 
 namespace hfx {
 

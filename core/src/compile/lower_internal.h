@@ -5,7 +5,7 @@
 #include <utility>
 #include <vector>
 
-#include "emitter.h"
+#include "ir/emitter.h"
 #include "hfx/library.h"
 #include "lower.h"
 

@@ -13,8 +13,8 @@
 #include "hfx/library.h"
 #include "batch_jit.h"
 #include "batch_lanes.h"
-#include "call_args.h"
-#include "kernels.h"
+#include "ir/call_args.h"
+#include "ir/kernels.h"
 
 namespace hfx {
 

@@ -14,7 +14,7 @@
 #include <type_traits>
 
 #include "batch_lanes.h"
-#include "kernels.h"
+#include "ir/kernels.h"
 #include "vec_math.h"
 
 #ifndef HFX_BATCH_NS

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <limits>
 
-#include "compile/operands.h"
+#include "ir/operands.h"
 #include "interval_call.h"
-#include "interval_math.h"
-#include "kernels.h"
+#include "ir/interval_math.h"
+#include "ir/kernels.h"
 
 namespace hfx {
 namespace {

@@ -4,10 +4,10 @@
 
 #include <vector>
 
-#include "call_args.h"
-#include "compile/operands.h"
+#include "ir/call_args.h"
+#include "ir/operands.h"
 #include "hfx/library.h"
-#include "interval_math.h"
+#include "ir/interval_math.h"
 
 namespace hfx {
 

@@ -6,8 +6,8 @@
 
 #include "hfx/eval.h"
 #include "hfx/library.h"
-#include "call_args.h"
-#include "kernels.h"
+#include "ir/call_args.h"
+#include "ir/kernels.h"
 
 namespace hfx {
 

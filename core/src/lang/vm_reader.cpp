@@ -5,7 +5,7 @@
 #include <string_view>
 #include <unordered_map>
 
-#include "compile/emitter.h"
+#include "ir/emitter.h"
 #include "frontend.h"
 
 namespace hfx {

@@ -6,7 +6,7 @@
 #include <span>
 #include <string_view>
 
-#include "eval/interval_math.h"
+#include "ir/interval_math.h"
 #include "hfx/library.h"
 
 namespace hfx::lib {

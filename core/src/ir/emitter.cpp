@@ -5,7 +5,7 @@
 #include <cstring>
 #include <limits>
 
-#include "eval/kernels.h"
+#include "kernels.h"
 
 namespace hfx {
 
