@@ -10,13 +10,14 @@
 #include <set>
 #include <tuple>
 
+#include "hfx/call_operands.h"
+#include "hfx/library.h"
 #include "ir/emitter.h"
+#include "ir/kernels.h"
+#include "lang/ast.h"
+#include "library/color_lut.h"
 #include "lower.h"
 #include "lower_colorspace.h"
-#include "library/color_lut.h"
-#include "ir/kernels.h"
-#include "hfx/library.h"
-#include "lang/ast.h"
 
 namespace hfx {
 namespace {
@@ -337,10 +338,9 @@ class Compiler {
     }
     // A colour-space function: its values depend on what the model's RGB is.
     std::vector<std::string> texts;
-    for (size_t i = 0, p = 0; i < kinds.size() && p < operands.size(); ++i) {
-      if (kinds[i] == 's') texts.push_back(em_.tape().strings[operands[p]]);
-      p += kinds[i] == 'r' || kinds[i] == 's' ? 1 : 1 + operands[p] * (kinds[i] == 'w' ? 2 : 1);
-    }
+    for_each_call_param(fn.params, operands.data(), [&](const CallParam<int32_t>& p) {
+      if (p.kind == 's') texts.push_back(em_.tape().strings[p.regs[0]]);
+    });
     const bool colour = lowering::is_color_space_function(fn.name, texts);
     if (colour) em_.tape().uses_color_space = true;
     const bool own_colour = colour && options_.color && !lib::tex::is_builtin_srgb(*options_.color);
@@ -359,24 +359,18 @@ class Compiler {
     if (options_.lower || own_colour) {
       // Expanded into ops where an expansion exists (batch, interval and pruning see inside).
       std::vector<LoweredArg> largs(kinds.size());
-      size_t p = 0, o = 0;
-      for (size_t i = 0; i < kinds.size(); ++i) {
-        if (kinds[i] == 'r') {
-          largs[i].value = operands[p++];
-        } else if (kinds[i] == 's') {
-          largs[i].text = em_.tape().strings[operands[p++]];
-        } else {
-          int n = operands[p++];
-          largs[i].elements.assign(operands.begin() + p, operands.begin() + p + n);
-          p += n;
-          if (kinds[i] == 'w') p += n;
-        }
-      }
+      for_each_call_param(fn.params, operands.data(), [&](const CallParam<int32_t>& p) {
+        LoweredArg& arg = largs[p.index];
+        if (p.kind == 'r') arg.value = p.regs[0];
+        else if (p.kind == 's') arg.text = em_.tape().strings[p.regs[0]];
+        else arg.elements.assign(p.regs, p.regs + p.n);
+      });
       int result = -1;
       const bool lowered = own_colour
                                ? lowering::lower_color_call(em_, fn.name, largs, *options_.color, guard_, l, result)
                                : lower_call(em_, e.ref_index, largs, guard_, l, result);
       if (lowered) {
+        size_t o = 0;
         for (size_t i = 0; i < kinds.size(); ++i)
           if (kinds[i] == 'w') {
             Out& out = outs[o++];
@@ -398,24 +392,22 @@ class Compiler {
                  std::vector<std::vector<double>>& outv) {
     std::vector<std::vector<double>> buffers;
     std::vector<lib::Arg> args(kinds.size());
-    size_t p = 0;
     buffers.reserve(kinds.size());
-    for (size_t i = 0; i < kinds.size(); ++i) {
-      double v = 0;
-      if (kinds[i] == 'r') {
-        em_.is_const(ops[p++], &v);
-        args[i].value = v;
-      } else if (kinds[i] == 's') {
-        args[i].text = em_.tape().strings[ops[p++]].c_str();
+    for_each_call_param(fn.params, ops.data(), [&](const CallParam<const int32_t>& p) {
+      lib::Arg& arg = args[p.index];
+      if (p.kind == 'r') {
+        double v = 0;
+        em_.is_const(p.regs[0], &v);
+        arg.value = v;
+      } else if (p.kind == 's') {
+        arg.text = em_.tape().strings[p.regs[0]].c_str();
       } else {
-        int n = ops[p++];
-        buffers.emplace_back(n);
-        for (int k = 0; k < n; ++k) em_.is_const(ops[p++], &buffers.back()[k]);
-        if (kinds[i] == 'w') p += n;
-        args[i].data = buffers.back().data();
-        args[i].size = n;
+        std::vector<double>& buffer = buffers.emplace_back(p.n);
+        for (int k = 0; k < p.n; ++k) em_.is_const(p.regs[k], &buffer[k]);
+        arg.data = buffer.data();
+        arg.size = p.n;
       }
-    }
+    });
     lib::Status status;
     result = fn.kernel(args.data(), status);
     if (status.error || !std::isfinite(result)) return false;

@@ -181,18 +181,9 @@ void run_lanes_kernel(const Tape& t, const Instr& in, const lib::Function& fn, i
   T* R = s.regs;
   // Operand counts first, so that the buffers do not move while pointers are taken.
   size_t nin = 0, nout = 0;
-  {
-    int p = in.b;
-    for (const char* k = fn.params; *k; ++k) {
-      if (*k == 'r') ++nin, ++p;
-      else if (*k == 's') ++p;
-      else {
-        const int m = t.extra[p++];
-        (*k == 'w' ? nout : nin) += m;
-        p += *k == 'w' ? 2 * m : m;
-      }
-    }
-  }
+  for_each_call_param(t, in, [&](const CallParam<const int32_t>& p) {
+    if (p.kind != 's') (p.outs ? nout : nin) += p.n;
+  });
   if constexpr (!std::is_same_v<T, double>)
     if (plan.in_values.size() < nin * kLanes) plan.in_values.resize(nin * kLanes);
   if (plan.out_values.size() < nout * kLanes) plan.out_values.resize(nout * kLanes);
@@ -213,20 +204,19 @@ void run_lanes_kernel(const Tape& t, const Instr& in, const lib::Function& fn, i
       plan.in.push_back(v);
     }
   };
-  int p = in.b, a = 0;
-  for (const char* k = fn.params; *k && a < kMaxCallArgs; ++k, ++a) {
-    plan.sizes[a] = 0;
-    plan.text[a] = nullptr;
-    if (*k == 'r') {
-      input(t.extra[p++]);
-    } else if (*k == 's') {
-      plan.text[a] = t.strings[t.extra[p++]].c_str();
+  for_each_call_param(t, in, [&](const CallParam<const int32_t>& p) {
+    if (p.index >= kMaxCallArgs) return;
+    plan.sizes[p.index] = 0;
+    plan.text[p.index] = nullptr;
+    if (p.kind == 'r') {
+      input(p.regs[0]);
+    } else if (p.kind == 's') {
+      plan.text[p.index] = t.strings[p.regs[0]].c_str();
     } else {
-      const int m = t.extra[p++];
-      plan.sizes[a] = m;
-      for (int e = 0; e < m; ++e) {
-        const int reg = t.extra[p++];
-        if (*k == 'w') {
+      plan.sizes[p.index] = p.n;
+      for (int e = 0; e < p.n; ++e) {
+        const int reg = p.regs[e];
+        if (p.outs) {
           double* v = plan.out_values.data() + plan.out.size() * kLanes;
           const T* r = R + reg * kLanes;
           for (int i = 0; i < n; ++i) v[i] = double(r[i]);
@@ -235,9 +225,8 @@ void run_lanes_kernel(const Tape& t, const Instr& in, const lib::Function& fn, i
           input(reg);
         }
       }
-      if (*k == 'w') p += m;  // the output registers, read below
     }
-  }
+  });
   lib::LaneCall call;
   call.n = n;
   call.params = fn.params;
@@ -260,21 +249,14 @@ void run_lanes_kernel(const Tape& t, const Instr& in, const lib::Function& fn, i
   }
   // The 'w' outputs, after everything was read (an output register may be an input's).
   size_t o = 0;
-  p = in.b;
-  for (const char* k = fn.params; *k; ++k) {
-    if (*k == 'r' || *k == 's') {
-      ++p;
-      continue;
-    }
-    const int m = t.extra[p++];
-    p += m;
-    if (*k != 'w') continue;
-    for (int e = 0; e < m; ++e) {
-      T* r = R + t.extra[p++] * kLanes;
+  for_each_call_param(t, in, [&](const CallParam<const int32_t>& p) {
+    if (!p.outs) return;
+    for (int e = 0; e < p.n; ++e) {
+      T* r = R + p.outs[e] * kLanes;
       const double* v = plan.out[o++];
       for (int i = 0; i < n; ++i) r[i] = static_cast<T>(v[i]);
     }
-  }
+  });
 }
 
 template <class T>

@@ -1,9 +1,9 @@
-// Marshalling of a native library Call's operands (layout in compiler.cpp: per parameter,
-// 'r' one register, 's' a string index, 'a' a count and the element registers, 'w' the
-// same followed by the registers that receive the new values). Shared by the evaluators.
+// Marshalling of a native library Call's operands (decoded by call_operands.h) into the
+// kernel's arguments and back. Shared by the evaluators.
 #pragma once
 #include <vector>
 
+#include "hfx/call_operands.h"
 #include "hfx/library.h"
 #include "hfx/tape.h"
 
@@ -18,25 +18,24 @@ inline constexpr int kMaxCallArgs = 16;
 // ArgT is lib::Arg (Elem double) or lib::IntervalArg (Elem Interval).
 template <class ArgT, class Elem, class Slot>
 int layout_call_args(const Tape& t, const Instr& in, Elem* scratch, ArgT* args, Slot slot) {
-  const lib::Function& fn = lib::functions()[in.a];
-  int p = in.b, nargs = 0;
+  int nargs = 0;
   size_t used = 0;
-  for (const char* k = fn.params; *k && nargs < kMaxCallArgs; ++k, ++nargs) {
-    ArgT& arg = args[nargs];
+  for_each_call_param(t, in, [&](const CallParam<const int32_t>& p) {
+    if (p.index >= kMaxCallArgs) return;
+    ArgT& arg = args[p.index];
     arg = {};
-    if (*k == 'r') {
-      slot(t.extra[p++], arg.value, false);
-    } else if (*k == 's') {
-      arg.text = t.strings[t.extra[p++]].c_str();
+    ++nargs;
+    if (p.kind == 'r') {
+      slot(p.regs[0], arg.value, false);
+    } else if (p.kind == 's') {
+      arg.text = t.strings[p.regs[0]].c_str();
     } else {
-      int n = t.extra[p++];
       arg.data = scratch + used;
-      arg.size = n;
-      for (int i = 0; i < n; ++i) slot(t.extra[p++], scratch[used + i], *k == 'w');
-      used += n;
-      if (*k == 'w') p += n;
+      arg.size = p.n;
+      for (int i = 0; i < p.n; ++i) slot(p.regs[i], scratch[used + i], p.outs != nullptr);
+      used += p.n;
     }
-  }
+  });
   return nargs;
 }
 
@@ -50,19 +49,13 @@ int gather_call_args(const Tape& t, const Instr& in, Value value, Elem* scratch,
 // Hands the modified arrays ('w') back: store(reg, value) for each output register.
 template <class Elem, class Store>
 void scatter_call_outputs(const Tape& t, const Instr& in, const Elem* scratch, Store store) {
-  int p = in.b;
   size_t used = 0;
-  for (const char* k = lib::functions()[in.a].params; *k; ++k) {
-    if (*k == 'r' || *k == 's') {
-      ++p;
-      continue;
-    }
-    int n = t.extra[p++];
-    p += n;
-    if (*k == 'w')
-      for (int i = 0; i < n; ++i) store(t.extra[p++], scratch[used + i]);
-    used += n;
-  }
+  for_each_call_param(t, in, [&](const CallParam<const int32_t>& p) {
+    if (p.kind == 'r' || p.kind == 's') return;
+    if (p.outs)
+      for (int i = 0; i < p.n; ++i) store(p.outs[i], scratch[used + i]);
+    used += p.n;
+  });
 }
 
 }  // namespace hfx

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "hfx/library.h"
+#include "hfx/call_operands.h"
 #include "hfx/tape.h"
 
 namespace hfx {
@@ -15,23 +15,15 @@ template <class Read, class Write>
 void for_each_reg(Tape& t, Instr& in, Read read, Write write) {
   if (in.guard >= 0) read(in.guard);
   switch (in.op) {
-    case Op::Call: {
-      int p = in.b;
-      for (const char* k = lib::functions()[in.a].params; *k; ++k) {
-        if (*k == 'r') {
-          read(t.extra[p++]);
-        } else if (*k == 's') {
-          ++p;
-        } else {
-          int n = t.extra[p++];
-          for (int i = 0; i < n; ++i) read(t.extra[p++]);
-          if (*k == 'w')
-            for (int i = 0; i < n; ++i) write(t.extra[p++]);
-        }
-      }
+    case Op::Call:
+      for_each_call_param(t, in, [&](const CallParam<int32_t>& p) {
+        if (p.kind == 's') return;
+        for (int i = 0; i < p.n; ++i) read(p.regs[i]);
+        if (p.outs)
+          for (int i = 0; i < p.n; ++i) write(p.outs[i]);
+      });
       write(in.dst);
       return;
-    }
     case Op::Load:
       read(in.a);
       for (int i = 0; i < in.c; ++i) read(t.extra[in.b + i]);

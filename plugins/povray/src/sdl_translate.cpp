@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "hfx/call_operands.h"
 #include "hfx/library.h"
 #include "hfx/povray.h"
 
@@ -314,28 +315,23 @@ class Translator {
   int call(const Instr& in) {
     const lib::Function& fn = lib::functions()[in.a];
     const std::string name = fn.name;
-    // Operand layout (call_args.h): 'r' one register; 'a' count + elements; 'w' count +
-    // elements + output registers.
     struct Param {
       char kind = 0;
       int reg = -1;
       std::vector<int> in, out;
     };
     std::vector<Param> ps;
-    int p = in.b;
-    for (const char* k = fn.params; *k; ++k) {
+    for_each_call_param(t_, in, [&](const CallParam<const int32_t>& p) {
       Param q;
-      q.kind = *k;
-      if (*k == 'r' || *k == 's') {
-        q.reg = t_.extra[p++];
+      q.kind = p.kind;
+      if (p.kind == 'r' || p.kind == 's') {
+        q.reg = p.regs[0];
       } else {
-        int n = t_.extra[p++];
-        for (int i = 0; i < n; ++i) q.in.push_back(t_.extra[p++]);
-        if (*k == 'w')
-          for (int i = 0; i < n; ++i) q.out.push_back(t_.extra[p++]);
+        q.in.assign(p.regs, p.regs + p.n);
+        if (p.outs) q.out.assign(p.outs, p.outs + p.n);
       }
       ps.push_back(std::move(q));
-    }
+    });
     auto r = [&](int i) { return value(ps[i].reg); };
     int result = -1;
     if (name == "hfA_Gradient") {
