@@ -329,20 +329,17 @@ struct Stream {
 
 std::string reason() { return std::strerror(errno); }
 
-}  // namespace
-
-PointsStats eval_points(const PointsRequest& req, std::FILE* in, std::FILE* out) {
-  if (!req.tape) throw PointsError("eval_points: no tape");
-  Stream st(req);
-  const Tape& tape = *req.tape;
-  const std::string& name = req.input_name;
-  const int x_dim = tape.x_dim;
-  const size_t cols = 1 + static_cast<size_t>(tape.s_dim);
-
-  // Input: its value size and, where known, its number of points.
-  int in_bytes = 0;
+// The input's value size and, where known, its number of points (npy: from its header,
+// which is read here; raw binary from a file: from the file's size).
+struct InputShape {
+  int value_bytes = 0;  // 0: text
   bool count_known = false;
   uint64_t count = 0;
+};
+
+InputShape read_input_shape(const PointsRequest& req, std::FILE* in, int x_dim) {
+  InputShape shape;
+  const std::string& name = req.input_name;
   if (req.input == PointsFormat::Npy) {
     npy::Header h;
     std::string bad = npy::read_header(in, h);
@@ -351,222 +348,289 @@ PointsStats eval_points(const PointsRequest& req, std::FILE* in, std::FILE* out)
       throw PointsError("points file '" + name + "' is an array (" + std::to_string(h.rows) + ", " +
                         std::to_string(h.cols) + ") but the object '" + req.object_name + "' has x[" +
                         std::to_string(x_dim) + "]: give an array (n, " + std::to_string(x_dim) + ")");
-    in_bytes = h.value_bytes;
-    count_known = true;
-    count = h.rows;
+    shape.value_bytes = h.value_bytes;
+    shape.count_known = true;
+    shape.count = h.rows;
   } else if (req.input != PointsFormat::Text) {
-    in_bytes = req.input == PointsFormat::F64 ? 8 : 4;
+    shape.value_bytes = req.input == PointsFormat::F64 ? 8 : 4;
     struct stat sb;
     long pos = std::ftell(in);
     if (fstat(fileno(in), &sb) == 0 && S_ISREG(sb.st_mode) && pos >= 0) {
-      count_known = true;
-      count = (static_cast<uint64_t>(sb.st_size) - static_cast<uint64_t>(pos)) / (static_cast<uint64_t>(x_dim) * in_bytes);
+      shape.count_known = true;
+      shape.count = (static_cast<uint64_t>(sb.st_size) - static_cast<uint64_t>(pos)) /
+                    (static_cast<uint64_t>(x_dim) * shape.value_bytes);
     }
   }
-  st.out_bytes = req.output == PointsFormat::Text ? 0 : req.output == PointsFormat::F32 ? 4 : 8;
+  return shape;
+}
 
-  // An npy output starts with its header; without the count it is written again at the end.
+// An npy output starts with its header. Without the count it is written again at the end,
+// from the position returned (-1: the header is final).
+long start_npy_output(const PointsRequest& req, std::FILE* out, const InputShape& shape, size_t cols) {
   long header_pos = -1;
-  if (req.output == PointsFormat::Npy) {
-    if (!count_known) {
-      header_pos = std::ftell(out);
-      if (header_pos < 0 || std::fseek(out, header_pos, SEEK_SET) != 0)
-        throw PointsError("an .npy output of " + std::string(req.input == PointsFormat::Text ? "text points" : "a stream") +
-                          " must go to a file (its header holds the number of points, known only at the end): "
-                          "write to a file, or give binary points from a file");
-    }
-    std::string h = npy::header_bytes({8, count, cols});
-    if (std::fwrite(h.data(), 1, h.size(), out) != h.size())
-      throw PointsError("cannot write the results: " + reason());
+  if (!shape.count_known) {
+    header_pos = std::ftell(out);
+    if (header_pos < 0 || std::fseek(out, header_pos, SEEK_SET) != 0)
+      throw PointsError("an .npy output of " + std::string(req.input == PointsFormat::Text ? "text points" : "a stream") +
+                        " must go to a file (its header holds the number of points, known only at the end): "
+                        "write to a file, or give binary points from a file");
   }
+  std::string h = npy::header_bytes({8, shape.count, cols});
+  if (std::fwrite(h.data(), 1, h.size(), out) != h.size()) throw PointsError("cannot write the results: " + reason());
+  return header_pos;
+}
 
-  PointsStats stats;
-  long lines_done = 0;
-  size_t rows_done = 0, error_reports = 0;
-  std::string pending;  // text: the bytes after the last whole line read
-  bool at_end = false;
-  uint64_t rows_read = 0;
-  const size_t point_bytes = static_cast<size_t>(x_dim) * static_cast<size_t>(in_bytes);
-  bool read_failed = false;
-  std::string overlong;  // the message for a line over kMaxLineBytes (the read then stops)
-  long lines_read = 0;   // whole lines read (text)
-  std::string read_error;
-  const bool interactive = isatty(fileno(in)) == 1;
+// The pipeline's first stage: chunks of whole lines or whole points, in order, with their
+// buffers recycled from the pool the last stage fills.
+class ChunkReader {
+ public:
+  ChunkReader(const PointsRequest& req, std::FILE* in, int x_dim, const InputShape& shape)
+      : req_(req), in_(in), x_dim_(x_dim), shape_(shape),
+        point_bytes_(static_cast<size_t>(x_dim) * static_cast<size_t>(shape.value_bytes)),
+        interactive_(isatty(fileno(in)) == 1) {}
 
-  std::mutex pool_mutex;
-  std::vector<std::shared_ptr<Chunk>> pool;
-
-  auto read_chunk = [&](tbb::flow_control& fc) -> std::shared_ptr<Chunk> {
-    req.progress.check();
-    if (at_end) {
+  std::shared_ptr<Chunk> next(tbb::flow_control& fc) {
+    req_.progress.check();
+    if (at_end_) {
       fc.stop();
       return nullptr;
     }
-    std::shared_ptr<Chunk> c;
-    {
-      std::lock_guard<std::mutex> lock(pool_mutex);
-      if (!pool.empty()) c = std::move(pool.back()), pool.pop_back();
-    }
-    if (!c) c = std::make_shared<Chunk>();
-    c->x.resize(static_cast<size_t>(x_dim));
-    if (req.input == PointsFormat::Text && interactive) {
-      // A terminal: each line is answered when it is typed.
-      int ch;
-      while ((ch = std::getc(in)) != EOF && ch != '\n' && c->in.size() <= kMaxLineBytes) c->in += static_cast<char>(ch);
-      if (c->in.size() > kMaxLineBytes) {
-        overlong = name + ":" + std::to_string(lines_read + 1) +
-                   ": the line is longer than 1 MiB; a points file has one point (a few numbers) per line";
-        fc.stop();
-        return nullptr;
-      }
-      ++lines_read;
-      if (ch == '\n') c->in += '\n';
-      else at_end = true, read_failed = std::ferror(in) != 0, read_error = read_failed ? reason() : "";
-      if (c->in.empty() && at_end && !read_failed) {
-        fc.stop();
-        return nullptr;
-      }
-    } else if (req.input == PointsFormat::Text) {
-      c->in.swap(pending);
-      size_t scanned = 0;
-      while (true) {
-        const size_t old = c->in.size();
-        c->in.resize(old + kTextChunkBytes);
-        const size_t got = std::fread(c->in.data() + old, 1, kTextChunkBytes, in);
-        c->in.resize(old + got);
-        if (got < kTextChunkBytes) {
-          if (std::ferror(in)) read_failed = true, read_error = reason();
-          at_end = true;
-          break;
-        }
-        const char* base = c->in.data();
-        const void* nl = nullptr;
-        for (size_t i = c->in.size(); i > scanned;)  // the last newline
-          if (base[--i] == '\n') {
-            nl = base + i;
-            break;
-          }
-        if (nl) {
-          const size_t cut = static_cast<size_t>(static_cast<const char*>(nl) - base) + 1;
-          pending.assign(c->in, cut, std::string::npos);
-          c->in.resize(cut);
-          break;
-        }
-        if (c->in.size() > kMaxLineBytes) {  // no line end in a megabyte
-          overlong = name + ":" + std::to_string(lines_read + 1) +
-                     ": the line is longer than 1 MiB; a points file has one point (a few numbers) per line";
-          at_end = true;
-          c->in.clear();
-          break;
-        }
-        scanned = c->in.size();  // one line longer than a chunk: read on
-      }
-      lines_read += static_cast<long>(std::count(c->in.begin(), c->in.end(), '\n'));
-      if (c->in.empty() && at_end && !read_failed) {
-        fc.stop();
-        return nullptr;
-      }
-    } else {
-      size_t want = kBinaryChunkPoints;
-      if (req.input == PointsFormat::Npy && count - rows_read < want) want = static_cast<size_t>(count - rows_read);
-      c->in.resize(want * point_bytes);
-      const size_t got = want ? std::fread(c->in.data(), 1, c->in.size(), in) : 0;
-      c->in.resize(got);
-      if (got < want * point_bytes) {
-        if (std::ferror(in)) read_failed = true, read_error = reason();
-        at_end = true;
-      }
-      rows_read += got / point_bytes;
-      const size_t stray = got % point_bytes;
-      if (!read_failed && stray) {
-        c->failed = true;
-        c->fail_at = got / point_bytes;
-        c->fail_message = "ends within a point (" + std::to_string(stray) + " bytes after the last whole one; a point is " +
-                          std::to_string(x_dim) + " " + (in_bytes == 8 ? "f64" : "f32") + " values, " +
-                          std::to_string(point_bytes) + " bytes)";
-        c->in.resize(got - stray);
-      } else if (!read_failed && req.input == PointsFormat::Npy && rows_read == count) {
-        at_end = true;
-        if (std::fgetc(in) != EOF) {
-          c->failed = true;
-          c->fail_at = got / point_bytes;
-          c->fail_message = "has more data than its shape (" + std::to_string(count) + ", " + std::to_string(x_dim) + ") holds";
-        }
-      } else if (!read_failed && req.input == PointsFormat::Npy && at_end && rows_read < count) {
-        c->failed = true;
-        c->fail_at = got / point_bytes;
-        c->fail_message = "ends after " + std::to_string(rows_read) + " of the " + std::to_string(count) + " points of its shape";
-      }
-      if (c->in.empty() && !c->failed && at_end && !read_failed) {
-        fc.stop();
-        return nullptr;
-      }
+    std::shared_ptr<Chunk> c = take_from_pool();
+    c->x.resize(static_cast<size_t>(x_dim_));
+    const bool more = req_.input != PointsFormat::Text ? read_binary(*c) : interactive_ ? read_line(*c) : read_text(*c);
+    if (!more) {
+      fc.stop();
+      return nullptr;
     }
     return c;
-  };
+  }
 
-  auto work = [&](std::shared_ptr<Chunk> c) -> std::shared_ptr<Chunk> {
-    if (req.input == PointsFormat::Text) parse_text(*c, x_dim, req.object_name);
-    else if (!c->failed) parse_binary(*c, x_dim, in_bytes);
-    else {
-      // Evaluate the whole points before the failure.
-      Chunk probe;
-      probe.in.swap(c->in);
-      probe.x.resize(static_cast<size_t>(x_dim));
-      parse_binary(probe, x_dim, in_bytes);
-      if (probe.failed) c->fail_at = probe.fail_at, c->fail_message = probe.fail_message;
-      c->x.swap(probe.x);
-      c->points = probe.points;
-    }
-    st.evaluate(*c);
+  void recycle(std::shared_ptr<Chunk> c) {
+    std::lock_guard<std::mutex> lock(pool_mutex_);
+    pool_.push_back(std::move(c));
+  }
+
+  // After the pipeline: a read error or an overlong line ends the run with an error.
+  void throw_if_failed() const {
+    if (read_failed_) throw PointsError("cannot read points file '" + req_.input_name + "': " + read_error_);
+    if (!overlong_.empty()) throw PointsError(overlong_);
+  }
+
+ private:
+  std::shared_ptr<Chunk> take_from_pool() {
+    std::lock_guard<std::mutex> lock(pool_mutex_);
+    if (pool_.empty()) return std::make_shared<Chunk>();
+    std::shared_ptr<Chunk> c = std::move(pool_.back());
+    pool_.pop_back();
     return c;
-  };
+  }
 
-  auto write_chunk = [&](std::shared_ptr<Chunk> c) {
-    if (!c->out.empty() && std::fwrite(c->out.data(), 1, c->out.size(), out) != c->out.size())
+  void set_overlong() {
+    overlong_ = req_.input_name + ":" + std::to_string(lines_read_ + 1) +
+                ": the line is longer than 1 MiB; a points file has one point (a few numbers) per line";
+  }
+
+  void note_read_end() {
+    at_end_ = true;
+    if (std::ferror(in_)) read_failed_ = true, read_error_ = reason();
+  }
+
+  // A terminal: each line is answered when it is typed.
+  bool read_line(Chunk& c) {
+    int ch;
+    while ((ch = std::getc(in_)) != EOF && ch != '\n' && c.in.size() <= kMaxLineBytes) c.in += static_cast<char>(ch);
+    if (c.in.size() > kMaxLineBytes) {
+      set_overlong();
+      return false;
+    }
+    ++lines_read_;
+    if (ch == '\n') c.in += '\n';
+    else note_read_end();
+    return !(c.in.empty() && at_end_ && !read_failed_);
+  }
+
+  // About kTextChunkBytes of whole lines; the bytes after the last line end wait in pending_.
+  bool read_text(Chunk& c) {
+    c.in.swap(pending_);
+    size_t scanned = 0;
+    while (true) {
+      const size_t old = c.in.size();
+      c.in.resize(old + kTextChunkBytes);
+      const size_t got = std::fread(c.in.data() + old, 1, kTextChunkBytes, in_);
+      c.in.resize(old + got);
+      if (got < kTextChunkBytes) {
+        note_read_end();
+        break;
+      }
+      const size_t last_nl = c.in.rfind('\n');
+      if (last_nl != std::string::npos && last_nl >= scanned) {
+        pending_.assign(c.in, last_nl + 1, std::string::npos);
+        c.in.resize(last_nl + 1);
+        break;
+      }
+      if (c.in.size() > kMaxLineBytes) {  // no line end in a megabyte
+        set_overlong();
+        at_end_ = true;
+        c.in.clear();
+        break;
+      }
+      scanned = c.in.size();  // one line longer than a chunk: read on
+    }
+    lines_read_ += static_cast<long>(std::count(c.in.begin(), c.in.end(), '\n'));
+    return !(c.in.empty() && at_end_ && !read_failed_);
+  }
+
+  // kBinaryChunkPoints whole points; a stray tail or an npy file longer or shorter than
+  // its shape fails the chunk after its whole points.
+  bool read_binary(Chunk& c) {
+    const bool npy = req_.input == PointsFormat::Npy;
+    size_t want = kBinaryChunkPoints;
+    if (npy && shape_.count - rows_read_ < want) want = static_cast<size_t>(shape_.count - rows_read_);
+    c.in.resize(want * point_bytes_);
+    const size_t got = want ? std::fread(c.in.data(), 1, c.in.size(), in_) : 0;
+    c.in.resize(got);
+    if (got < want * point_bytes_) note_read_end();
+    rows_read_ += got / point_bytes_;
+    const size_t stray = got % point_bytes_;
+    auto fail = [&](std::string message) {
+      c.failed = true;
+      c.fail_at = got / point_bytes_;
+      c.fail_message = std::move(message);
+    };
+    if (!read_failed_ && stray) {
+      fail("ends within a point (" + std::to_string(stray) + " bytes after the last whole one; a point is " +
+           std::to_string(x_dim_) + " " + (shape_.value_bytes == 8 ? "f64" : "f32") + " values, " +
+           std::to_string(point_bytes_) + " bytes)");
+      c.in.resize(got - stray);
+    } else if (!read_failed_ && npy && rows_read_ == shape_.count) {
+      at_end_ = true;
+      if (std::fgetc(in_) != EOF)
+        fail("has more data than its shape (" + std::to_string(shape_.count) + ", " + std::to_string(x_dim_) +
+             ") holds");
+    } else if (!read_failed_ && npy && at_end_ && rows_read_ < shape_.count) {
+      fail("ends after " + std::to_string(rows_read_) + " of the " + std::to_string(shape_.count) +
+           " points of its shape");
+    }
+    return !(c.in.empty() && !c.failed && at_end_ && !read_failed_);
+  }
+
+  const PointsRequest& req_;
+  std::FILE* in_;
+  const int x_dim_;
+  const InputShape shape_;
+  const size_t point_bytes_;
+  const bool interactive_;
+  std::string pending_;  // text: the bytes after the last whole line read
+  bool at_end_ = false;
+  uint64_t rows_read_ = 0;
+  long lines_read_ = 0;  // whole lines read (text)
+  bool read_failed_ = false;
+  std::string read_error_;
+  std::string overlong_;  // the message for a line over kMaxLineBytes (the read then stops)
+  std::mutex pool_mutex_;
+  std::vector<std::shared_ptr<Chunk>> pool_;
+};
+
+// The pipeline's middle stage: parse, evaluate in batches and format one chunk.
+void work_on(Chunk& c, Stream& st, int x_dim, const InputShape& shape, const PointsRequest& req) {
+  if (req.input == PointsFormat::Text) {
+    parse_text(c, x_dim, req.object_name);
+  } else if (!c.failed) {
+    parse_binary(c, x_dim, shape.value_bytes);
+  } else {
+    // Evaluate the whole points before the failure.
+    Chunk probe;
+    probe.in.swap(c.in);
+    probe.x.resize(static_cast<size_t>(x_dim));
+    parse_binary(probe, x_dim, shape.value_bytes);
+    if (probe.failed) c.fail_at = probe.fail_at, c.fail_message = probe.fail_message;
+    c.x.swap(probe.x);
+    c.points = probe.points;
+  }
+  st.evaluate(c);
+}
+
+// The pipeline's last stage: the chunks' results in order, their errors reported with
+// the line or row they belong to.
+class ChunkWriter {
+ public:
+  ChunkWriter(const PointsRequest& req, std::FILE* out) : req_(req), out_(out) {}
+
+  void write(Chunk& c) {
+    if (!c.out.empty() && std::fwrite(c.out.data(), 1, c.out.size(), out_) != c.out.size())
       throw PointsError("cannot write the results: " + reason());
-    for (auto& [k, msg] : c->point_errors)
-      if (req.on_point_error) req.on_point_error(rows_done + k, msg);
-    stats.points += c->points;
-    stats.errors += c->errors;
-    error_reports += c->point_errors.size();
-    if (c->failed) {
-      if (req.input == PointsFormat::Text)
-        throw PointsError(name + ":" + std::to_string(lines_done + static_cast<long>(c->fail_at)) + ": " + c->fail_message);
-      throw PointsError("points file '" + name + "' row " + std::to_string(rows_done + c->fail_at) + ": " + c->fail_message);
+    for (auto& [k, msg] : c.point_errors)
+      if (req_.on_point_error) req_.on_point_error(rows_done_ + k, msg);
+    stats.points += c.points;
+    stats.errors += c.errors;
+    if (c.failed) {
+      if (req_.input == PointsFormat::Text)
+        throw PointsError(req_.input_name + ":" + std::to_string(lines_done_ + static_cast<long>(c.fail_at)) + ": " +
+                          c.fail_message);
+      throw PointsError("points file '" + req_.input_name + "' row " + std::to_string(rows_done_ + c.fail_at) + ": " +
+                        c.fail_message);
     }
-    lines_done += c->lines;
-    rows_done += c->points;
+    lines_done_ += c.lines;
+    rows_done_ += c.points;
     // Kept for a later chunk: its buffers are large, and fresh ones cost page faults.
-    c->in.clear();
-    c->out.clear();
-    c->points = 0;
-    c->lines = 0;
-    c->errors = 0;
-    c->point_errors.clear();
-    std::lock_guard<std::mutex> lock(pool_mutex);
-    pool.push_back(std::move(c));
-  };
+    c.in.clear();
+    c.out.clear();
+    c.points = 0;
+    c.lines = 0;
+    c.errors = 0;
+    c.point_errors.clear();
+  }
 
+  PointsStats stats;
+
+ private:
+  const PointsRequest& req_;
+  std::FILE* out_;
+  long lines_done_ = 0;
+  size_t rows_done_ = 0;
+};
+
+}  // namespace
+
+PointsStats eval_points(const PointsRequest& req, std::FILE* in, std::FILE* out) {
+  if (!req.tape) throw PointsError("eval_points: no tape");
+  Stream st(req);
+  const int x_dim = req.tape->x_dim;
+  const size_t cols = 1 + static_cast<size_t>(req.tape->s_dim);
+  const InputShape shape = read_input_shape(req, in, x_dim);
+  st.out_bytes = req.output == PointsFormat::Text ? 0 : req.output == PointsFormat::F32 ? 4 : 8;
+  const long header_pos = req.output == PointsFormat::Npy ? start_npy_output(req, out, shape, cols) : -1;
+
+  ChunkReader reader(req, in, x_dim, shape);
+  ChunkWriter writer(req, out);
   int threads = req.threads > 0 ? req.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
   arena.execute([&] {
-    tbb::parallel_pipeline(static_cast<size_t>(2 * threads + 2),
-                           tbb::make_filter<void, std::shared_ptr<Chunk>>(tbb::filter_mode::serial_in_order, read_chunk) &
-                               tbb::make_filter<std::shared_ptr<Chunk>, std::shared_ptr<Chunk>>(tbb::filter_mode::parallel, work) &
-                               tbb::make_filter<std::shared_ptr<Chunk>, void>(tbb::filter_mode::serial_in_order, write_chunk));
+    using ChunkPtr = std::shared_ptr<Chunk>;
+    tbb::parallel_pipeline(
+        static_cast<size_t>(2 * threads + 2),
+        tbb::make_filter<void, ChunkPtr>(tbb::filter_mode::serial_in_order,
+                                         [&](tbb::flow_control& fc) { return reader.next(fc); }) &
+            tbb::make_filter<ChunkPtr, ChunkPtr>(tbb::filter_mode::parallel,
+                                                 [&](ChunkPtr c) {
+                                                   work_on(*c, st, x_dim, shape, req);
+                                                   return c;
+                                                 }) &
+            tbb::make_filter<ChunkPtr, void>(tbb::filter_mode::serial_in_order, [&](ChunkPtr c) {
+              writer.write(*c);
+              reader.recycle(std::move(c));
+            }));
   });
-  if (read_failed) throw PointsError("cannot read points file '" + name + "': " + read_error);
-  if (!overlong.empty()) throw PointsError(overlong);
+  reader.throw_if_failed();
 
   if (header_pos >= 0) {
-    std::string h = npy::header_bytes({8, stats.points, cols});
+    std::string h = npy::header_bytes({8, writer.stats.points, cols});
     if (std::fseek(out, header_pos, SEEK_SET) != 0 || std::fwrite(h.data(), 1, h.size(), out) != h.size() ||
         std::fseek(out, 0, SEEK_END) != 0)
       throw PointsError("cannot write the results: " + reason());
   }
   if (std::fflush(out) != 0) throw PointsError("cannot write the results: " + reason());
-  return stats;
+  return writer.stats;
 }
 
 }  // namespace hfx
