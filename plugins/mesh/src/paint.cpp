@@ -79,6 +79,178 @@ ColorMap parse_color_map(const std::vector<std::string>& maps, int s_dim, const 
   return map;
 }
 
+namespace {
+
+// The vertices evaluated in blocks of one batch on the threads; their mapped colours (before
+// the colour conversion), opacities and failures, and the first failure in vertex order.
+class VertexPainter {
+ public:
+  VertexPainter(const std::shared_ptr<const Tape>& tape, Mesh& mesh, const PaintRequest& req)
+      : tape_(tape), mesh_(mesh), req_(req), n_(mesh.points.size()), sd_(tape->s_dim), xd_(tape->x_dim),
+        channels_(req.map.channels()), rgb(n_ * 3, 0.0f), failed(n_, 0), workers_([&] { return Worker(tape); }) {}
+
+  void run(detail::ProgressMeter& meter) {
+    const size_t blocks = (n_ + kBlock - 1) / kBlock;
+    auto run_all = [&] {
+      tbb::parallel_for(size_t(0), blocks, [&](size_t b) {
+        req_.progress.check();
+        meter.add(double(run_block(b)));
+      });
+    };
+    if (req_.threads > 0) tbb::task_arena(req_.threads).execute(run_all);
+    else run_all();
+  }
+
+  // The first failure's message and place: as the scalar evaluator finds it for a
+  // non-finite F or s[], as the batch reports it for a runtime error.
+  void first_error(PaintResult& result) const {
+    if (first_index_ == SIZE_MAX) return;
+    if (first_code_ == kBatchOk) {
+      result.first_error = "an attribute is not a finite number";
+    } else if (first_code_ == kBatchNaN) {
+      std::vector<double> s_in(size_t(sd_), 0.0);
+      for (int k = 0; k < sd_ && k < int(req_.s_in.size()); ++k) s_in[k] = req_.s_in[k];
+      RuntimeError e = ScalarEvaluator(tape_).nonfinite_error(first_x_.data(), s_in.data());
+      result.first_error =
+          e.message.empty() ? std::string(first_message_ ? first_message_ : "the value is not finite") : e.message;
+      result.first_error_loc = e.loc;
+    } else if (!first_message_) {
+      result.first_error = "the value is not a number (NaN)";
+    } else {
+      result.first_error = first_message_;
+      result.first_error_loc = batch_error_location(*tape_, first_code_);
+    }
+  }
+
+  long errors() const { return errors_.load(); }
+
+ private:
+  static constexpr size_t kBlock = BatchEvaluator<double>::kLanes;
+  struct Worker {
+    BatchEvaluator<double> eval;
+    std::vector<double> x, s, s_in, f;
+    std::vector<int32_t> codes;
+    std::vector<const char*> messages;
+    explicit Worker(const std::shared_ptr<const Tape>& t) : eval(t) {}
+  };
+
+  // Block b's vertices (transformed to model space, x[4..] from --at) evaluated; returns
+  // the number of vertices.
+  size_t run_block(size_t b) {
+    Worker& w = workers_.local();
+    const size_t lo = b * kBlock, m = std::min(kBlock, n_ - lo);
+    w.x.resize(size_t(xd_) * kBlock);
+    w.s.resize(size_t(sd_) * kBlock);
+    w.f.resize(kBlock);
+    w.codes.resize(kBlock);
+    w.messages.resize(kBlock);
+    std::vector<const double*> xs(xd_);
+    std::vector<double*> ss(sd_);
+    std::vector<const double*> sin(sd_);
+    for (int k = 0; k < xd_; ++k) xs[k] = w.x.data() + size_t(k) * kBlock;
+    for (int k = 0; k < sd_; ++k) ss[k] = w.s.data() + size_t(k) * kBlock;
+    if (!req_.s_in.empty()) {
+      w.s_in.resize(size_t(sd_) * kBlock);
+      for (int k = 0; k < sd_; ++k) {
+        std::fill_n(w.s_in.data() + size_t(k) * kBlock, m, k < int(req_.s_in.size()) ? req_.s_in[k] : 0.0);
+        sin[k] = w.s_in.data() + size_t(k) * kBlock;
+      }
+    }
+    for (size_t i = 0; i < m; ++i) {
+      const auto& p = mesh_.points[lo + i];
+      double q[3] = {p[0], p[1], p[2]};
+      if (req_.transform) {
+        const auto& t = *req_.transform;
+        for (int r = 0; r < 3; ++r) q[r] = t[r * 4] * p[0] + t[r * 4 + 1] * p[1] + t[r * 4 + 2] * p[2] + t[r * 4 + 3];
+      }
+      for (int k = 0; k < xd_; ++k)
+        w.x[size_t(k) * kBlock + i] = k < 3 ? q[k] : (k < int(req_.at.size()) ? req_.at[k] : 0.0);
+    }
+    w.eval.eval(m, xs.data(), req_.s_in.empty() ? nullptr : sin.data(), w.f.data(), ss.data(), w.codes.data(),
+                w.messages.data());
+    long block_errors = 0;
+    for (size_t i = 0; i < m; ++i) {
+      const size_t v = lo + i;
+      bool bad = w.codes[i] != kBatchOk;
+      float c[4] = {0, 0, 0, 1};
+      if (!bad) {
+        auto attr = [&](int a) { return w.s[size_t(a) * kBlock + i]; };
+        if (req_.map.color.size() == 3)
+          for (int k = 0; k < 3; ++k) c[k] = static_cast<float>(attr(req_.map.color[k]));
+        else if (req_.map.color.size() == 1)
+          c[0] = c[1] = c[2] = static_cast<float>(attr(req_.map.color[0]));
+        if (req_.map.opacity >= 0) c[3] = static_cast<float>(attr(req_.map.opacity));
+        for (float x : c) bad = bad || !std::isfinite(x);
+      }
+      if (bad) {
+        failed[v] = 1;
+        ++block_errors;
+        note_failure(v, w.codes[i], w.messages[i], w, i);
+        continue;
+      }
+      for (int k = 0; k < 3; ++k) rgb[v * 3 + k] = c[k];
+      if (channels_ == 4) mesh_.colors[v * 4 + 3] = c[3];
+    }
+    errors_ += block_errors;
+    return m;
+  }
+
+  void note_failure(size_t v, int32_t code, const char* message, const Worker& w, size_t lane) {
+    std::lock_guard<std::mutex> lock(first_mutex_);
+    if (v >= first_index_) return;
+    first_index_ = v;
+    first_message_ = code == kBatchOk ? nullptr : message;
+    first_code_ = code;
+    first_x_.resize(size_t(xd_));
+    for (int k = 0; k < xd_; ++k) first_x_[k] = w.x[size_t(k) * kBlock + lane];
+  }
+
+  const std::shared_ptr<const Tape>& tape_;
+  Mesh& mesh_;
+  const PaintRequest& req_;
+  const size_t n_;
+  const int sd_, xd_, channels_;
+
+ public:
+  std::vector<float> rgb;       // the mapped colour of every vertex, converted later
+  std::vector<uint8_t> failed;  // 1: no colour (a runtime error or a non-finite attribute)
+
+ private:
+  tbb::enumerable_thread_specific<Worker> workers_;
+  std::atomic<long> errors_{0};
+  std::mutex first_mutex_;
+  size_t first_index_ = SIZE_MAX;
+  const char* first_message_ = nullptr;
+  int32_t first_code_ = kBatchOk;
+  std::vector<double> first_x_;  // its point, for the place of a non-finite value
+};
+
+// The converted colours into the mesh (failed vertices in the error colour); returns the
+// number of vertices whose colour or opacity lies outside 0..1.
+long store_colors(const VertexPainter& painter, Mesh& mesh, int channels) {
+  long clamped = 0;
+  for (size_t v = 0; v < mesh.points.size(); ++v) {
+    float* out = &mesh.colors[v * channels];
+    if (painter.failed[v]) {
+      std::copy(kErrorColor, kErrorColor + 3, out);
+      if (channels == 4) out[3] = 1.0f;
+      continue;
+    }
+    bool outside = false;
+    for (int k = 0; k < 3; ++k) {
+      float x = painter.rgb[v * 3 + k];
+      if (!std::isfinite(x)) x = 0.0f;  // OCIO of a finite colour is finite; kept as a guard
+      outside = outside || x < 0.0f || x > 1.0f;
+      out[k] = x;
+    }
+    if (channels == 4) outside = outside || out[3] < 0.0f || out[3] > 1.0f;
+    clamped += outside;
+  }
+  return clamped;
+}
+
+}  // namespace
+
 PaintResult paint_vertices(const std::shared_ptr<const Tape>& tape, Mesh& mesh, const PaintRequest& req) {
   PaintResult result;
   const int channels = req.map.channels();
@@ -91,151 +263,24 @@ PaintResult paint_vertices(const std::shared_ptr<const Tape>& tape, Mesh& mesh, 
                                 "]; painting a mesh needs at least three coordinates");
   auto start = std::chrono::steady_clock::now();
   const size_t n = mesh.points.size();
-  const int sd = tape->s_dim;
-  const int xd = tape->x_dim;
   mesh.set_color_channels(channels, 0.0f);
-  std::vector<float> rgb(n * 3, 0.0f);  // the mapped colour, converted below
-  std::vector<uint8_t> failed(n, 0);
-  std::atomic<long> errors{0};
-  std::mutex first_mutex;
-  size_t first_index = SIZE_MAX;
-  const char* first_message = nullptr;
-  int32_t first_code = kBatchOk;
-  std::vector<double> first_x;  // its point, for the place of a non-finite value
-
-  struct Worker {
-    BatchEvaluator<double> eval;
-    std::vector<double> x, s, s_in, f;
-    std::vector<int32_t> codes;
-    std::vector<const char*> messages;
-    explicit Worker(const std::shared_ptr<const Tape>& t) : eval(t) {}
-  };
-  tbb::enumerable_thread_specific<Worker> workers([&] { return Worker(tape); });
-  constexpr size_t kBlock = BatchEvaluator<double>::kLanes;
-  const size_t blocks = (n + kBlock - 1) / kBlock;
-
+  VertexPainter painter(tape, mesh, req);
   // Evaluation is most of the work; the conversion below counts as a tenth.
   detail::ProgressMeter meter(req.progress, "painting", 1.1 * double(n));
   meter.start();
-  auto run_block = [&](size_t b) {
-    req.progress.check();
-    Worker& w = workers.local();
-    const size_t lo = b * kBlock, m = std::min(kBlock, n - lo);
-    w.x.resize(size_t(xd) * kBlock);
-    w.s.resize(size_t(sd) * kBlock);
-    w.f.resize(kBlock);
-    w.codes.resize(kBlock);
-    w.messages.resize(kBlock);
-    std::vector<const double*> xs(xd);
-    std::vector<double*> ss(sd);
-    std::vector<const double*> sin(sd);
-    for (int k = 0; k < xd; ++k) xs[k] = w.x.data() + size_t(k) * kBlock;
-    for (int k = 0; k < sd; ++k) ss[k] = w.s.data() + size_t(k) * kBlock;
-    if (!req.s_in.empty()) {
-      w.s_in.resize(size_t(sd) * kBlock);
-      for (int k = 0; k < sd; ++k) {
-        std::fill_n(w.s_in.data() + size_t(k) * kBlock, m, k < int(req.s_in.size()) ? req.s_in[k] : 0.0);
-        sin[k] = w.s_in.data() + size_t(k) * kBlock;
-      }
-    }
-    for (size_t i = 0; i < m; ++i) {
-      const auto& p = mesh.points[lo + i];
-      double q[3] = {p[0], p[1], p[2]};
-      if (req.transform) {
-        const auto& t = *req.transform;
-        for (int r = 0; r < 3; ++r) q[r] = t[r * 4] * p[0] + t[r * 4 + 1] * p[1] + t[r * 4 + 2] * p[2] + t[r * 4 + 3];
-      }
-      for (int k = 0; k < xd; ++k)
-        w.x[size_t(k) * kBlock + i] = k < 3 ? q[k] : (k < int(req.at.size()) ? req.at[k] : 0.0);
-    }
-    w.eval.eval(m, xs.data(), req.s_in.empty() ? nullptr : sin.data(), w.f.data(), ss.data(), w.codes.data(),
-                w.messages.data());
-    long block_errors = 0;
-    for (size_t i = 0; i < m; ++i) {
-      const size_t v = lo + i;
-      bool bad = w.codes[i] != kBatchOk;
-      float c[4] = {0, 0, 0, 1};
-      if (!bad) {
-        auto attr = [&](int a) { return w.s[size_t(a) * kBlock + i]; };
-        if (req.map.color.size() == 3)
-          for (int k = 0; k < 3; ++k) c[k] = static_cast<float>(attr(req.map.color[k]));
-        else if (req.map.color.size() == 1)
-          c[0] = c[1] = c[2] = static_cast<float>(attr(req.map.color[0]));
-        if (req.map.opacity >= 0) c[3] = static_cast<float>(attr(req.map.opacity));
-        for (float x : c) bad = bad || !std::isfinite(x);
-      }
-      if (bad) {
-        failed[v] = 1;
-        ++block_errors;
-        std::lock_guard<std::mutex> lock(first_mutex);
-        if (v < first_index) {
-          first_index = v;
-          first_message = w.codes[i] == kBatchOk ? nullptr : w.messages[i];
-          first_code = w.codes[i];
-          first_x.resize(size_t(xd));
-          for (int k = 0; k < xd; ++k) first_x[k] = w.x[size_t(k) * kBlock + i];
-        }
-        continue;
-      }
-      for (int k = 0; k < 3; ++k) rgb[v * 3 + k] = c[k];
-      if (channels == 4) mesh.colors[v * 4 + 3] = c[3];
-    }
-    errors += block_errors;
-    meter.add(double(m));
-  };
-  auto run_all = [&] { tbb::parallel_for(size_t(0), blocks, run_block); };
-  if (req.threads > 0)
-    tbb::task_arena(req.threads).execute(run_all);
-  else
-    run_all();
-
+  painter.run(meter);
   if (req.converter && !req.converter->is_noop()) {
     constexpr size_t kChunk = 65536;  // colours per conversion call, between cancel checks
     for (size_t lo = 0; lo < n; lo += kChunk) {
       const size_t m = std::min(kChunk, n - lo);
-      req.converter->apply(rgb.data() + 3 * lo, m);
+      req.converter->apply(painter.rgb.data() + 3 * lo, m);
       meter.add(0.1 * double(m));
     }
   }
   meter.finish();
-  long clamped = 0;
-  for (size_t v = 0; v < n; ++v) {
-    float* out = &mesh.colors[v * channels];
-    if (failed[v]) {
-      std::copy(kErrorColor, kErrorColor + 3, out);
-      if (channels == 4) out[3] = 1.0f;
-      continue;
-    }
-    bool outside = false;
-    for (int k = 0; k < 3; ++k) {
-      float x = rgb[v * 3 + k];
-      if (!std::isfinite(x)) x = 0.0f;  // OCIO of a finite colour is finite; kept as a guard
-      outside = outside || x < 0.0f || x > 1.0f;
-      out[k] = x;
-    }
-    if (channels == 4) outside = outside || out[3] < 0.0f || out[3] > 1.0f;
-    clamped += outside;
-  }
-  result.errors = errors.load();
-  result.clamped = clamped;
-  if (first_index != SIZE_MAX) {
-    if (first_code == kBatchOk)
-      result.first_error = "an attribute is not a finite number";
-    else if (first_code == kBatchNaN) {
-      // F or s[] not finite: the message and place as the scalar evaluator finds them.
-      std::vector<double> s_in(size_t(sd), 0.0);
-      for (int k = 0; k < sd && k < int(req.s_in.size()); ++k) s_in[k] = req.s_in[k];
-      RuntimeError e = ScalarEvaluator(tape).nonfinite_error(first_x.data(), s_in.data());
-      result.first_error = e.message.empty() ? std::string(first_message ? first_message : "the value is not finite")
-                                             : e.message;
-      result.first_error_loc = e.loc;
-    } else if (!first_message) {
-      result.first_error = "the value is not a number (NaN)";
-    } else {
-      result.first_error = first_message;
-      result.first_error_loc = batch_error_location(*tape, first_code);
-    }
-  }
+  result.clamped = store_colors(painter, mesh, channels);
+  result.errors = painter.errors();
+  painter.first_error(result);
   result.eval_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
