@@ -69,6 +69,74 @@ void parse_map(const std::string& text, int s_dim, int color[3], int& opacity) {
     throw usage_error("--map: '" + text + "' must be groups like s1,s2,s3=color and s4=opacity");
 }
 
+// The job's options that do not depend on the object.
+pov::IncludeJob job_from_options(const Args& args, const std::string& out_path) {
+  std::string mode = args.get("--mode").value_or("auto");
+  if (mode != "sdl" && mode != "df3" && mode != "auto")
+    throw usage_error("--mode: '" + mode + "' is not one of sdl, df3, auto");
+  pov::IncludeJob job;
+  job.path = out_path;
+  job.mode = mode == "sdl" ? pov::ModeChoice::Sdl : mode == "df3" ? pov::ModeChoice::Df3 : pov::ModeChoice::Auto;
+  job.prefix = args.get("--name").value_or(pov::default_prefix(out_path));
+  if (!pov::valid_prefix(job.prefix))
+    throw usage_error("--name: '" + job.prefix +
+                      "' must be a POV-Ray identifier: a letter, then letters, digits or _ (at most 32)");
+  if (auto r = args.get("--res")) job.df3_res = parse_whole("--res", *r, 8, 1024);
+  if (auto r = args.get("--gradient-res")) job.gradient_res = parse_whole("--gradient-res", *r, 8, 512);
+  if (auto b = args.get("--gradient-band")) job.gradient_band_cells = parse_whole("--gradient-band", *b, 1, 512);
+  if (auto t = args.get("--threads")) job.threads = parse_whole("--threads", *t, 1, 1024);
+  if (auto b = args.get("--bbox")) job.box = parse_bbox(*b);
+  job.color_space = args.get("--colorspace").value_or("");
+  job.ocio_config = args.get("--ocio-config").value_or("");
+  return job;
+}
+
+// The options checked against the compiled object: --at for x[4..] (df3 bakes and the
+// default frame) and --map (else s1..s3 as colour when there are three attributes or more).
+void set_object_options(const Args& args, const ObjectInfo& info, pov::IncludeJob& job) {
+  const Tape& tape = *job.tape;
+  if (tape.x_dim < 3)
+    throw model_error("pov: object '" + info.name + "' has x[" + std::to_string(tape.x_dim) +
+                      "]; POV-Ray's isosurfaces need three coordinates (x, y, z): declare the object with x[3]");
+  job.at.assign(tape.x_dim, 0.0);
+  for (auto [k, v] : parse_at_lists(args.all("--at"), "4=0.5")) {
+    if (k < 4 || k > tape.x_dim)
+      throw usage_error("--at: coordinate " + std::to_string(k) + " cannot be fixed; object '" + info.name + "' has x[" +
+                        std::to_string(tape.x_dim) + "] and x[1..3] are POV-Ray's x, y, z (fix 4.." +
+                        std::to_string(tape.x_dim) + ")");
+    job.at[static_cast<size_t>(k) - 1] = v;
+    job.fixed.resize(tape.x_dim, 0);
+    job.fixed[static_cast<size_t>(k) - 1] = 1;
+  }
+  if (auto m = args.get("--map")) {
+    if (tape.s_dim == 0) throw usage_error("--map: object '" + info.name + "' declares no s[] attributes");
+    parse_map(*m, tape.s_dim, job.color, job.opacity);
+    job.default_color = false;
+  }
+}
+
+// What was written, on stderr.
+void report_include(const pov::IncludeJob& job, const pov::IncludeOutcome& r) {
+  const pov::IncludeReport& rep = r.report;
+  if (r.region.source == Region::Found && r.frames > 1)
+    std::cerr << "hfx pov: the box covers " << r.frames << " frames of x[4.." << job.tape->x_dim << "]\n";
+  if (r.region.source == Region::Fallback)
+    std::cerr << "hfx pov: intervals cannot bound the object; using the model's '-- bounds:' comment\n";
+  else if (r.region.source == Region::Found)
+    std::cerr << "hfx pov: " << r.region.description << "\n";
+  if (job.mode == pov::ModeChoice::Auto && r.mode == pov::Mode::Df3)
+    std::cerr << "hfx pov: auto chose df3: " << r.why_df3 << "\n";
+  if (rep.errors > 0)
+    std::cerr << "hfx: warning: " << rep.errors
+              << " grid points had runtime errors (baked as outside); the first: " << rep.first_error << "\n";
+  std::cerr << "hfx pov: wrote " << rep.files.size() << " file" << (rep.files.size() == 1 ? "" : "s") << " ("
+            << (r.mode == pov::Mode::Sdl ? "sdl" : "df3");
+  if (r.mode == pov::Mode::Sdl) std::cerr << ", " << rep.functions << " functions, call chain " << rep.chain;
+  std::cerr << ", max_gradient " << rep.max_gradient << ")";
+  if (!rep.color_note.empty()) std::cerr << "; colour: " << rep.color_note;
+  std::cerr << "\n";
+}
+
 int run_pov(const std::vector<std::string>& words) {
   Args args("pov", words,
             std::vector<OptionSpec>{{"-o", true, "--output"},
@@ -93,54 +161,15 @@ int run_pov(const std::vector<std::string>& words) {
     throw usage_error("pov: give exactly one model; usage: hfx pov MODEL -o model.inc");
   auto out_path = args.get("-o");
   if (!out_path || out_path->empty()) throw usage_error("pov: no output file; add -o model.inc");
-
-  std::string mode = args.get("--mode").value_or("auto");
-  if (mode != "sdl" && mode != "df3" && mode != "auto")
-    throw usage_error("--mode: '" + mode + "' is not one of sdl, df3, auto");
-  pov::IncludeJob job;
-  job.path = *out_path;
-  job.mode = mode == "sdl" ? pov::ModeChoice::Sdl : mode == "df3" ? pov::ModeChoice::Df3 : pov::ModeChoice::Auto;
-  job.prefix = args.get("--name").value_or(pov::default_prefix(*out_path));
-  if (!pov::valid_prefix(job.prefix))
-    throw usage_error("--name: '" + job.prefix +
-                      "' must be a POV-Ray identifier: a letter, then letters, digits or _ (at most 32)");
-  if (auto r = args.get("--res")) job.df3_res = parse_whole("--res", *r, 8, 1024);
-  if (auto r = args.get("--gradient-res")) job.gradient_res = parse_whole("--gradient-res", *r, 8, 512);
-  if (auto b = args.get("--gradient-band")) job.gradient_band_cells = parse_whole("--gradient-band", *b, 1, 512);
-  if (auto t = args.get("--threads")) job.threads = parse_whole("--threads", *t, 1, 1024);
+  pov::IncludeJob job = job_from_options(args, *out_path);
 
   Model model = load_model(args.positionals()[0], args);
   int object = select_object(model, args.get("--object"));
-  const ObjectInfo& info = model.program->objects()[object];
   job.tape = compile_object(model, object, args);
-  const Tape& tape = *job.tape;
   job.model_name = model.path;
   job.model_text = model.program->source().text();
   job.declared_colorspace = model.program->declared_colorspace();
-  if (tape.x_dim < 3)
-    throw model_error("pov: object '" + info.name + "' has x[" + std::to_string(tape.x_dim) +
-                      "]; POV-Ray's isosurfaces need three coordinates (x, y, z): declare the object with x[3]");
-
-  // --at k=v,... for x[4..] (df3 bakes and the default frame).
-  job.at.assign(tape.x_dim, 0.0);
-  for (auto [k, v] : parse_at_lists(args.all("--at"), "4=0.5")) {
-    if (k < 4 || k > tape.x_dim)
-      throw usage_error("--at: coordinate " + std::to_string(k) + " cannot be fixed; object '" + info.name + "' has x[" +
-                        std::to_string(tape.x_dim) + "] and x[1..3] are POV-Ray's x, y, z (fix 4.." +
-                        std::to_string(tape.x_dim) + ")");
-    job.at[static_cast<size_t>(k) - 1] = v;
-    job.fixed.resize(tape.x_dim, 0);
-    job.fixed[static_cast<size_t>(k) - 1] = 1;
-  }
-  if (auto b = args.get("--bbox")) job.box = parse_bbox(*b);
-  // Colour: --map, else s1..s3 as colour when there are three attributes or more.
-  if (auto m = args.get("--map")) {
-    if (tape.s_dim == 0) throw usage_error("--map: object '" + info.name + "' declares no s[] attributes");
-    parse_map(*m, tape.s_dim, job.color, job.opacity);
-    job.default_color = false;
-  }
-  job.color_space = args.get("--colorspace").value_or("");
-  job.ocio_config = args.get("--ocio-config").value_or("");
+  set_object_options(args, model.program->objects()[object], job);
 
   pov::IncludeOutcome r;
   ProgressBar bar("hfx pov", progress_mode(args));
@@ -175,24 +204,7 @@ int run_pov(const std::vector<std::string>& words) {
     return kExitCancelled;
   }
   bar.end();
-  const pov::IncludeReport& rep = r.report;
-  if (r.region.source == Region::Found && r.frames > 1)
-    std::cerr << "hfx pov: the box covers " << r.frames << " frames of x[4.." << tape.x_dim << "]\n";
-  if (r.region.source == Region::Fallback)
-    std::cerr << "hfx pov: intervals cannot bound the object; using the model's '-- bounds:' comment\n";
-  else if (r.region.source == Region::Found)
-    std::cerr << "hfx pov: " << r.region.description << "\n";
-  if (job.mode == pov::ModeChoice::Auto && r.mode == pov::Mode::Df3)
-    std::cerr << "hfx pov: auto chose df3: " << r.why_df3 << "\n";
-  if (rep.errors > 0)
-    std::cerr << "hfx: warning: " << rep.errors
-              << " grid points had runtime errors (baked as outside); the first: " << rep.first_error << "\n";
-  std::cerr << "hfx pov: wrote " << rep.files.size() << " file" << (rep.files.size() == 1 ? "" : "s") << " ("
-            << (r.mode == pov::Mode::Sdl ? "sdl" : "df3");
-  if (r.mode == pov::Mode::Sdl) std::cerr << ", " << rep.functions << " functions, call chain " << rep.chain;
-  std::cerr << ", max_gradient " << rep.max_gradient << ")";
-  if (!rep.color_note.empty()) std::cerr << "; colour: " << rep.color_note;
-  std::cerr << "\n";
+  report_include(job, r);
   return kExitOk;
 }
 
