@@ -6,6 +6,7 @@
 
 #include "hfx/color.h"
 #include "hfx/atomic_file.h"
+#include "frames.h"
 #include "hfx/povray_job.h"
 
 namespace hfx::pov {
@@ -52,6 +53,66 @@ bool valid_prefix(const std::string& p) {
   return ok;
 }
 
+namespace {
+
+// The contained_by box: given, else found by interval culling over the frames, with a
+// margin of 2% (at least a little) so that the surface never touches the box; when
+// intervals cannot bound the object, the model's '-- bounds:' comment.
+void find_box(const IncludeJob& job, IncludeOptions& opt, IncludeOutcome& out) {
+  const Tape& tape = *job.tape;
+  // The model's comment may give the box and the ranges of x[4..] for the max_gradient
+  // measurement and the box search (animations must stay inside the box at every frame).
+  std::optional<std::array<double, 6>> declared;
+  double l[3], h[3];
+  if (declared_bounds(job.model_text, l, h, &opt.extra_range))
+    declared = std::array<double, 6>{l[0], l[1], l[2], h[0], h[1], h[2]};
+  RegionRequest rr;
+  rr.box = job.box;
+  rr.frames = rr.box ? std::vector<std::vector<double>>{opt.at}
+                     : extra_coordinate_frames(opt.at, opt.fixed, opt.extra_range, tape.x_dim);
+  rr.fallback = declared;
+  rr.margin_rel = 0.02;
+  rr.margin_min = 1e-3;
+  rr.threads = job.threads;
+  rr.search.cancel = job.progress.cancel;
+  rr.object = tape.object_name;
+  rr.messages.unbounded = "pov: cannot find a box around object '{object}' (it may be unbounded, or intervals cannot "
+                          "bound it); give one with --bbox x0,y0,z0,x1,y1,z1";
+  rr.messages.empty = "pov: object '{object}' is empty (F < 0 everywhere in [-1000, 1000]^3)";
+  job.progress(0, "bounds");
+  out.region = resolve_region(job.tape, rr);
+  out.frames = rr.frames.size();
+  for (int a = 0; a < 3; ++a) opt.lo[a] = out.region.lo[a], opt.hi[a] = out.region.hi[a];
+}
+
+// Colour: the map given, else s1..s3 when there are three attributes or more; the
+// conversion from the model's colour space to POV-Ray's scene-linear one (nullopt: no colour).
+std::optional<color::Converter> choose_color(const IncludeJob& job, IncludeOptions& opt) {
+  const Tape& tape = *job.tape;
+  std::copy(job.color, job.color + 3, opt.color);
+  opt.opacity = job.opacity;
+  if (opt.color[0] < 0 && job.default_color && tape.s_dim >= 3) opt.color[0] = 0, opt.color[1] = 1, opt.color[2] = 2;
+  for (int c : {opt.color[0], opt.color[1], opt.color[2], opt.opacity})
+    if (c >= tape.s_dim) throw PovError("the attribute s" + std::to_string(c + 1) + " is not one of object '" +
+                                        tape.object_name + "' (it has s[" + std::to_string(tape.s_dim) + "])");
+  if (opt.color[0] < 0) return std::nullopt;
+  std::string space = !job.color_space.empty() ? job.color_space : job.declared_colorspace;
+  if (space.empty()) space = color::kModelSpace;
+  opt.color_space = space;
+  return color::Config::load(job.ocio_config).converter(space, "scene_linear");
+}
+
+// auto's df3 reason in one clause: the obstacle without the advice aimed at --mode sdl.
+std::string one_clause(std::string w) {
+  const std::string cut = "--mode sdl: ";
+  if (w.rfind(cut, 0) == 0) w = w.substr(cut.size());
+  size_t use = w.find("; use --mode df3");
+  if (use != std::string::npos) w = w.substr(0, use);
+  return w;
+}
+
+}  // namespace
+
 IncludeOutcome make_include(const IncludeJob& job) {
   if (!job.tape) throw PovError("make_include: no compiled object");
   const Tape& tape = *job.tape;
@@ -83,65 +144,9 @@ IncludeOutcome make_include(const IncludeJob& job) {
   opt.at.resize(tape.x_dim, 0.0);
   opt.fixed = job.fixed;
   job.progress.check();
-
-  // The model's comment may give the box and the ranges of x[4..] for the max_gradient
-  // measurement and the box search (animations must stay inside the box at every frame).
-  std::optional<std::array<double, 6>> declared;
-  {
-    double l[3], h[3];
-    if (declared_bounds(job.model_text, l, h, &opt.extra_range))
-      declared = std::array<double, 6>{l[0], l[1], l[2], h[0], h[1], h[2]};
-  }
-
-  // The contained_by box: given, else found by interval culling over the frames, with a
-  // margin of 2% (at least a little) so that the surface never touches the box; when
-  // intervals cannot bound the object, the model's '-- bounds:' comment.
-  RegionRequest rr;
-  rr.box = job.box;
-  // Frames: each x[4..] not fixed at the ends and the middle of its range.
-  rr.frames = {opt.at};
-  for (int i = 3; i < tape.x_dim && !rr.box; ++i) {
-    if (i < static_cast<int>(opt.fixed.size()) && opt.fixed[i]) continue;
-    std::pair<double, double> r =
-        i - 3 < static_cast<int>(opt.extra_range.size()) ? opt.extra_range[i - 3] : std::pair<double, double>{0, 1};
-    std::vector<std::vector<double>> next;
-    for (const auto& f : rr.frames)
-      for (int k = 0; k < 3; ++k) {
-        next.push_back(f);
-        next.back()[i] = r.first + (r.second - r.first) * k / 2.0;
-      }
-    rr.frames = next;
-  }
-  rr.fallback = declared;
-  rr.margin_rel = 0.02;
-  rr.margin_min = 1e-3;
-  rr.threads = job.threads;
-  rr.search.cancel = job.progress.cancel;
-  rr.object = tape.object_name;
-  rr.messages.unbounded = "pov: cannot find a box around object '{object}' (it may be unbounded, or intervals cannot "
-                          "bound it); give one with --bbox x0,y0,z0,x1,y1,z1";
-  rr.messages.empty = "pov: object '{object}' is empty (F < 0 everywhere in [-1000, 1000]^3)";
-  job.progress(0, "bounds");
-  out.region = resolve_region(job.tape, rr);
-  out.frames = rr.frames.size();
-  for (int a = 0; a < 3; ++a) opt.lo[a] = out.region.lo[a], opt.hi[a] = out.region.hi[a];
-
-  // Colour: the map given, else s1..s3 when there are three attributes or more.
-  std::copy(job.color, job.color + 3, opt.color);
-  opt.opacity = job.opacity;
-  if (opt.color[0] < 0 && job.default_color && tape.s_dim >= 3) opt.color[0] = 0, opt.color[1] = 1, opt.color[2] = 2;
-  for (int c : {opt.color[0], opt.color[1], opt.color[2], opt.opacity})
-    if (c >= tape.s_dim) throw PovError("the attribute s" + std::to_string(c + 1) + " is not one of object '" +
-                                        tape.object_name + "' (it has s[" + std::to_string(tape.s_dim) + "])");
-  std::optional<color::Converter> to_linear;
-  if (opt.color[0] >= 0) {
-    std::string space = !job.color_space.empty() ? job.color_space : job.declared_colorspace;
-    if (space.empty()) space = color::kModelSpace;
-    color::Config config = color::Config::load(job.ocio_config);
-    to_linear = config.converter(space, "scene_linear");
-    opt.to_linear = &*to_linear;
-    opt.color_space = space;
-  }
+  find_box(job, opt, out);
+  const std::optional<color::Converter> to_linear = choose_color(job, opt);
+  if (to_linear) opt.to_linear = &*to_linear;
 
   // The mode: auto takes SDL when the model and the colour conversion have an SDL form.
   if (job.mode == ModeChoice::Auto) {
@@ -165,14 +170,7 @@ IncludeOutcome make_include(const IncludeJob& job) {
     job.progress.check();
     out.report = write_include(job.tape, opt);
   }
-  if (opt.mode == Mode::Df3 && job.mode == ModeChoice::Auto) {
-    // One clause: the obstacle without the advice aimed at --mode sdl.
-    std::string& w = out.why_df3;
-    const std::string cut = "--mode sdl: ";
-    if (w.rfind(cut, 0) == 0) w = w.substr(cut.size());
-    size_t use = w.find("; use --mode df3");
-    if (use != std::string::npos) w = w.substr(0, use);
-  }
+  if (opt.mode == Mode::Df3 && job.mode == ModeChoice::Auto) out.why_df3 = one_clause(out.why_df3);
   out.mode = opt.mode;
   job.progress(1, "writing");
   return out;

@@ -11,6 +11,7 @@
 #include "hfx/atomic_file.h"
 #include "hfx/color.h"
 #include "hfx/povray.h"
+#include "frames.h"
 
 namespace hfx::pov {
 
@@ -149,26 +150,6 @@ struct IncludeText {
               std::to_string(o.opacity + 1) + "(" + join(params) + ")) }\n";
   }
 
-  // The frames of x[4..] max_gradient is measured over: the --at values where fixed, else
-  // three points of each coordinate's range (the clock's 0..1 unless told).
-  std::vector<std::vector<double>> gradient_frames() const {
-    std::vector<std::vector<double>> frames = {at};
-    for (int i = 3; i < t.x_dim; ++i) {
-      if (i < static_cast<int>(o.fixed.size()) && o.fixed[i]) continue;  // the user's --at value
-      std::pair<double, double> range = {0.0, 1.0};
-      if (i - 3 < static_cast<int>(o.extra_range.size())) range = o.extra_range[i - 3];
-      std::vector<std::vector<double>> next;
-      for (const auto& f : frames)
-        for (int k = 0; k < 3; ++k) {
-          auto g2 = f;
-          g2[i] = range.first + (range.second - range.first) * k / 2.0;
-          next.push_back(g2);
-        }
-      frames = next;
-    }
-    return frames;
-  }
-
   // max_gradient over the frames, and the isosurface's function clamped to the band it holds for.
   void sdl_clamped_f() {
     GradientRequest gr;
@@ -178,7 +159,7 @@ struct IncludeText {
     gr.threads = o.threads;
     gr.cancel = o.progress.cancel;
     o.progress(0, "gradient");
-    gr.at = gradient_frames();
+    gr.at = extra_coordinate_frames(at, o.fixed, o.extra_range, t.x_dim);
     gr.band_cells = o.gradient_band_cells;
     const GradientResult grad = measure_max_gradient(tape, gr);
     rep.max_gradient = grad.max_gradient;
