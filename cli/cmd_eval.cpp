@@ -49,62 +49,42 @@ struct Evaluation {
   }
 };
 
-int run_eval(const std::vector<std::string>& words) {
-  Args args("eval", words,
-            std::vector<OptionSpec>{{"--object"}, {"--a"}, {"--s"}, {"--points"}, {"--at"}, {"--format"},
-                                    {"--output-format"}, {"-o", true, "--output"}, {"--threads"}, {"--colorspace"},
-                                    {"--ocio-config"}, {"--timeout"}} +
-                compile_limit_options());
-  if (args.positionals().size() != 1)
-    throw usage_error("eval: give exactly one model; usage: hfx eval MODEL (--at x1,x2,... | --points FILE)");
-  if (args.has("--points") == args.has("--at"))
-    throw usage_error("eval: give either --at x1,x2,... or --points FILE (one of the two)");
-  // Check what can be checked before reading the model.
+// What can be checked before reading the model.
+struct EvalOptions {
   std::optional<std::vector<double>> at;
-  if (auto v = args.get("--at")) at = parse_number_list("--at", *v);
   std::vector<double> s_init;
-  if (auto v = args.get("--s")) s_init = parse_number_list("--s", *v);
+  PointsFormat in_format = PointsFormat::Text, out_format = PointsFormat::Text;
+  int threads = 0;
+};
+
+EvalOptions parse_eval_options(const Args& args) {
+  EvalOptions o;
+  if (auto v = args.get("--at")) o.at = parse_number_list("--at", *v);
+  if (auto v = args.get("--s")) o.s_init = parse_number_list("--s", *v);
   auto format_of = [](const char* flag, const std::string& v) {
     PointsFormat f;
     if (!parse_points_format(v, f)) throw usage_error(std::string(flag) + ": '" + v + "' is not a format (text, f64, f32 or npy)");
     return f;
   };
-  if (at && (args.has("--format") || args.has("--output-format") || args.has("-o") || args.has("--threads")))
+  if (o.at && (args.has("--format") || args.has("--output-format") || args.has("-o") || args.has("--threads")))
     throw usage_error("eval: --format, --output-format, -o and --threads go with --points, not --at");
-  PointsFormat in_format = PointsFormat::Text;
-  if (auto v = args.get("--format")) in_format = format_of("--format", *v);
+  if (auto v = args.get("--format")) o.in_format = format_of("--format", *v);
   else if (auto p = args.get("--points"); p && p->size() > 4 && p->compare(p->size() - 4, 4, ".npy") == 0)
-    in_format = PointsFormat::Npy;
-  PointsFormat out_format = in_format;
-  if (auto v = args.get("--output-format")) out_format = format_of("--output-format", *v);
-  int threads = 0;
+    o.in_format = PointsFormat::Npy;
+  o.out_format = o.in_format;
+  if (auto v = args.get("--output-format")) o.out_format = format_of("--output-format", *v);
   if (auto t = args.get("--threads")) {
     double v;
     if (!parse_number(*t, v) || v < 1 || v > 1024 || v != std::floor(v))
       throw usage_error("--threads: '" + *t + "' must be a whole number 1..1024");
-    threads = static_cast<int>(v);
+    o.threads = static_cast<int>(v);
   }
+  return o;
+}
 
-  const double timeout = timeout_seconds(args);
-  Model model = load_model(args.positionals()[0], args);
-  int object = select_object(model, args.get("--object"));
-  const ObjectInfo& info = model.program->objects()[object];
-  if (args.has("--s") && static_cast<int>(s_init.size()) != info.s_dim)
-    throw usage_error("--s: object '" + info.name + "' has " +
-                      (info.s_dim == 0 ? std::string("no s[]") : "s[" + std::to_string(info.s_dim) + "]") + " but " +
-                      std::to_string(s_init.size()) + " values were given");
-  if (at && static_cast<int>(at->size()) != info.x_dim)
-    throw usage_error("--at: object '" + info.name + "' has x[" + std::to_string(info.x_dim) + "] but " +
-                      std::to_string(at->size()) + " coordinates were given");
-
-  auto tape = compile_object(model, object, args);
-  s_init.resize(static_cast<size_t>(tape->s_dim), 0.0);
-  if (at) {
-    Evaluation eval(tape, s_init);
-    eval.point(at->data());
-    return kExitOk;
-  }
-
+// --points: the file (or stdin) streamed through eval_points to stdout or -o.
+int eval_points_file(const Args& args, const EvalOptions& o, const std::shared_ptr<const Tape>& tape,
+                     const ObjectInfo& info, double timeout) {
   std::string path = *args.get("--points");
   FILE* in = path == "-" ? stdin : std::fopen(path.c_str(), "rb");
   if (!in) throw model_error("cannot open points file '" + path + "': " + std::strerror(errno));
@@ -116,10 +96,10 @@ int run_eval(const std::vector<std::string>& words) {
   } in_closer{in};
   std::optional<AtomicFile> out_file;  // -o: written whole or not at all
   FILE* out = stdout;
-  if (auto o = args.get("-o"); o && *o != "-") {
+  if (auto dest = args.get("-o"); dest && *dest != "-") {
     try {
-      check_output(*o, {args.positionals()[0], path});  // not a folder, the model or the points
-      out_file.emplace(*o);
+      check_output(*dest, {args.positionals()[0], path});  // not a folder, the model or the points
+      out_file.emplace(*dest);
       out = out_file->c_file();
     } catch (const FileError& e) {
       throw model_error(e.what());
@@ -128,12 +108,12 @@ int run_eval(const std::vector<std::string>& words) {
 
   PointsRequest request;
   request.tape = tape;
-  if (args.has("--s")) request.s_init = s_init;
+  if (args.has("--s")) request.s_init = o.s_init;
   request.object_name = info.name;
   request.input_name = path == "-" ? "<stdin>" : path;
-  request.input = in_format;
-  request.output = out_format;
-  request.threads = threads;
+  request.input = o.in_format;
+  request.output = o.out_format;
+  request.threads = o.threads;
   size_t reported = 0;
   constexpr size_t kShownErrors = 20;
   request.on_point_error = [&](size_t row, const std::string& message) {
@@ -158,6 +138,38 @@ int run_eval(const std::vector<std::string>& words) {
       throw model_error(e.what());
     }
   }
+  return kExitOk;
+}
+
+int run_eval(const std::vector<std::string>& words) {
+  Args args("eval", words,
+            std::vector<OptionSpec>{{"--object"}, {"--a"}, {"--s"}, {"--points"}, {"--at"}, {"--format"},
+                                    {"--output-format"}, {"-o", true, "--output"}, {"--threads"}, {"--colorspace"},
+                                    {"--ocio-config"}, {"--timeout"}} +
+                compile_limit_options());
+  if (args.positionals().size() != 1)
+    throw usage_error("eval: give exactly one model; usage: hfx eval MODEL (--at x1,x2,... | --points FILE)");
+  if (args.has("--points") == args.has("--at"))
+    throw usage_error("eval: give either --at x1,x2,... or --points FILE (one of the two)");
+  EvalOptions o = parse_eval_options(args);
+
+  const double timeout = timeout_seconds(args);
+  Model model = load_model(args.positionals()[0], args);
+  int object = select_object(model, args.get("--object"));
+  const ObjectInfo& info = model.program->objects()[object];
+  if (args.has("--s") && static_cast<int>(o.s_init.size()) != info.s_dim)
+    throw usage_error("--s: object '" + info.name + "' has " +
+                      (info.s_dim == 0 ? std::string("no s[]") : "s[" + std::to_string(info.s_dim) + "]") + " but " +
+                      std::to_string(o.s_init.size()) + " values were given");
+  if (o.at && static_cast<int>(o.at->size()) != info.x_dim)
+    throw usage_error("--at: object '" + info.name + "' has x[" + std::to_string(info.x_dim) + "] but " +
+                      std::to_string(o.at->size()) + " coordinates were given");
+
+  auto tape = compile_object(model, object, args);
+  o.s_init.resize(static_cast<size_t>(tape->s_dim), 0.0);
+  if (!o.at) return eval_points_file(args, o, tape, info, timeout);
+  Evaluation eval(tape, o.s_init);
+  eval.point(o.at->data());
   return kExitOk;
 }
 
