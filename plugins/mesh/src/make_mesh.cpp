@@ -88,18 +88,10 @@ int arena_threads(int threads) { return threads > 0 ? threads : tbb::task_arena:
 // The stages' shares of make_mesh's progress (bounds only when searched).
 constexpr double kBoundsEnd = 0.05, kSampleEnd = 0.70, kPolygonEnd = 0.80, kProjectEnd = 0.88, kPaintEnd = 0.96;
 
-MeshOutput make_mesh_here(const MeshJob& job) {
-  check_tape(job.tape, "make_mesh");
-  check_output(job.output, job.colors.map, {job.tape->source_name});
-  std::optional<color::Converter> own;
-  const color::Converter* converter = converter_for(job.colors, job.converter, own);
+// The box: as given, else the object's bounds, widened by a few voxels so that the narrow
+// band around the surface fits; checked against the memory limit.
+BoxRequest mesh_box(const MeshJob& job, const std::vector<double>& at, MeshOutput& out) {
   const Progress& progress = job.progress;
-  const Tape& tape = *job.tape;
-  const std::vector<double> at = coordinates(job.at, tape.x_dim);
-  MeshOutput out;
-
-  // The box: as given, else the object's bounds, widened by a few voxels so that the narrow
-  // band around the surface fits.
   auto t0 = std::chrono::steady_clock::now();
   progress.check();
   if (!job.box) progress(0, "bounds");
@@ -123,7 +115,6 @@ MeshOutput make_mesh_here(const MeshJob& job) {
   rr.messages.too_many_points =
       replace_all(job.messages.too_many_points, "{max_points}", std::to_string(job.max_points_per_axis));
   out.region = resolve_region(job.tape, rr);
-  const double h = out.region.h;
   BoxRequest box = out.region.box();
   box.at = at;
   box.threads = job.threads;
@@ -135,10 +126,13 @@ MeshOutput make_mesh_here(const MeshJob& job) {
   check_memory(band_memory_estimate(box.nx, box.ny, box.nz, 2.0 * job.polygonize.half_width_voxels + 1, 8, 256),
                job.max_memory, "the mesh of " + std::to_string(box.nx) + "x" + std::to_string(box.ny) + "x" +
                    std::to_string(box.nz) + " points", "--max-memory SIZE (e.g. --max-memory 64G)");
-  const double start = job.box ? 0.0 : kBoundsEnd;
+  return box;
+}
 
-  // F = 0 as polygons.
-  // polygonize reports ("sampling", 0..1) then ("polygonising", 0..1): the two shares here.
+// F = 0 as polygons; polygonize reports ("sampling", 0..1) then ("polygonising", 0..1),
+// mapped to their shares of the job's progress from `start`.
+void polygonize_box(const MeshJob& job, const BoxRequest& box, double start, MeshOutput& out) {
+  const Progress& progress = job.progress;
   PolygonizeOptions options = job.polygonize;
   options.progress = Progress();
   options.progress.cancel = progress.cancel;
@@ -156,7 +150,7 @@ MeshOutput make_mesh_here(const MeshJob& job) {
     notice(job.on_notice, Notice::Warning,
            std::to_string(out.polygonize.sample.errors) +
                " grid points had runtime errors (counted as outside); the first: " +
-               runtime_error_text(tape, out.polygonize.first_error, out.polygonize.first_error_loc));
+               runtime_error_text(*job.tape, out.polygonize.first_error, out.polygonize.first_error_loc));
   if (out.mesh.points.empty()) {
     std::string m = replace_all(job.messages.no_surface, "{object}", job.object);
     m = replace_all(m, "{nx}", std::to_string(box.nx));
@@ -164,13 +158,26 @@ MeshOutput make_mesh_here(const MeshJob& job) {
     m = replace_all(m, "{nz}", std::to_string(box.nz));
     throw MeshError(m);
   }
+}
+
+MeshOutput make_mesh_here(const MeshJob& job) {
+  check_tape(job.tape, "make_mesh");
+  check_output(job.output, job.colors.map, {job.tape->source_name});
+  std::optional<color::Converter> own;
+  const color::Converter* converter = converter_for(job.colors, job.converter, own);
+  const Progress& progress = job.progress;
+  const Tape& tape = *job.tape;
+  const std::vector<double> at = coordinates(job.at, tape.x_dim);
+  MeshOutput out;
+  const BoxRequest box = mesh_box(job, at, out);
+  polygonize_box(job, box, job.box ? 0.0 : kBoundsEnd, out);
 
   // volumeToMesh interpolates F linearly between grid points, so its vertices can be most of a
   // voxel off a curved surface: a few Newton steps put them on the model's own F = 0.
   if (job.project) {
     ProjectRequest project;
-    project.max_step = 0.5 * h;
-    project.max_distance = h;
+    project.max_step = 0.5 * out.region.h;
+    project.max_distance = out.region.h;
     project.iterations = job.project_iterations;
     project.at = at;
     project.progress = progress.stage(kPolygonEnd, kProjectEnd);
