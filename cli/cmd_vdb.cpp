@@ -53,6 +53,48 @@ std::string cancelled_text(const vdb::BakeJob& job, const std::vector<std::strin
   return s;
 }
 
+// --tile i/N, 1-based.
+vdb::Tile parse_tile(const std::string& t) {
+  size_t slash = t.find('/');
+  double i, n;
+  if (slash == std::string::npos || !parse_number(t.substr(0, slash), i) || !parse_number(t.substr(slash + 1), n) ||
+      i != std::floor(i) || n != std::floor(n) || n < 1 || n > vdb::kMaxTiles || i < 1 || i > n)
+    throw usage_error("--tile: '" + t + "' must be i/N, tile i (1-based) of N, with 1 <= i <= N <= " +
+                      std::to_string(vdb::kMaxTiles) + " (e.g. --tile 3/8)");
+  return vdb::Tile{static_cast<int>(i), static_cast<int>(n)};
+}
+
+// A written frame's warnings, its line, and with --stats its figures.
+void report_frame(const vdb::BakeJob& job, const vdb::FrameResult& fr, const Tape& tape, double parse_ms, bool stats) {
+  const vdb::BakeStats& st = fr.stats;
+  if (st.sample.errors > 0) {
+    std::cerr << "hfx: warning: " << st.sample.errors << " grid points had runtime errors (baked as outside)";
+    if (!st.first_error.empty()) std::cerr << "; the first: " << runtime_error_text(tape, st.first_error, st.first_error_loc);
+    std::cerr << "\n";
+  }
+  if (st.attribute_errors > 0)
+    std::cerr << "hfx: warning: " << st.attribute_errors << " of " << st.attribute_points
+              << " attribute evaluations had runtime errors (written as 0)\n";
+  if (job.frames && st.surface_voxels == 0)
+    std::cerr << "hfx: warning: frame " << fr.frame << " (x[4] = " << fr.time << ") has no surface in the box\n";
+  std::string grids;
+  for (const vdb::GridSummary& g : st.grids) grids += (grids.empty() ? "" : ", ") + g.name + " (" + g.type + ")";
+  const BoxRequest& box = fr.box;
+  std::cerr << "hfx: wrote " << fr.path << ": " << grids << "; " << box.nx << "x" << box.ny << "x" << box.nz
+            << " points of " << box.h << "\n";
+  if (!stats) return;
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "frame=%d surface_voxels=%ld blocks=%ld culled=%ld leaves=%ld tape=%zu tape_mean=%.1f errors=%ld "
+                "attr_points=%ld attr_errors=%ld parse_ms=%.2f sample_ms=%.2f rebuild_ms=%.2f attr_ms=%.2f "
+                "write_ms=%.2f total_ms=%.2f voxels_per_s=%.3g\n",
+                fr.frame, st.surface_voxels, st.sample.blocks, st.sample.culled, st.sample.leaves, tape.size(),
+                st.sample.tape_mean, st.sample.errors, st.attribute_points, st.attribute_errors, parse_ms,
+                st.sample_ms, st.rebuild_ms, st.attribute_ms, st.write_ms, st.total_ms,
+                st.total_ms > 0 ? st.surface_voxels / (st.total_ms / 1000) : 0.0);
+  std::cerr << line;
+}
+
 int run_vdb(const std::vector<std::string>& words) {
   std::vector<OptionSpec> specs = vdb_job_option_specs() + compile_limit_options();
   specs.insert(specs.end(),
@@ -66,16 +108,7 @@ int run_vdb(const std::vector<std::string>& words) {
 
   vdb::BakeJob job = vdb_job_from_args(args);
   if (auto t = args.get("--threads")) job.threads = whole_number("--threads", *t, 1, 1024);
-  if (auto t = args.get("--tile")) {
-    // i/N, 1-based.
-    size_t slash = t->find('/');
-    double i, n;
-    if (slash == std::string::npos || !parse_number(t->substr(0, slash), i) || !parse_number(t->substr(slash + 1), n) ||
-        i != std::floor(i) || n != std::floor(n) || n < 1 || n > vdb::kMaxTiles || i < 1 || i > n)
-      throw usage_error("--tile: '" + *t + "' must be i/N, tile i (1-based) of N, with 1 <= i <= N <= " +
-                        std::to_string(vdb::kMaxTiles) + " (e.g. --tile 3/8)");
-    job.tile = vdb::Tile{static_cast<int>(i), static_cast<int>(n)};
-  }
+  if (auto t = args.get("--tile")) job.tile = parse_tile(*t);
   job.resume = args.has("--resume");
   job.space_check = !args.has("--no-space-check");
   job.max_memory = parse_max_memory(args.get("--max-memory"));
@@ -107,39 +140,8 @@ int run_vdb(const std::vector<std::string>& words) {
   };
   job.on_frame = [&](const vdb::FrameResult& fr, const vdb::BakeJobResult& so_far) {
     bar.end();
-    const std::shared_ptr<const Tape>& tape = so_far.tape;
-    const double parse_ms = load_ms + so_far.parse_ms;
     written.push_back(fr.path);
-    const vdb::BakeStats& st = fr.stats;
-    if (st.sample.errors > 0) {
-      std::cerr << "hfx: warning: " << st.sample.errors << " grid points had runtime errors (baked as outside)";
-      if (!st.first_error.empty()) std::cerr << "; the first: " << runtime_error_text(*tape, st.first_error, st.first_error_loc);
-      std::cerr << "\n";
-    }
-    if (st.attribute_errors > 0)
-      std::cerr << "hfx: warning: " << st.attribute_errors << " of " << st.attribute_points
-                << " attribute evaluations had runtime errors (written as 0)\n";
-    if (job.frames && st.surface_voxels == 0)
-      std::cerr << "hfx: warning: frame " << fr.frame << " (x[4] = " << fr.time << ") has no surface in the box\n";
-    std::string grids;
-    for (const vdb::GridSummary& g : st.grids) grids += (grids.empty() ? "" : ", ") + g.name + " (" + g.type + ")";
-    const BoxRequest& box = fr.box;
-    std::cerr << "hfx: wrote " << fr.path << ": " << grids << "; " << box.nx << "x" << box.ny << "x" << box.nz
-              << " points of " << box.h << "\n";
-    if (args.has("--stats")) {
-      long active = 0;
-      for (const vdb::GridSummary& g : st.grids) active = std::max(active, g.active_voxels);
-      char line[512];
-      std::snprintf(line, sizeof line,
-                    "frame=%d surface_voxels=%ld blocks=%ld culled=%ld leaves=%ld tape=%zu tape_mean=%.1f errors=%ld "
-                    "attr_points=%ld attr_errors=%ld parse_ms=%.2f sample_ms=%.2f rebuild_ms=%.2f attr_ms=%.2f "
-                    "write_ms=%.2f total_ms=%.2f voxels_per_s=%.3g\n",
-                    fr.frame, st.surface_voxels, st.sample.blocks, st.sample.culled, st.sample.leaves, tape->size(),
-                    st.sample.tape_mean, st.sample.errors, st.attribute_points, st.attribute_errors, parse_ms,
-                    st.sample_ms, st.rebuild_ms, st.attribute_ms, st.write_ms, st.total_ms,
-                    st.total_ms > 0 ? st.surface_voxels / (st.total_ms / 1000) : 0.0);
-      std::cerr << line;
-    }
+    report_frame(job, fr, *so_far.tape, load_ms + so_far.parse_ms, args.has("--stats"));
   };
   TimeLimit limit(job.progress, timeout_seconds(args));  // --timeout
   job.progress = limit.progress();
