@@ -316,6 +316,89 @@ std::vector<std::string> vdb_command_words(const BakeJob& job) {
   return w;
 }
 
+namespace {
+
+// The plan's request from the bake's: paths made absolute (the tasks run elsewhere), the
+// work folder beside the output unless given.
+SlurmRequest plan_request_of(const SlurmBake& r) {
+  const BakeJob& job = r.bake;
+  SlurmRequest p;
+  p.hfx = fs::absolute(r.hfx).lexically_normal().string();
+  p.model = fs::absolute(job.model_path).lexically_normal().string();
+  p.output = fs::absolute(job.output).lexically_normal().string();
+  p.chdir = r.chdir.empty() ? fs::current_path().string() : r.chdir;
+  p.tiles = r.tiles;
+  p.per_task = r.per_task;
+  p.cpus_per_task = r.cpus_per_task;
+  p.merge_cpus_per_task = r.merge_cpus_per_task;
+  p.partition = r.partition;
+  p.account = r.account;
+  p.job_name = r.job_name;
+  if (job.frames) {
+    p.first_frame = job.frames->first;
+    p.last_frame = job.frames->last;
+    p.t0 = job.frames->t0;
+    p.t1 = job.frames->t1;
+  }
+  const fs::path out(p.output);
+  const fs::path w = r.workdir.empty() ? out.parent_path() / (out.stem().string() + ".farm") : fs::path(r.workdir);
+  p.workdir = fs::absolute(w).lexically_normal().string();
+  return p;
+}
+
+// The scripts written and submitted, the merge array depending on the bake array; the
+// submission reported through on_message.
+void submit_plan(const SlurmBake& r, const SlurmRequest& request, SlurmBakeResult& result) {
+  const SlurmPlan& plan = result.plan;
+  std::error_code ec;
+  fs::create_directories(plan.log_dir, ec);
+  fs::create_directories(request.workdir + "/parts", ec);
+  fs::create_directories(fs::path(request.output).parent_path(), ec);
+  auto write = [](const std::string& path, const std::string& text) {
+    try {
+      write_file_atomic(path, text);
+    } catch (const std::exception& e) {
+      throw BakeError("farm slurm: cannot write " + path + ": " + e.what());
+    }
+  };
+  if (!plan.tasks.empty()) {
+    write(plan.bake_script_path, plan.bake_script);
+    result.bake_job = submit("", plan.bake_script_path);
+  }
+  if (!plan.merges.empty()) {
+    write(plan.merge_script_path, plan.merge_script);
+    try {
+      result.merge_job =
+          submit(result.bake_job.empty() ? "" : "--dependency=afterok:" + result.bake_job + " ", plan.merge_script_path);
+    } catch (...) {
+      if (!result.bake_job.empty()) run_command("scancel " + result.bake_job);
+      throw;
+    }
+  }
+  if (!r.on_message) return;
+  std::string s = "hfx farm: submitted";
+  if (!result.bake_job.empty())
+    s += " bake array " + result.bake_job + " (" + std::to_string(plan.items.size()) + " items in " +
+         std::to_string(plan.tasks.size()) + " tasks)";
+  if (!result.merge_job.empty())
+    s += std::string(result.bake_job.empty() ? "" : " and") + " merge array " + result.merge_job + " (" +
+         std::to_string(plan.merges.size()) + " frames)";
+  r.on_message(s + "; logs in " + plan.log_dir);
+}
+
+// Every task COMPLETED: every final file must be there.
+void check_outputs(const SlurmBake& r, const SlurmPlan& plan) {
+  for (const auto& m : plan.merges)
+    if (!is_file(m.output))
+      throw BakeError("farm slurm: merge of frame " + std::to_string(m.frame) + " COMPLETED but " + m.output +
+                      " is missing");
+  if (r.tiles == 1)
+    for (const auto& it : plan.items)
+      if (!is_file(it.path)) throw BakeError("farm slurm: " + it.path + " is missing though its task COMPLETED");
+}
+
+}  // namespace
+
 SlurmBakeResult bake_on_slurm(const SlurmBake& r) {
   const BakeJob& job = r.bake;
   if (job.output.empty()) throw bad("farm slurm: no output file; add -o out.vdb");
@@ -324,29 +407,7 @@ SlurmBakeResult bake_on_slurm(const SlurmBake& r) {
     throw bad("farm slurm: an --eikonal bake cannot be tiled (fast sweeping is not local to a tile)");
   if (!(r.deadline_seconds > 0)) throw bad("farm slurm: the deadline must be a positive number of seconds");
 
-  SlurmRequest plan_request;
-  plan_request.hfx = fs::absolute(r.hfx).lexically_normal().string();
-  plan_request.model = fs::absolute(job.model_path).lexically_normal().string();
-  plan_request.output = fs::absolute(job.output).lexically_normal().string();
-  plan_request.chdir = r.chdir.empty() ? fs::current_path().string() : r.chdir;
-  plan_request.tiles = r.tiles;
-  plan_request.per_task = r.per_task;
-  plan_request.cpus_per_task = r.cpus_per_task;
-  plan_request.merge_cpus_per_task = r.merge_cpus_per_task;
-  plan_request.partition = r.partition;
-  plan_request.account = r.account;
-  plan_request.job_name = r.job_name;
-  if (job.frames) {
-    plan_request.first_frame = job.frames->first;
-    plan_request.last_frame = job.frames->last;
-    plan_request.t0 = job.frames->t0;
-    plan_request.t1 = job.frames->t1;
-  }
-  {
-    const fs::path out(plan_request.output);
-    const fs::path w = r.workdir.empty() ? out.parent_path() / (out.stem().string() + ".farm") : fs::path(r.workdir);
-    plan_request.workdir = fs::absolute(w).lexically_normal().string();
-  }
+  SlurmRequest plan_request = plan_request_of(r);
   SlurmBakeResult result;
   try {
     result.plan = plan_slurm(plan_request);  // the request's own checks, before the model's
@@ -374,60 +435,17 @@ SlurmBakeResult bake_on_slurm(const SlurmBake& r) {
   } catch (const std::invalid_argument& e) {
     throw bad(e.what());
   }
-  const SlurmPlan& plan = result.plan;
-  if (plan.tasks.empty() && plan.merges.empty()) {
+  if (result.plan.tasks.empty() && result.plan.merges.empty()) {
     result.nothing_to_do = true;
     return result;
   }
   if (r.dry_run) return result;
 
-  std::error_code ec;
-  fs::create_directories(plan.log_dir, ec);
-  fs::create_directories(plan_request.workdir + "/parts", ec);
-  fs::create_directories(fs::path(plan_request.output).parent_path(), ec);
-  auto write = [](const std::string& path, const std::string& text) {
-    try {
-      write_file_atomic(path, text);
-    } catch (const std::exception& e) {
-      throw BakeError("farm slurm: cannot write " + path + ": " + e.what());
-    }
-  };
   const auto start = Clock::now();
-  if (!plan.tasks.empty()) {
-    write(plan.bake_script_path, plan.bake_script);
-    result.bake_job = submit("", plan.bake_script_path);
-  }
-  if (!plan.merges.empty()) {
-    write(plan.merge_script_path, plan.merge_script);
-    try {
-      result.merge_job =
-          submit(result.bake_job.empty() ? "" : "--dependency=afterok:" + result.bake_job + " ", plan.merge_script_path);
-    } catch (...) {
-      if (!result.bake_job.empty()) run_command("scancel " + result.bake_job);
-      throw;
-    }
-  }
-  if (r.on_message) {
-    std::string s = "hfx farm: submitted";
-    if (!result.bake_job.empty())
-      s += " bake array " + result.bake_job + " (" + std::to_string(plan.items.size()) + " items in " +
-           std::to_string(plan.tasks.size()) + " tasks)";
-    if (!result.merge_job.empty())
-      s += std::string(result.bake_job.empty() ? "" : " and") + " merge array " + result.merge_job + " (" +
-           std::to_string(plan.merges.size()) + " frames)";
-    r.on_message(s + "; logs in " + plan.log_dir);
-  }
-
-  Watch watch(r, plan, result.bake_job, result.merge_job);
+  submit_plan(r, plan_request, result);
+  Watch watch(r, result.plan, result.bake_job, result.merge_job);
   watch.run();
-  // Every task COMPLETED: every final file must be there.
-  for (const auto& m : plan.merges)
-    if (!is_file(m.output))
-      throw BakeError("farm slurm: merge of frame " + std::to_string(m.frame) + " COMPLETED but " + m.output +
-                      " is missing");
-  if (r.tiles == 1)
-    for (const auto& it : plan.items)
-      if (!is_file(it.path)) throw BakeError("farm slurm: " + it.path + " is missing though its task COMPLETED");
+  check_outputs(r, result.plan);
   result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
 }
