@@ -191,10 +191,10 @@ std::string frame_path(const std::string& path, int frame) {
   return path.substr(0, dot) + num + path.substr(dot);
 }
 
-BakeJobResult bake(const BakeJob& job) {
-  using Clock = std::chrono::steady_clock;
-  const Progress& progress = job.progress;
-  progress.check();
+namespace {
+
+// The request's own checks, before the model is read.
+void check_request(const BakeJob& job) {
   if (job.output.empty()) throw bad("vdb: no output file; add -o out.vdb");
   if (job.voxel_size && job.res) throw bad("vdb: give --voxel-size or --res, not both");
   if (job.voxel_size && !(*job.voxel_size > 0 && std::isfinite(*job.voxel_size)))
@@ -218,184 +218,191 @@ BakeJobResult bake(const BakeJob& job) {
   if (job.frames && (job.frames->first < 0 || job.frames->last < job.frames->first))
     throw bad("--frames: '" + std::to_string(job.frames->first) + ":" + std::to_string(job.frames->last) +
               "' must be whole frame numbers F0:F1 with 0 <= F0 <= F1");
+}
 
-  // The object.
-  auto parse_start = Clock::now();
-  BakeJobResult result;
-  std::shared_ptr<const Program> program;
-  int object = -1;
+// The object baked: from the compiled tape given, else found in the model by name.
+struct BakedObject {
+  std::shared_ptr<const Program> program;  // null for a tape without its program
+  int index = -1;
   std::string name;
-  int x_dim, s_dim, a_dim = -1;
+  int x_dim = 0, s_dim = 0, a_dim = -1;
+};
+
+BakedObject find_baked_object(const BakeJob& job) {
+  BakedObject o;
   if (job.tape) {
-    name = job.tape->object_name;
-    x_dim = job.tape->x_dim;
-    s_dim = job.tape->s_dim;
-    if (job.program) program = job.program;
+    o.name = job.tape->object_name;
+    o.x_dim = job.tape->x_dim;
+    o.s_dim = job.tape->s_dim;
+    if (job.program) o.program = job.program;
   } else {
-    program = load(job);
+    o.program = load(job);
     if (job.object.empty()) {
-      object = program->default_object();
+      o.index = o.program->default_object();
     } else {
-      object = program->find_object(job.object);
-      if (object < 0) {
+      o.index = o.program->find_object(job.object);
+      if (o.index < 0) {
         std::string list;
-        for (const ObjectInfo& o : program->objects()) list += (list.empty() ? "" : ", ") + o.name;
+        for (const ObjectInfo& info : o.program->objects()) list += (list.empty() ? "" : ", ") + info.name;
         throw bad("no object '" + job.object + "' in '" + job.model_path + "'; available: " + list);
       }
     }
-    const ObjectInfo& info = program->objects()[object];
-    name = info.name;
-    x_dim = info.x_dim;
-    s_dim = info.s_dim;
-    a_dim = info.a_dim;
+    const ObjectInfo& info = o.program->objects()[o.index];
+    o.name = info.name;
+    o.x_dim = info.x_dim;
+    o.s_dim = info.s_dim;
+    o.a_dim = info.a_dim;
   }
-  if (x_dim < 3)
-    throw bad("vdb: object '" + name + "' has x[" + std::to_string(x_dim) + "]; a volume needs three coordinates");
-  std::vector<double> at(static_cast<size_t>(x_dim), 0.0);
+  if (o.x_dim < 3)
+    throw bad("vdb: object '" + o.name + "' has x[" + std::to_string(o.x_dim) + "]; a volume needs three coordinates");
+  return o;
+}
+
+// x[1..]: the --at values for x[4..], 0 elsewhere.
+std::vector<double> fixed_coordinates(const BakeJob& job, const BakedObject& o) {
+  std::vector<double> at(static_cast<size_t>(o.x_dim), 0.0);
   for (auto [k, v] : job.at) {
-    if (k < 1 || k > x_dim)
-      throw bad("--at: coordinate " + std::to_string(k) + " does not exist; object '" + name + "' has x[" +
-                std::to_string(x_dim) + "]");
+    if (k < 1 || k > o.x_dim)
+      throw bad("--at: coordinate " + std::to_string(k) + " does not exist; object '" + o.name + "' has x[" +
+                std::to_string(o.x_dim) + "]");
     if (k <= 3) throw bad("--at: x[" + std::to_string(k) + "] spans the grid; fix only x[4] and beyond");
     if (job.frames && k == kTimeAxis) throw bad("--at: x[4] is the time of --frames; give --time T0:T1 instead");
     at[k - 1] = v;
   }
-  if (job.frames && x_dim < kTimeAxis)
-    throw bad("--frames: object '" + name + "' has x[" + std::to_string(x_dim) +
+  if (job.frames && o.x_dim < kTimeAxis)
+    throw bad("--frames: object '" + o.name + "' has x[" + std::to_string(o.x_dim) +
               "], no time coordinate x[4]; bake it without --frames");
+  return at;
+}
 
-  // Attribute grids: the colour from s[1..3] by default.
-  std::vector<GridMap> maps = job.maps;
-  if (maps.empty() && job.default_color && s_dim >= 3) maps.push_back({"color", {0, 1, 2}});
-  for (const GridMap& m : maps)
+// The grids written: the level set, the fog, the attribute grids (the colour from s[1..3] by
+// default), as --grids chooses; and the colour spaces of a colour grid.
+struct GridChoice {
+  std::vector<GridMap> maps;
+  bool surface = true, density = true;
+  bool has_colour = false;
+  std::string color_from, color_to, color_to_name;
+};
+
+GridChoice choose_grids(const BakeJob& job, const BakedObject& o) {
+  GridChoice c;
+  c.maps = job.maps;
+  if (c.maps.empty() && job.default_color && o.s_dim >= 3) c.maps.push_back({"color", {0, 1, 2}});
+  for (const GridMap& m : c.maps)
     for (int s : m.s)
-      if (s < 0 || s >= s_dim)
-        throw bad("--map: s" + std::to_string(s + 1) + " does not exist; object '" + name + "' has " +
-                  (s_dim ? "s[1.." + std::to_string(s_dim) + "]" : std::string("no attributes")));
+      if (s < 0 || s >= o.s_dim)
+        throw bad("--map: s" + std::to_string(s + 1) + " does not exist; object '" + o.name + "' has " +
+                  (o.s_dim ? "s[1.." + std::to_string(o.s_dim) + "]" : std::string("no attributes")));
   const std::string& color_name = job.color_name;
   auto is_colour_map = [&](const GridMap& m) { return m.s.size() == 3 && (m.name == "color" || m.name == color_name); };
-  bool want_surface = true, want_density = true;
   if (job.grids) {
-    want_surface = want_density = false;
+    c.surface = c.density = false;
     std::vector<GridMap> chosen;
     for (const std::string& g : *job.grids) {
       if (g == "surface") {
-        want_surface = true;
+        c.surface = true;
         continue;
       }
       if (g == "density") {
-        want_density = true;
+        c.density = true;
         continue;
       }
-      auto it = std::find_if(maps.begin(), maps.end(), [&](const GridMap& m) {
+      auto it = std::find_if(c.maps.begin(), c.maps.end(), [&](const GridMap& m) {
         return m.name == g || (is_colour_map(m) && (g == "color" || g == color_name));
       });
-      if (it == maps.end()) {
+      if (it == c.maps.end()) {
         std::string known = "surface, density";
-        for (const GridMap& m : maps) known += ", " + (is_colour_map(m) ? color_name : m.name);
+        for (const GridMap& m : c.maps) known += ", " + (is_colour_map(m) ? color_name : m.name);
         throw bad("--grids: no grid '" + g + "'; the grids are " + known +
                   " (add --map s1,s2,s3=color or --map s4=NAME for attribute grids)");
       }
       chosen.push_back(*it);
     }
-    maps = chosen;
+    c.maps = chosen;
   }
-
   // Colours: authored in `colorspace`, else the model's `-- colorspace:` line, else sRGB.
-  std::string color_from = job.colorspace;
-  if (color_from.empty() && program) color_from = program->declared_colorspace();
-  if (color_from.empty()) color_from = hfx::color::kModelSpace;
-  const std::string color_to = job.target_colorspace.empty() ? "lin_rec709" : job.target_colorspace;
-  const bool has_colour = std::any_of(maps.begin(), maps.end(), is_colour_map);
-  std::string color_to_name = color_to;
-  if (has_colour) {
+  c.color_from = job.colorspace;
+  if (c.color_from.empty() && o.program) c.color_from = o.program->declared_colorspace();
+  if (c.color_from.empty()) c.color_from = hfx::color::kModelSpace;
+  c.color_to = job.target_colorspace.empty() ? "lin_rec709" : job.target_colorspace;
+  c.has_colour = std::any_of(c.maps.begin(), c.maps.end(), is_colour_map);
+  c.color_to_name = c.color_to;
+  if (c.has_colour) {
     try {
       hfx::color::Config config = hfx::color::Config::load(job.ocio_config);
-      config.converter(color_from, color_to);
-      color_to_name = config.find(color_to);
+      config.converter(c.color_from, c.color_to);
+      c.color_to_name = config.find(c.color_to);
     } catch (const hfx::color::ColorError& e) {
       throw bad(e.what());
     }
   } else if (!job.colorspace.empty() || !job.target_colorspace.empty()) {
     throw bad("--colorspace and --target-colorspace apply to a colour grid; add --map s1,s2,s3=color");
   }
+  return c;
+}
 
-  // Compiling.
-  std::vector<double> a_values;
-  std::shared_ptr<const Tape> tape = job.tape;
-  if (!tape) {
-    CompileOptions options = job.compile_options;
-    options.a.clear();
-    if (job.a) {
-      options.a = *job.a;
-      if (static_cast<int>(options.a.size()) != a_dim)
-        throw bad("--a: object '" + name + "' takes " + std::to_string(a_dim) + " value" + (a_dim == 1 ? "" : "s") +
-                  " (a[" + std::to_string(a_dim) + "]) but " + std::to_string(options.a.size()) + " were given");
-    }
-    options.a.resize(static_cast<size_t>(a_dim), 0.0);
-    a_values = options.a;
-    std::vector<Diagnostic> diags;
-    // Lab / OkLab functions in the space the colours are authored in (docs/color.md).
-    tape = hfx::color::compile_in_color_space(*program, object, options, {job.ocio_config, job.colorspace}, diags);
-    if (job.on_diagnostic)
-      for (const Diagnostic& d : diags) job.on_diagnostic(d);
-    if (!tape || has_errors(diags))
-      throw BakeError("object '" + name + "' could not be compiled" +
-                      (job.on_diagnostic ? std::string(" (see above)")
-                                         : ":\n" + first_error_text(program->source(), diags)));
-    result.parse_ms = std::chrono::duration<double, std::milli>(Clock::now() - parse_start).count();
-  } else if (job.a) {
-    a_values = *job.a;
+// The tape: the job's, else the object compiled with its a[] (checked against a_dim) in the
+// space the colours are authored in (docs/color.md). a_values: the a[] used.
+std::shared_ptr<const Tape> compile_baked_object(const BakeJob& job, const BakedObject& o,
+                                                 std::vector<double>& a_values) {
+  if (job.tape) {
+    if (job.a) a_values = *job.a;
+    return job.tape;
   }
-  result.tape = tape;
-  progress.check();
+  CompileOptions options = job.compile_options;
+  options.a.clear();
+  if (job.a) {
+    options.a = *job.a;
+    if (static_cast<int>(options.a.size()) != o.a_dim)
+      throw bad("--a: object '" + o.name + "' takes " + std::to_string(o.a_dim) + " value" + (o.a_dim == 1 ? "" : "s") +
+                " (a[" + std::to_string(o.a_dim) + "]) but " + std::to_string(options.a.size()) + " were given");
+  }
+  options.a.resize(static_cast<size_t>(o.a_dim), 0.0);
+  a_values = options.a;
+  std::vector<Diagnostic> diags;
+  auto tape = hfx::color::compile_in_color_space(*o.program, o.index, options, {job.ocio_config, job.colorspace}, diags);
+  if (job.on_diagnostic)
+    for (const Diagnostic& d : diags) job.on_diagnostic(d);
+  if (!tape || has_errors(diags))
+    throw BakeError("object '" + o.name + "' could not be compiled" +
+                    (job.on_diagnostic ? std::string(" (see above)")
+                                       : ":\n" + first_error_text(o.program->source(), diags)));
+  return tape;
+}
 
-  // Frames to bake: (frame number, time); one entry without frames.
-  std::vector<std::pair<int, double>> jobs;
+// Frames to bake: (frame number, time); one entry without frames.
+std::vector<std::pair<int, double>> frame_list(const BakeJob& job, const std::vector<double>& at) {
+  std::vector<std::pair<int, double>> frames;
   if (job.frames) {
     const FrameRange& fr = *job.frames;
     for (int f = fr.first; f <= fr.last; ++f) {
       double u = fr.last > fr.first ? double(f - fr.first) / (fr.last - fr.first) : 0.0;
-      jobs.push_back({f, fr.t0 + u * (fr.t1 - fr.t0)});
+      frames.push_back({f, fr.t0 + u * (fr.t1 - fr.t0)});
     }
   } else {
-    jobs.push_back({0, x_dim >= kTimeAxis ? at[kTimeAxis - 1] : 0.0});
+    frames.push_back({0, static_cast<int>(at.size()) >= kTimeAxis ? at[kTimeAxis - 1] : 0.0});
   }
+  return frames;
+}
 
-  // Every output before any work: a folder, a dangling link, the model itself are errors now,
-  // not after the bake. With tiles the count is known, so are the names.
-  auto path_of = [&](int frame) {
-    std::string p = job.frames ? frame_path(job.output, frame) : job.output;
-    return job.tile ? tile_path(p, job.tile->index, job.tile->count) : p;
-  };
-  // (A bounds-only job writes nothing: a farm asks before it makes the output's folder.)
-  for (auto [frame, time] : jobs) {
-    if (job.bounds_only) break;
-    try {
-      check_output(path_of(frame), {job.model_path});
-    } catch (const FileError& e) {
-      throw bad(e.what());
-    }
-  }
-
-  // The box: given, else what interval culling finds (over every frame, so that a sequence
-  // shares one grid; a flat object gets some extent); the grid grown by band + 1 voxels on
-  // every side so that the narrow band around a surface at the box's faces is whole.
-  const float band = static_cast<float>(job.band);
-  const bool search = !job.box;
-  const double frames_base = search ? kBoundsShare : 0.0;
-  if (search) progress(0, "bounds");
+// The box: given, else what interval culling finds (over every frame, so that a sequence
+// shares one grid; a flat object gets some extent); the grid grown by band + 1 voxels on
+// every side so that the narrow band around a surface at the box's faces is whole.
+Region bake_region(const BakeJob& job, const std::shared_ptr<const Tape>& tape, const std::string& name,
+                   const std::vector<double>& at, const std::vector<std::pair<int, double>>& frames) {
+  const Progress& progress = job.progress;
+  if (!job.box) progress(0, "bounds");
   RegionRequest rr;
   rr.box = job.box;
-  for (auto [frame, time] : jobs) {
+  for (auto [frame, time] : frames) {
     rr.frames.push_back(at);
-    if (x_dim >= kTimeAxis) rr.frames.back()[kTimeAxis - 1] = time;
+    if (static_cast<int>(at.size()) >= kTimeAxis) rr.frames.back()[kTimeAxis - 1] = time;
     rr.frame_labels.push_back(job.frames ? " at x[4] = " + join_numbers({time}) : std::string());
   }
   rr.search.cancel = progress.cancel;
   rr.on_bounds = [&](size_t f, const Bounds& b) {
     if (b.status == Bounds::Found && job.on_bounds) job.on_bounds(b.describe() + rr.frame_labels[f]);
-    progress(kBoundsShare * double(f + 1) / double(jobs.size()), "bounds");
+    progress(kBoundsShare * double(f + 1) / double(frames.size()), "bounds");
     progress.check();
   };
   rr.flat_margin = 0.5;
@@ -412,89 +419,149 @@ BakeJobResult bake(const BakeJob& job) {
   rr.messages.too_many_points = "vdb: the voxel size {h} gives {points} points along {axis}; at most " +
                                 std::to_string(kMaxPointsPerAxis) + ": use a larger --voxel-size or a smaller --res";
   try {
-    result.region = resolve_region(tape, rr);
+    return resolve_region(tape, rr);
   } catch (const RegionError& e) {
     throw BakeError(e.what(), e.kind == RegionError::Unbounded || e.kind == RegionError::Empty ? BakeError::Failed
                                                                                              : BakeError::BadRequest);
   }
-  if (job.bounds_only) return result;
-  const Region& region = result.region;
-  const double h = region.h;
-  BoxRequest box = region.box();
-  box.threads = job.threads;
-  box.cancel = progress.cancel;
+}
 
-  char geometry[256];
-  std::snprintf(geometry, sizeof geometry, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", region.lo[0], region.lo[1],
-                region.lo[2], region.hi[0], region.hi[1], region.hi[2]);
-  const std::string model_name = job.model_path.empty() ? tape->source_name : job.model_path;
-  // The model's text for the bake id: the program's source, else the compiled tape's listing.
-  const std::string model_text =
-      program ? program->source().text() : !job.model_text.empty() ? job.model_text : disassemble(*tape);
-  std::optional<TileSpec> tile;
-  if (job.tile) {
-    const int n[3] = {box.nx, box.ny, box.nz};
-    tile = tile_box(n, job.tile->index, job.tile->count);
+// The memory, before any sampling: per band voxel, each grid's value (halves: 2 bytes) and
+// as much again for the trees' partly filled leaves and the sampler's blocks.
+void check_bake_memory(const BakeJob& job, const BoxRequest& box, const GridChoice& grids,
+                       const std::optional<TileSpec>& tile) {
+  const double value = job.half ? 2 : 4;
+  double per_voxel = 4.0 + (grids.density ? value : 0);  // the level set is always built
+  for (const GridMap& m : grids.maps) per_voxel += value * double(m.s.size());
+  long n[3] = {box.nx, box.ny, box.nz};
+  if (tile)
+    for (int a = 0; a < 3; ++a) n[a] = tile->hi[a] - tile->lo[a] + 1;
+  try {
+    check_memory(band_memory_estimate(n[0], n[1], n[2], 2.0 * job.band + 1, 2 * per_voxel), job.max_memory,
+                 std::string(tile ? "the tile" : "the bake") + " of " + std::to_string(n[0]) + "x" +
+                     std::to_string(n[1]) + "x" + std::to_string(n[2]) + " points",
+                 "--max-memory SIZE (e.g. --max-memory 64G)", "a coarser grid or tiles (--tile i/N)");
+  } catch (const MemoryLimitError& e) {
+    throw bad(e.what());
   }
+}
 
-  // The memory, before any sampling: per band voxel, each grid's value (halves: 2 bytes) and
-  // as much again for the trees' partly filled leaves and the sampler's blocks.
-  {
-    const double value = job.half ? 2 : 4;
-    double per_voxel = 4.0 + (want_density ? value : 0);  // the level set is always built
-    for (const GridMap& m : maps) per_voxel += value * double(m.s.size());
-    long n[3] = {box.nx, box.ny, box.nz};
-    if (tile)
-      for (int a = 0; a < 3; ++a) n[a] = tile->hi[a] - tile->lo[a] + 1;
+// What every frame's request shares.
+struct FrameBase {
+  BoxRequest box;
+  std::vector<double> at;
+  const GridChoice* grids;
+  std::optional<TileSpec> tile;
+  std::vector<std::pair<std::string, std::string>> metadata;  // the model, object, a[], box
+};
+
+// One frame's request, its metadata ending with its bake id.
+BakeRequest frame_request(const BakeJob& job, const FrameBase& base, int frame, double time,
+                          const std::string& model_text) {
+  BakeRequest req;
+  req.box = base.box;
+  req.box.at = base.at;
+  const int x_dim = static_cast<int>(base.at.size());
+  if (x_dim >= kTimeAxis) req.box.at[kTimeAxis - 1] = time;
+  const GridChoice& g = *base.grids;
+  req.surface = g.surface;
+  req.density = g.density;
+  req.maps = g.maps;
+  req.color_name = job.color_name;
+  req.color_from = g.color_from;
+  req.color_to = g.color_to;
+  req.ocio_config = job.ocio_config;
+  req.half = job.half;
+  req.half_width = static_cast<float>(job.band);
+  req.eikonal = job.eikonal;
+  req.allow_empty = job.frames.has_value() || base.tile.has_value();  // a tile may hold no surface
+  req.tile = base.tile;
+  req.metadata = base.metadata;
+  if (x_dim > 3) {
+    // Every coordinate beyond x[3]: x[4], x[5], ...
+    req.metadata.push_back({"hfx_x", join_numbers(std::vector<double>(req.box.at.begin() + 3, req.box.at.end()))});
+    req.metadata.push_back({"hfx_time", join_numbers({req.box.at[kTimeAxis - 1]})});
+  }
+  if (job.frames) req.metadata.push_back({"hfx_frame", std::to_string(frame)});
+  if (g.has_colour) {
+    req.metadata.push_back({"hfx_colorspace", g.color_to_name});
+    req.metadata.push_back({"hfx_colorspace_authored", g.color_from});
+  }
+  req.metadata.push_back({"hfx_bake_id", bake_id(model_text, req)});
+  req.space_check = job.space_check;
+  return req;
+}
+
+}  // namespace
+
+BakeJobResult bake(const BakeJob& job) {
+  using Clock = std::chrono::steady_clock;
+  const Progress& progress = job.progress;
+  progress.check();
+  check_request(job);
+
+  auto parse_start = Clock::now();
+  BakeJobResult result;
+  const BakedObject object = find_baked_object(job);
+  const std::vector<double> at = fixed_coordinates(job, object);
+  const GridChoice grids = choose_grids(job, object);
+  std::vector<double> a_values;
+  const std::shared_ptr<const Tape> tape = compile_baked_object(job, object, a_values);
+  if (!job.tape) result.parse_ms = std::chrono::duration<double, std::milli>(Clock::now() - parse_start).count();
+  result.tape = tape;
+  progress.check();
+  const std::vector<std::pair<int, double>> frames = frame_list(job, at);
+
+  // Every output before any work: a folder, a dangling link, the model itself are errors now,
+  // not after the bake. With tiles the count is known, so are the names.
+  auto path_of = [&](int frame) {
+    std::string p = job.frames ? frame_path(job.output, frame) : job.output;
+    return job.tile ? tile_path(p, job.tile->index, job.tile->count) : p;
+  };
+  // (A bounds-only job writes nothing: a farm asks before it makes the output's folder.)
+  for (auto [frame, time] : frames) {
+    if (job.bounds_only) break;
     try {
-      check_memory(band_memory_estimate(n[0], n[1], n[2], 2.0 * job.band + 1, 2 * per_voxel), job.max_memory,
-                   std::string(tile ? "the tile" : "the bake") + " of " + std::to_string(n[0]) + "x" +
-                       std::to_string(n[1]) + "x" + std::to_string(n[2]) + " points",
-                   "--max-memory SIZE (e.g. --max-memory 64G)", "a coarser grid or tiles (--tile i/N)");
-    } catch (const MemoryLimitError& e) {
+      check_output(path_of(frame), {job.model_path});
+    } catch (const FileError& e) {
       throw bad(e.what());
     }
   }
+  result.region = bake_region(job, tape, object.name, at, frames);
+  if (job.bounds_only) return result;
+  const Region& region = result.region;
 
-  const double share = (1.0 - frames_base) / double(jobs.size());
-  for (size_t index = 0; index < jobs.size(); ++index) {
-    auto [frame, time] = jobs[index];
+  FrameBase base;
+  base.box = region.box();
+  base.box.threads = job.threads;
+  base.box.cancel = progress.cancel;
+  base.at = at;
+  base.grids = &grids;
+  if (job.tile) {
+    const int n[3] = {base.box.nx, base.box.ny, base.box.nz};
+    base.tile = tile_box(n, job.tile->index, job.tile->count);
+  }
+  check_bake_memory(job, base.box, grids, base.tile);
+  char geometry[256];
+  std::snprintf(geometry, sizeof geometry, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", region.lo[0], region.lo[1],
+                region.lo[2], region.hi[0], region.hi[1], region.hi[2]);
+  base.metadata = {{"hfx_model", job.model_path.empty() ? tape->source_name : job.model_path},
+                   {"hfx_object", object.name},
+                   {"hfx_a", join_numbers(a_values)},
+                   {"hfx_units", job.units},
+                   {"hfx_bbox", geometry},
+                   {"hfx_voxel_size", join_numbers({region.h})}};
+  // The model's text for the bake id: the program's source, else the compiled tape's listing.
+  const std::string model_text = object.program       ? object.program->source().text()
+                                 : !job.model_text.empty() ? job.model_text
+                                                           : disassemble(*tape);
+
+  const double frames_base = job.box ? 0.0 : kBoundsShare;
+  const double share = (1.0 - frames_base) / double(frames.size());
+  for (size_t index = 0; index < frames.size(); ++index) {
+    auto [frame, time] = frames[index];
     progress.check();
-    BakeRequest req;
-    req.box = box;
-    req.box.at = at;
-    if (x_dim >= kTimeAxis) req.box.at[kTimeAxis - 1] = time;
-    req.surface = want_surface;
-    req.density = want_density;
-    req.maps = maps;
-    req.color_name = color_name;
-    req.color_from = color_from;
-    req.color_to = color_to;
-    req.ocio_config = job.ocio_config;
-    req.half = job.half;
-    req.half_width = band;
-    req.eikonal = job.eikonal;
-    req.allow_empty = job.frames.has_value() || tile.has_value();  // a tile may hold no surface
-    req.tile = tile;
-    req.metadata = {{"hfx_model", model_name},
-                    {"hfx_object", name},
-                    {"hfx_a", join_numbers(a_values)},
-                    {"hfx_units", job.units},
-                    {"hfx_bbox", geometry},
-                    {"hfx_voxel_size", join_numbers({h})}};
-    if (x_dim > 3) {
-      // Every coordinate beyond x[3]: x[4], x[5], ...
-      req.metadata.push_back({"hfx_x", join_numbers(std::vector<double>(req.box.at.begin() + 3, req.box.at.end()))});
-      req.metadata.push_back({"hfx_time", join_numbers({req.box.at[kTimeAxis - 1]})});
-    }
-    if (job.frames) req.metadata.push_back({"hfx_frame", std::to_string(frame)});
-    if (has_colour) {
-      req.metadata.push_back({"hfx_colorspace", color_to_name});
-      req.metadata.push_back({"hfx_colorspace_authored", color_from});
-    }
-    const std::string id = bake_id(model_text, req);
-    req.metadata.push_back({"hfx_bake_id", id});
-    req.space_check = job.space_check;
+    BakeRequest req = frame_request(job, base, frame, time, model_text);
     req.progress = progress.stage(frames_base + share * double(index), frames_base + share * double(index + 1));
     FrameResult fr;
     fr.frame = frame;
@@ -502,12 +569,12 @@ BakeJobResult bake(const BakeJob& job) {
     fr.path = path_of(frame);
     fr.box = req.box;
     // A file that came out of this very bake (renamed into place, so complete) stays.
-    if (job.resume && file_bake_id(fr.path) == id) {
+    if (job.resume && file_bake_id(fr.path) == req.metadata.back().second) {
       result.kept.push_back(fr);
       if (job.on_frame_kept) job.on_frame_kept(fr);
       continue;
     }
-    if (job.on_frame_start) job.on_frame_start(index, jobs.size(), frame, fr.path);
+    if (job.on_frame_start) job.on_frame_start(index, frames.size(), frame, fr.path);
     fr.stats = bake_vdb(tape, req, fr.path);
     result.frames.push_back(fr);
     if (job.on_frame) job.on_frame(result.frames.back(), result);
