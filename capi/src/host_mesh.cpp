@@ -97,6 +97,10 @@ int hfx_make_mesh(hfx_evaluator* e, const char* path, const hfx_mesh_options* op
     job.project = o.project != 0;
     job.colors = colors_of(e, o.color, o.opacity, o.colorspace, o.target_colorspace, o.ocio_config, o.float_colors);
     job.output = path ? path : "";
+    job.space_check = o.no_space_check == 0;
+    if (!(o.max_memory >= 0) || o.max_memory > 1.8e19)
+      return rp.fail(HFX_INVALID, "hfx_make_mesh: max_memory must be 0 (the default) or a number of bytes");
+    job.max_memory = static_cast<uint64_t>(o.max_memory);
     job.threads = rp.threads();
     job.progress = rp.progress();
     hfx::mesh::MeshOutput out = hfx::mesh::make_mesh(job);

@@ -153,17 +153,31 @@ class Model:
         return i
 
     def compile(self, object: Optional[str] = None, a: Sequence[float] = (), s: Sequence[float] = (),
-                colorspace: Optional[str] = None, ocio_config: Optional[str] = None):
+                colorspace: Optional[str] = None, ocio_config: Optional[str] = None,
+                loop_limit: Optional[int] = None, compile_limit: Optional[int] = None,
+                tape_limit: Optional[int] = None):
         """The object (default: my_model, else the first) compiled for a[] (missing values: 0),
         with s[] starting at `s` at every point (missing: 0). Its Lab / OkLab functions read the
         model's colours as authored in `colorspace` (default: the model's `-- colorspace:` line,
-        else sRGB) of the OCIO config `ocio_config` (default: $OCIO, else hfx.ocio)."""
+        else sRGB) of the OCIO config `ocio_config` (default: $OCIO, else hfx.ocio). The limits
+        (docs/robustness.md; None: the defaults): loop_limit, the while-loop trips at a point
+        (10,000,000); compile_limit, the compile budget in steps (5,000,000); tape_limit, the
+        tape's instructions (1,000,000)."""
         i = self._index(object)
         av = (C.c_double * max(1, len(a)))(*[float(v) for v in a])
         sv = (C.c_double * max(1, len(s)))(*[float(v) for v in s])
+        limits = _capi.CompileLimits()
+        _lib.hfx_compile_limits_init(C.byref(limits))
+        for name, field, value in (('loop_limit', 'loop_limit', loop_limit),
+                                   ('compile_limit', 'max_compile_work', compile_limit),
+                                   ('tape_limit', 'max_tape_size', tape_limit)):
+            if value is not None:
+                if isinstance(value, bool) or not isinstance(value, int) or value < 1 or value >= 2 ** 64:
+                    raise HfxError(f'compile: {name} must be a whole number >= 1 (got {value!r})')
+                setattr(limits, field, value)
         err = C.create_string_buffer(4096)
         h = _lib.hfx_evaluator_new_in(self._h, i, av, len(a), sv, len(s), _opt_text(ocio_config),
-                                      _opt_text(colorspace), None, err, len(err))
+                                      _opt_text(colorspace), C.byref(limits), err, len(err))
         if not h:
             raise ModelError(err.value.decode(errors='replace'))
         return Evaluator(h, self)
@@ -532,11 +546,13 @@ def _array(ptr, count, dtype):
 
 def mesh(evaluator: Evaluator, path=None, res=128, voxel_size=None, box=None, adaptivity=0.0, project=True,
          color=None, opacity=None, colorspace=None, to=None, ocio_config=None, float_colors=False, at=None,
-         progress=None, cancel=None, threads=0, timeout=0.0) -> Mesh:
+         progress=None, cancel=None, threads=0, timeout=0.0, space_check=True, max_memory=None) -> Mesh:
     """The object's surface as a mesh, as `hfx mesh` makes it (docs/mesh.md): written to `path`
     (.ply/.obj) when given, and returned as arrays. Colours from s[] (color: three 0-based
     indices, default s1..s3; False: none) converted to `to` (default sRGB; "Linear" in
-    Blender's config)."""
+    Blender's config). space_check=False writes even when the file's estimate exceeds the free
+    space; max_memory: the bytes the mesh's estimated memory may take (default 80% of the
+    machine's)."""
     run = _Run(progress, cancel, threads, timeout)
     o = _capi.MeshOptions()
     _lib.hfx_mesh_options_init(C.byref(o))
@@ -552,6 +568,8 @@ def mesh(evaluator: Evaluator, path=None, res=128, voxel_size=None, box=None, ad
     o.float_colors = 1 if float_colors else 0
     av, n = _doubles(at)
     o.at, o.at_count = av, n
+    o.no_space_check = 0 if space_check else 1
+    o.max_memory = float(max_memory) if max_memory is not None else 0.0
     h = C.c_void_p()
     run.check(_lib.hfx_make_mesh(evaluator._h, os.fspath(path).encode() if path else None, C.byref(o), C.byref(h),
                                  C.byref(run.run)), 'mesh')

@@ -72,12 +72,17 @@ class FarmResult(C.Structure):
                 ('box', C.c_double * 6), ('bake_script', C.c_char * 1024), ('merge_script', C.c_char * 1024)]
 
 
+class CompileLimits(C.Structure):
+    _fields_ = [('size', C.c_size_t), ('loop_limit', C.c_uint64), ('max_compile_work', C.c_uint64),
+                ('max_tape_size', C.c_uint64)]
+
+
 class MeshOptions(C.Structure):
     _fields_ = [('size', C.c_size_t), ('res', C.c_int), ('voxel_size', C.c_double), ('has_box', C.c_int),
                 ('box', C.c_double * 6), ('adaptivity', C.c_double), ('project', C.c_int), ('color', C.c_int * 3),
                 ('opacity', C.c_int), ('colorspace', C.c_char_p), ('target_colorspace', C.c_char_p),
                 ('ocio_config', C.c_char_p), ('float_colors', C.c_int), ('at', C.POINTER(C.c_double)),
-                ('at_count', C.c_int)]
+                ('at_count', C.c_int), ('no_space_check', C.c_int), ('max_memory', C.c_double)]
 
 
 class PaintOptions(C.Structure):
@@ -168,6 +173,7 @@ def _declare(lib):
         'hfx_evaluator_new': (C.c_void_p, [C.c_void_p, C.c_int, d, C.c_int, d, C.c_int, C.c_char_p, C.c_size_t]),
         'hfx_evaluator_new_in': (C.c_void_p, [C.c_void_p, C.c_int, d, C.c_int, d, C.c_int, C.c_char_p, C.c_char_p,
                                               C.c_void_p, C.c_char_p, C.c_size_t]),
+        'hfx_compile_limits_init': (None, [C.c_void_p]),
         'hfx_evaluator_free': (None, [C.c_void_p]),
         'hfx_evaluator_x_dim': (C.c_int, [C.c_void_p]),
         'hfx_evaluator_a_dim': (C.c_int, [C.c_void_p]),

@@ -121,3 +121,27 @@ def test_timeout_stops_a_call():
     with pytest.raises(hfx.HfxError, match='timeout'):
         ev.slice(4, 4, timeout=float('nan'))
     assert ev.slice(4, 4, timeout=60).f.shape == (4, 4)
+
+
+def test_mesh_memory_limit_names_the_python_argument(tmp_path):
+    ev = hfx.load(FIG8).compile()
+    with pytest.raises(hfx.HfxError, match='(?s)more than the limit.*max_memory'):
+        hfx.mesh(ev, tmp_path / 'big.ply', res=400, max_memory=1e6)
+    assert not (tmp_path / 'big.ply').exists()
+    m = hfx.mesh(ev, res=24, max_memory=1e9, space_check=False)
+    assert len(m.points) > 100
+
+
+def test_compile_limits_are_arguments():
+    model = hfx.parse('my_model(x[3], a[1]) { array v[1]; v[1] = 0; i = 0;'
+                      ' while (i < 50) loop v[1] = v[1] + x[1] * i; i = i + 1; endloop;'
+                      ' my_model = 1 - v[1]^2; }')
+    assert model.compile().tape_size > 0
+    with pytest.raises(hfx.ModelError, match='(?s)iteration limit.*loop_limit'):
+        model.compile(loop_limit=10)
+    with pytest.raises(hfx.ModelError, match='(?s)tape-size limit.*tape_limit'):
+        model.compile(tape_limit=3)
+    with pytest.raises(hfx.ModelError, match='(?s)compile budget.*compile_limit'):
+        model.compile(compile_limit=5)
+    with pytest.raises(hfx.HfxError, match='loop_limit must be a whole number'):
+        model.compile(loop_limit=0)

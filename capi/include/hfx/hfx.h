@@ -379,6 +379,8 @@ typedef struct hfx_mesh_options {
   int float_colors;         /* PLY files: float colours instead of bytes */
   const double* at;         /* values of x[1..at_count] (x[4..] of a 4-D model) */
   int at_count;
+  int no_space_check;       /* nonzero: write even when the file's estimate exceeds the free space */
+  double max_memory;        /* bytes the mesh's estimated memory may take; 0: 80% of the machine's */
 } hfx_mesh_options;
 HFX_API void hfx_mesh_options_init(hfx_mesh_options* options);
 /* Polygonises the object's surface, moves the vertices onto it and colours them: written to

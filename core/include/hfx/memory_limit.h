@@ -3,7 +3,7 @@
 // machine is a clear error at once instead of the kernel's OOM killer hours later.
 //
 //   uint64_t need = hfx::band_memory_estimate(box, band_voxels, bytes_per_band_voxel, ...);
-//   hfx::check_memory(need, job.max_memory, "the bake", "--max-memory SIZE");  // throws
+//   hfx::check_memory(need, job.max_memory, "the bake", kMaxMemoryHint);  // throws
 //
 // The estimate assumes a surface about as large as its box's faces (exact for a box,
 // generous for a convex object, low for a sponge): see docs/robustness.md.
@@ -33,6 +33,11 @@ uint64_t band_memory_estimate(long nx, long ny, long nz, double band_voxels, dou
 // 19.0 GB (80% of this machine's memory); use <remedy>, or raise the limit with <how>".
 void check_memory(uint64_t estimate, uint64_t limit, const std::string& what, const std::string& how_to_raise,
                   const std::string& remedy = "a coarser grid");
+
+// The memory limit as every host names it, for check_memory's how_to_raise.
+inline constexpr const char* kMaxMemoryHint =
+    "--max-memory SIZE on the commands (e.g. --max-memory 64G; max_memory, in bytes, in the C API's options and "
+    "in Python)";
 
 // "64G", "512M", "2.5G", "1000000" (bytes) -> bytes; false for anything else (or <= 0).
 bool parse_byte_size(const std::string& text, uint64_t& bytes);

@@ -114,7 +114,8 @@ class Compiler {
     if (unrolled_trips_ > options_.loop_limit) {
       error(obj.loc, "the while loops of object '" + obj.spelling + "' run more than the iteration limit (" +
                          std::to_string(options_.loop_limit) + ") at every point",
-            "raise the limit (CompileOptions::loop_limit, --loop-limit on the commands) or shorten the loops");
+            "raise the limit (--loop-limit N on the commands; loop_limit in CompileOptions, hfx_compile_limits and "
+            "Python's compile()) or shorten the loops");
       return nullptr;
     }
     tape.loop_limit = options_.loop_limit - unrolled_trips_;
@@ -181,13 +182,15 @@ class Compiler {
       throw OverBudget{"compiling object '" + top.spelling + "' takes more than " + std::to_string(options_.max_compile_work) +
                            " steps (the compile budget)",
                        "the model expands to a very large tape (object calls nested many levels deep, long loops "
-                       "unrolled?); raise the budget with --compile-limit N (CompileOptions::max_compile_work)"};
+                       "unrolled?); raise the budget with --compile-limit N on the commands (max_compile_work in CompileOptions "
+                       "and hfx_compile_limits, compile_limit in Python's compile())"};
     }
     if (em_.tape().code.size() > options_.max_tape_size) {
       const ast::Object& top = module_.objects[object_];
       throw OverBudget{"the tape of object '" + top.spelling + "' grows beyond " + std::to_string(options_.max_tape_size) +
                            " instructions (the tape-size limit)",
-                       "raise it with --tape-limit N (CompileOptions::max_tape_size)"};
+                       "raise it with --tape-limit N on the commands (max_tape_size in CompileOptions and hfx_compile_limits, "
+                       "tape_limit in Python's compile())"};
     }
   }
 

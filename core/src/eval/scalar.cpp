@@ -16,7 +16,7 @@ const char kSqrtOfNegative[] = "square root of a negative value";
 const char kDivisionByZero[] = "division by zero (|divisor| < 1e-6)";
 const char kLoopLimitMessage[] =
     "the while loops ran more than the iteration limit at this point (a runaway loop? the limit is "
-    "CompileOptions::loop_limit, --loop-limit on the commands)";
+    "--loop-limit N on the commands; loop_limit in CompileOptions, hfx_compile_limits and Python's compile())";
 }  // namespace kernels
 
 ScalarEvaluator::ScalarEvaluator(std::shared_ptr<const Tape> tape) : tape_(std::move(tape)) {

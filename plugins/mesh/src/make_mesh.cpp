@@ -125,7 +125,7 @@ BoxRequest mesh_box(const MeshJob& job, const std::vector<double>& at, MeshOutpu
   // one vertex with its faces, colours and the PLY writer's copy.
   check_memory(band_memory_estimate(box.nx, box.ny, box.nz, 2.0 * job.polygonize.half_width_voxels + 1, 8, 256),
                job.max_memory, "the mesh of " + std::to_string(box.nx) + "x" + std::to_string(box.ny) + "x" +
-                   std::to_string(box.nz) + " points", "--max-memory SIZE (e.g. --max-memory 64G)");
+                   std::to_string(box.nz) + " points", kMaxMemoryHint);
   return box;
 }
 

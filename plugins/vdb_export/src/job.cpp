@@ -440,7 +440,7 @@ void check_bake_memory(const BakeJob& job, const BoxRequest& box, const GridChoi
     check_memory(band_memory_estimate(n[0], n[1], n[2], 2.0 * job.band + 1, 2 * per_voxel), job.max_memory,
                  std::string(tile ? "the tile" : "the bake") + " of " + std::to_string(n[0]) + "x" +
                      std::to_string(n[1]) + "x" + std::to_string(n[2]) + " points",
-                 "--max-memory SIZE (e.g. --max-memory 64G)", "a coarser grid or tiles (--tile i/N)");
+                 kMaxMemoryHint, "a coarser grid or tiles (--tile i/N)");
   } catch (const MemoryLimitError& e) {
     throw bad(e.what());
   }
