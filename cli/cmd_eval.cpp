@@ -121,11 +121,26 @@ int eval_points_file(const Args& args, const EvalOptions& o, const std::shared_p
   };
   TimeLimit time_limit(Progress{}, timeout);
   request.progress = time_limit.progress();
+  PointsStats written;
+  request.written = &written;
   try {
     eval_points(request, in, out);
   } catch (const PointsError& e) {
     throw model_error(e.what());
   } catch (const Cancelled&) {
+    // Printed lines cannot be taken back: say how far the run got.
+    if (!out_file && time_limit.expired()) {
+      std::fflush(out);
+      char secs[32];
+      std::snprintf(secs, sizeof secs, "%g", timeout);
+      const std::string how_far =
+          written.points == 0 ? "before any result was written"
+                              : "after " + std::to_string(written.points) +
+                                    " points (their results, written above, are whole; the points after them were "
+                                    "not evaluated)";
+      throw model_error("the operation did not finish within its time limit of " + std::string(secs) +
+                        " s and was stopped " + how_far + "; raise the limit with --timeout SECONDS or leave it out");
+    }
     time_limit.translate();
   }
   if (reported > kShownErrors)

@@ -193,6 +193,15 @@ run "$HFX" eval "$T/slow.hf" --points "$T/points.txt" --timeout 0.3 -o "$T/slow.
 expect 1 "eval --timeout"
 err_has "did not finish within its time limit of 0.3 s" "eval --timeout"
 [ -e "$T/slow.txt" ] && fail "eval --timeout -o left its output"
+# To stdout: what was printed stays, every line whole, and the error says how far it got.
+run "$HFX" eval "$T/slow.hf" --points "$T/points.txt" --timeout 0.3
+expect 1 "eval --timeout to stdout"
+err_has "did not finish within its time limit of 0.3 s and was stopped" "eval --timeout to stdout"
+printed=$(wc -l <"$T/out")
+[ "$printed" -lt 200000 ] || fail "eval --timeout to stdout evaluated every point"
+grep -qE "stopped (before any result was written|after $printed points)" "$T/err" ||
+  fail "eval --timeout to stdout: the message does not count the $printed lines printed"
+awk 'NF != 4 { exit 1 }' "$T/out" || fail "eval --timeout to stdout left a partial line"
 run "$HFX" slice "$T/slow.hf" -o "$T/slow.png" --res 512 --region -1,1,-1,1 --timeout 0.3
 expect 1 "slice --timeout"
 err_has "time limit of 0.3 s" "slice --timeout"

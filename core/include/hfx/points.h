@@ -42,6 +42,11 @@ class PointsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+struct PointsStats {
+  size_t points = 0;  // evaluated
+  size_t errors = 0;  // with a runtime error
+};
+
 struct PointsRequest {
   std::shared_ptr<const Tape> tape;
   std::vector<double> s_init;  // s[] at the start of every point (s_dim values; empty: zeros)
@@ -56,11 +61,8 @@ struct PointsRequest {
   // The cancel flag (e.g. a TimeLimit's), checked before each chunk: eval_points then throws
   // Cancelled, the results of the chunks before it written.
   Progress progress;
-};
-
-struct PointsStats {
-  size_t points = 0;  // evaluated
-  size_t errors = 0;  // with a runtime error
+  // Updated after each chunk is written, so that a caller knows how far a stopped run got.
+  PointsStats* written = nullptr;
 };
 
 // Reads points from `in` until its end, writes results to `out`. An npy output whose

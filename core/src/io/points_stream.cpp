@@ -243,7 +243,19 @@ struct Stream {
       }
       s_in = w.s_in_ptr.data();
     }
-    if (n) w.batch.eval(n, w.x_ptr.data(), s_in, w.f.data(), sd ? w.s_ptr.data() : nullptr, w.err.data());
+    // In steps, the cancel flag checked between them: a slow model's chunk stops soon too.
+    constexpr size_t kStep = BatchEvaluator<double>::kLanes;
+    std::vector<const double*> xs(static_cast<size_t>(x_dim)), sins(s_in ? sd : 0);
+    std::vector<double*> ss(sd);
+    for (size_t lo = 0; lo < n; lo += kStep) {
+      req.progress.check();
+      const size_t m = std::min(kStep, n - lo);
+      for (int i = 0; i < x_dim; ++i) xs[i] = w.x_ptr[i] + lo;
+      for (size_t i = 0; i < sd; ++i) ss[i] = w.s_ptr[i] + lo;
+      for (size_t i = 0; i < sins.size(); ++i) sins[i] = s_in[i] + lo;
+      w.batch.eval(m, xs.data(), s_in ? sins.data() : nullptr, w.f.data() + lo, sd ? ss.data() : nullptr,
+                   w.err.data() + lo);
+    }
 
     const size_t per_point = out_bytes ? (1 + sd) * static_cast<size_t>(out_bytes) : (1 + sd) * 26 + 1;
     c.out.resize(n * per_point + kFormatG17Room);  // room for format_g17's scratch after the last value
@@ -390,11 +402,11 @@ class ChunkReader {
         interactive_(isatty(fileno(in)) == 1) {}
 
   std::shared_ptr<Chunk> next(tbb::flow_control& fc) {
-    req_.progress.check();
     if (at_end_) {
       fc.stop();
       return nullptr;
     }
+    req_.progress.check();
     std::shared_ptr<Chunk> c = take_from_pool();
     c->x.resize(static_cast<size_t>(x_dim_));
     const bool more = req_.input != PointsFormat::Text ? read_binary(*c) : interactive_ ? read_line(*c) : read_text(*c);
@@ -572,6 +584,7 @@ class ChunkWriter {
     }
     lines_done_ += c.lines;
     rows_done_ += c.points;
+    if (req_.written) *req_.written = stats;
     // Kept for a later chunk: its buffers are large, and fresh ones cost page faults.
     c.in.clear();
     c.out.clear();
