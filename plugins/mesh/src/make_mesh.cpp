@@ -188,6 +188,8 @@ MeshOutput make_mesh_here(const MeshJob& job) {
   paint.map = job.colors.map;
   paint.at = at;
   paint.converter = converter;
+  paint.inset = 1e-3 * out.region.h;  // the surface's inside colour (docs/mesh.md, "Vertex colours")
+  paint.max_inset_move = out.region.h;
   paint.progress = progress.stage(kProjectEnd, kPaintEnd);
   out.paint = paint_vertices(job.tape, out.mesh, paint);
   warn_vertices(job.on_notice, out.paint, out.mesh.points.size(), tape);

@@ -131,6 +131,8 @@ class VertexPainter {
     std::vector<double> x, s, s_in, f;
     std::vector<int32_t> codes;
     std::vector<const char*> messages;
+    std::vector<double> gx, gf;  // take_inside_attributes' points and values
+    std::vector<int32_t> gcodes;
     explicit Worker(const std::shared_ptr<const Tape>& t) : eval(t) {}
   };
 
@@ -168,6 +170,7 @@ class VertexPainter {
     }
     w.eval.eval(m, xs.data(), req_.s_in.empty() ? nullptr : sin.data(), w.f.data(), ss.data(), w.codes.data(),
                 w.messages.data());
+    if (req_.inset > 0 && sd_ > 0) take_inside_attributes(w, m);
     long block_errors = 0;
     for (size_t i = 0; i < m; ++i) {
       const size_t v = lo + i;
@@ -193,6 +196,97 @@ class VertexPainter {
     }
     errors_ += block_errors;
     return m;
+  }
+
+  // Vertices on or outside the surface (F <= 0) whose attributes differ from those just
+  // inside take the inside's: a model that computes s[] only where F > 0 (the paper's Fig. 8)
+  // colours its surface, and a model whose s[] is continuous there keeps the vertex's own
+  // values exactly ("differ": by more than 1e-3 (1 + |s|), far more than a continuous
+  // attribute changes over the step, far less than a jump at the surface). The inside point: Newton steps along F's gradient (forward differences)
+  // towards F = inset * |grad F|, at most four, until F > 0; where that fails, the vertex.
+  void take_inside_attributes(Worker& w, size_t m) {
+    std::vector<size_t> cand;  // lanes on or outside the surface
+    for (size_t i = 0; i < m; ++i)
+      if (w.codes[i] == kBatchOk && !(w.f[i] > 0)) cand.push_back(i);
+    if (cand.empty()) return;
+    const size_t nc = cand.size();
+    // q: the candidates' points, one column per coordinate.
+    std::vector<double> q(size_t(xd_) * nc);
+    for (int k = 0; k < xd_; ++k)
+      for (size_t j = 0; j < nc; ++j) q[size_t(k) * nc + j] = w.x[size_t(k) * kBlock + cand[j]];
+    std::vector<uint8_t> inside(nc, 0);
+    std::vector<size_t> live(nc);
+    for (size_t j = 0; j < nc; ++j) live[j] = j;
+    const double d = req_.inset * 1e-3;  // forward-difference step
+    for (int it = 0; it < 5 && !live.empty(); ++it) {
+      const size_t n4 = 4 * live.size();
+      w.gx.resize(size_t(xd_) * n4);
+      w.gf.resize(n4);
+      w.gcodes.resize(n4);
+      std::vector<const double*> xs(xd_);
+      for (int k = 0; k < xd_; ++k) {
+        xs[k] = w.gx.data() + size_t(k) * n4;
+        for (size_t l = 0; l < live.size(); ++l)
+          for (int c = 0; c < 4; ++c) w.gx[size_t(k) * n4 + 4 * l + c] = q[size_t(k) * nc + live[l]] + (c == k + 1 ? d : 0.0);
+      }
+      w.eval.eval(n4, xs.data(), nullptr, w.gf.data(), nullptr, w.gcodes.data());
+      size_t kept = 0;
+      for (size_t l = 0; l < live.size(); ++l) {
+        const size_t j = live[l];
+        const double* f = &w.gf[4 * l];
+        bool ok = true;
+        for (int c = 0; c < 4; ++c) ok = ok && w.gcodes[4 * l + c] == kBatchOk && std::isfinite(f[c]);
+        if (!ok) continue;
+        if (f[0] > 0) {
+          inside[j] = 1;
+          continue;
+        }
+        if (it == 4) continue;
+        const double g[3] = {(f[1] - f[0]) / d, (f[2] - f[0]) / d, (f[3] - f[0]) / d};
+        const double len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+        if (!(len > 0) || !std::isfinite(len)) continue;
+        const double move = req_.inset - f[0] / len;  // along the unit gradient, towards F > 0
+        if (!std::isfinite(move) || move > 4 * req_.inset + req_.max_inset_move) continue;
+        for (int k = 0; k < 3; ++k) q[size_t(k) * nc + j] += move * g[k] / len;
+        live[kept++] = j;
+      }
+      live.resize(kept);
+    }
+    // The attributes at the inside points, compared with the vertices' own.
+    std::vector<size_t> in;
+    for (size_t j = 0; j < nc; ++j)
+      if (inside[j]) in.push_back(j);
+    if (in.empty()) return;
+    const size_t ni = in.size();
+    std::vector<double> qx(size_t(xd_) * ni), qf(ni), qs(size_t(sd_) * ni), qsin;
+    std::vector<int32_t> qcodes(ni);
+    std::vector<const double*> xs(xd_), sin_ptr;
+    std::vector<double*> ss(sd_);
+    for (int k = 0; k < xd_; ++k) {
+      xs[k] = qx.data() + size_t(k) * ni;
+      for (size_t l = 0; l < ni; ++l) qx[size_t(k) * ni + l] = q[size_t(k) * nc + in[l]];
+    }
+    for (int k = 0; k < sd_; ++k) ss[k] = qs.data() + size_t(k) * ni;
+    if (!req_.s_in.empty()) {
+      qsin.resize(size_t(sd_) * ni);
+      sin_ptr.resize(sd_);
+      for (int k = 0; k < sd_; ++k) {
+        std::fill_n(qsin.data() + size_t(k) * ni, ni, k < int(req_.s_in.size()) ? req_.s_in[k] : 0.0);
+        sin_ptr[k] = qsin.data() + size_t(k) * ni;
+      }
+    }
+    w.eval.eval(ni, xs.data(), req_.s_in.empty() ? nullptr : sin_ptr.data(), qf.data(), ss.data(), qcodes.data());
+    for (size_t l = 0; l < ni; ++l) {
+      if (qcodes[l] != kBatchOk) continue;
+      const size_t i = cand[in[l]];
+      bool differs = false;
+      for (int k = 0; k < sd_; ++k) {
+        const double a = w.s[size_t(k) * kBlock + i], b = qs[size_t(k) * ni + l];
+        differs = differs || !(std::fabs(a - b) <= 1e-3 * (1 + std::fabs(b)));
+      }
+      if (!differs) continue;
+      for (int k = 0; k < sd_; ++k) w.s[size_t(k) * kBlock + i] = qs[size_t(k) * ni + l];
+    }
   }
 
   void note_failure(size_t v, int32_t code, const char* message, const Worker& w, size_t lane) {

@@ -330,3 +330,47 @@ TEST(MakeMesh, Errors) {
   MeshJob none;
   EXPECT_THROW(make_mesh(none), std::invalid_argument);
 }
+
+// A model that computes its colour only inside (the paper's Fig. 8 does: `if (model > 0)`):
+// the vertices of its surface, on F = 0 either side by rounding, take the colour of the
+// point half a voxel inside; painted at the vertices themselves about half would be black.
+TEST(MakeMesh, SurfaceColoursAreTheInsides) {
+  auto c = test::compile_text(R"(
+my_model(x[3], a[1], s[3])
+{
+  f = 0.64 - x[1]^2 - x[2]^2 - x[3]^2 + 0.1*sin(5*x[1]);
+  s[1] = 0; s[2] = 0; s[3] = 0;
+  if (f > 0) then
+    s[1] = 1; s[2] = 0.5 + 0.3*x[2]; s[3] = 0.1;
+  endif;
+  my_model = f;
+}
+)");
+  ASSERT_TRUE(c.tape) << c.messages;
+  MeshJob job;
+  job.tape = c.tape;
+  job.object = "my_model";
+  job.res = 48;
+  job.colors.map = parse_color_map({}, 3, "my_model");
+  MeshOutput out = make_mesh(job);
+  const Mesh& m = out.mesh;
+  ASSERT_GT(m.points.size(), 1000u);
+  ASSERT_EQ(m.color_channels, 3);
+  size_t black = 0;
+  for (size_t v = 0; v < m.points.size(); ++v) {
+    black += m.colors[3 * v] == 0.0f;
+    // The inside's colour, not just any: s[2] follows y half a voxel in.
+    EXPECT_NEAR(m.colors[3 * v + 1], 0.5 + 0.3 * m.points[v][1], 0.3 * out.region.h + 1e-3) << v;
+  }
+  EXPECT_EQ(black, 0u);
+
+  // The same vertices painted where they are: the specks the inset removes.
+  Mesh at_vertices = m;
+  PaintRequest req;
+  req.map = job.colors.map;
+  req.at.assign(3, 0.0);
+  paint_vertices(c.tape, at_vertices, req);
+  size_t black_at_vertices = 0;
+  for (size_t v = 0; v < m.points.size(); ++v) black_at_vertices += at_vertices.colors[3 * v] == 0.0f;
+  EXPECT_GT(black_at_vertices, m.points.size() / 10);
+}

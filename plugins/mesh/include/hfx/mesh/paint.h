@@ -50,6 +50,16 @@ struct PaintRequest {
   std::optional<std::array<double, 12>> transform;
   // From the model's colour space to the file's; nullptr: the numbers are written as they are.
   const hfx::color::Converter* converter = nullptr;
+  // > 0: a vertex on or outside the surface (F <= 0) whose attributes differ from those just
+  // inside takes the inside's — of the point reached by Newton steps along F's gradient
+  // towards `inset` inside, until F > 0 — so that models that compute s[] only where F > 0
+  // (the paper's Fig. 8) colour their surface; where s[] is continuous the vertex keeps its
+  // own values. hfx mesh: a thousandth of a voxel (the polygoniser's vertices lie on F = 0).
+  // 0: every vertex's own values (hfx paint's default: any mesh).
+  double inset = 0;
+  // The farthest a vertex may be from the surface for the inside point to be looked for
+  // (beyond it, a step of more than 4 * inset + this is refused): hfx mesh, a voxel.
+  double max_inset_move = 0;
   int threads = 0;  // N: an arena of N threads of the call's own; 0: the caller's arena
   // ("painting", fraction of the vertices); the cancel flag is checked before every batch of
   // vertices and every 64k colour conversions: hfx::Cancelled, the colours unfinished.
