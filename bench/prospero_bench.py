@@ -2,9 +2,11 @@
 """`hfx slice prospero.vm --res 1024` against the compiled brute-force yardstick
 (../shared/bench/vm2c.py, gcc -O2 -march=native), interleaved, in one run (issue 18):
 the yardstick's loop seconds, hfx's sampling (`eval_ms` of --stats) on 1 and 2 threads and
-the whole process (wall and CPU, from wait4). Medians of REPEAT.
+the whole process (wall and CPU, from wait4). Medians of REPEAT. The PNG goes to OUT_DIR
+(default /dev/shm, as in vdb_sphere_bench.py): on a disk, the atomic write's fsync of the file
+and of its folder adds milliseconds of waiting that are neither start-up nor computing.
 
-usage: bench/prospero_bench.py BUILD_DIR [--repeat R]
+usage: bench/prospero_bench.py BUILD_DIR [--repeat R] [--out-dir DIR]
 """
 import argparse, os, re, statistics, subprocess, tempfile, time
 
@@ -16,6 +18,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument('build')
     ap.add_argument('--repeat', type=int, default=5)
+    ap.add_argument('--out-dir', default='/dev/shm')
     args = ap.parse_args()
     tmp = tempfile.mkdtemp(prefix='hfx_prospero_bench_')
     vm = os.path.join(SHARED, 'prospero.vm')
@@ -24,7 +27,7 @@ def main():
         subprocess.check_call(['/usr/bin/python3', os.path.join(SHARED, 'vm2c.py'), vm], stdout=f)
     brute = os.path.join(tmp, 'p')
     subprocess.check_call(['gcc', '-O2', '-march=native', c, '-o', brute, '-lm'])
-    png = os.path.join(tmp, 'p.png')
+    png = os.path.join(args.out_dir, f'hfx_prospero_bench_{os.getpid()}.png')
     runs = {'brute': [], 1: [], 2: []}
     for _ in range(args.repeat):
         out = subprocess.run([brute, '1024'], capture_output=True, text=True, check=True).stdout.split()
@@ -47,7 +50,8 @@ def main():
         e, pm, w, cpu = med[t]
         print(f"hfx slice, {t} thread(s): sampling {e:.1f} ms (1/{brute_ms / e:.0f} of brute force), parse {pm:.1f} ms, "
               f"whole process {w:.0f} ms wall, {cpu:.0f} ms CPU")
-    print(f"second thread: {med[1][0] / med[2][0]:.2f}x on the sampling")
+    print(f"second thread: {med[1][0] / med[2][0]:.2f}x on the sampling, {med[1][2] / med[2][2]:.2f}x on the whole process")
+    os.remove(png)
 
 
 if __name__ == '__main__':

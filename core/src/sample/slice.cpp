@@ -1,6 +1,7 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/task_arena.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <array>
@@ -238,7 +239,21 @@ Slice sample_slice(const std::shared_ptr<const Tape>& tape, const SliceRequest& 
   Job job{workers, tape, req, out, (req.u1 - req.u0) / out.width, (req.v1 - req.v0) / out.height,
           IntervalEvaluator::four_wide(*tape), sample::leaf_kernels()};
   // One root: the whole tape is evaluated once, and every quarter inherits its pruning.
-  arena.execute([&] { job.tile(workers.local(), tape, 0, 0, out.width, out.height); });
+  // The root's passes run on one thread before the work splits; a task spawned first lets
+  // the other threads start (a fresh process creates them now) and build their evaluators
+  // meanwhile, instead of after the split. Small images never split: no task.
+  const bool splits = out.width >= kParallelTile || out.height >= kParallelTile;
+  arena.execute([&] {
+    tbb::task_group warm_up;
+    if (splits && arena.max_concurrency() > 1) warm_up.run([&] { workers.local(); });
+    try {
+      job.tile(workers.local(), tape, 0, 0, out.width, out.height);
+    } catch (...) {
+      warm_up.wait();
+      throw;
+    }
+    warm_up.wait();
+  });
   long tape_total = 0, errors = 0;
   for (Worker& w : workers) {
     errors += w.errors;
