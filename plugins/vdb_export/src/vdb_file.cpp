@@ -71,6 +71,10 @@ class ParallelBuffersGrid final : public GridT {
         for (auto leaf = l1->cbeginChildOn(); leaf; ++leaf) leaves.push_back(&*leaf);
     const bool half = this->saveFloatAsHalf();
     constexpr size_t kRun = 64;  // leaves per buffer (≈ 100 KB of a level set's values)
+    // The file stream's settings, copied once: the tasks read this copy, not the stream the
+    // last stage is writing to.
+    std::ostringstream settings;
+    settings.copyfmt(os);
     size_t next = 0;
     tbb::parallel_pipeline(
         2 * static_cast<size_t>(tbb::this_task_arena::max_concurrency()),
@@ -84,8 +88,7 @@ class ParallelBuffersGrid final : public GridT {
             tbb::make_filter<size_t, std::string>(tbb::filter_mode::parallel,
                                                   [&](size_t first) {
                                                     std::ostringstream run;
-                                                    run.copyfmt(os);
-                                                    run.exceptions(std::ios::goodbit);
+                                                    run.copyfmt(settings);
                                                     const size_t end = std::min(first + kRun, leaves.size());
                                                     for (size_t i = first; i < end; ++i) leaves[i]->writeBuffers(run, half);
                                                     return std::move(run).str();
