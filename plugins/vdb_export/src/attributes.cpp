@@ -19,22 +19,30 @@ AttributePoints::AttributePoints(std::shared_ptr<const Tape> tape, const BoxRequ
   if (!box_.s_in.empty()) s_in_.resize(tape_->s_dim);
 }
 
-long AttributePoints::eval(size_t n, const double* xyz, const double lo[3], const double hi[3], float* values,
-                           uint8_t* error) {
+std::shared_ptr<const Tape> AttributePoints::pruned_for(const std::shared_ptr<const Tape>& t, const double lo[3],
+                                                         const double hi[3]) {
   const Tape& root = *tape_;
-  const size_t k = wanted_.size();
-  if (n == 0) return 0;
-  // The tape pruned for this group's cube.
   ibox_.resize(root.x_dim);
   for (int c = 0; c < root.x_dim; ++c) ibox_[c] = {value_or_zero(box_.at, c), value_or_zero(box_.at, c)};
   for (int a = 0; a < 3; ++a)
     if (box_.axis[a] < root.x_dim) ibox_[box_.axis[a]] = {lo[a], hi[a]};
   is_in_.resize(root.s_dim);
   for (int m = 0; m < root.s_dim; ++m) is_in_[m] = {value_or_zero(box_.s_in, m), value_or_zero(box_.s_in, m)};
-  interval_.retarget(tape_);
+  interval_.retarget(t);
   bool may_fail = false;
   interval_.eval(ibox_.data(), is_in_.data(), &may_fail);
-  std::shared_ptr<const Tape> pruned = interval_.prune();
+  return interval_.prune();
+}
+
+void AttributePoints::narrow(const double lo[3], const double hi[3]) { parent_ = pruned_for(tape_, lo, hi); }
+
+long AttributePoints::eval(size_t n, const double* xyz, const double lo[3], const double hi[3], float* values,
+                           uint8_t* error) {
+  const Tape& root = *tape_;
+  const size_t k = wanted_.size();
+  if (n == 0) return 0;
+  // The tape pruned for this group's cube.
+  std::shared_ptr<const Tape> pruned = pruned_for(parent_ ? parent_ : tape_, lo, hi);
 
   xp_.clear();
   for (int c = 0; c < root.x_dim; ++c) {

@@ -30,10 +30,18 @@ class AttributePoints {
   // error[p] = 1. Returns the number of such points.
   long eval(size_t n, const double* xyz, const double lo[3], const double hi[3], float* values, uint8_t* error);
 
+  // The following eval() calls have their points in the cube [lo, hi] too: their tapes are
+  // pruned from the tape pruned for it (a group of leaves pays for the whole tape's interval
+  // pass once; pruning keeps every point's value, so the results are the same).
+  void narrow(const double lo[3], const double hi[3]);
+
   const std::vector<int>& wanted() const { return wanted_; }
 
  private:
+  std::shared_ptr<const Tape> pruned_for(const std::shared_ptr<const Tape>& t, const double lo[3], const double hi[3]);
+
   std::shared_ptr<const Tape> tape_;
+  std::shared_ptr<const Tape> parent_;  // narrow()'s tape (the whole tape before)
   BoxRequest box_;
   std::vector<int> wanted_;
   IntervalEvaluator interval_;

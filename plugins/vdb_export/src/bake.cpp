@@ -152,80 +152,109 @@ AttributeGrids bake_attributes(const std::shared_ptr<const Tape>& tape, const Ba
   openvdb::tree::LeafManager<const openvdb::FloatTree> leaves(surface.tree());
   const double h = surface.voxelSize()[0];
   const openvdb::math::Transform& xform = surface.transform();
+  // The points of one leaf: where its attributes are evaluated, and their cube.
+  struct LeafPoints {
+    std::vector<double> xyz;
+    std::vector<openvdb::Index> offsets;
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+  };
   struct Scratch {
     explicit Scratch(AttributePoints p) : points(std::move(p)) {}
     AttributePoints points;
-    std::vector<double> xyz;
+    std::vector<LeafPoints> group;
     std::vector<float> values, rgb;
     std::vector<uint8_t> error;
-    std::vector<openvdb::Index> offsets;
   };
   tbb::enumerable_thread_specific<Scratch> scratch([&] { return Scratch(AttributePoints(tape, req.box, wanted)); });
   std::atomic<long> points{0}, errors{0};
   std::atomic<size_t> leaves_done{0};
   const size_t leaf_count = leaves.leafCount();
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, leaf_count, 4), [&](const tbb::blocked_range<size_t>& range) {
+  // Groups of consecutive leaves (neighbours in the tree's order): the whole tape is
+  // interval-evaluated once for a group's cube, each leaf's tape is pruned from that one.
+  constexpr size_t kGroup = 16;
+  const size_t group_count = (leaf_count + kGroup - 1) / kGroup;
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, group_count), [&](const tbb::blocked_range<size_t>& range) {
     Scratch& w = scratch.local();
     auto acc = surface.getConstUnsafeAccessor();
-    for (size_t li = range.begin(); li != range.end(); ++li) {
-      // One leaf is at most 512 points: checked this often, a cancel stops the pass at once.
-      if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
-      const openvdb::FloatTree::LeafNodeType& leaf = leaves.leaf(li);
-      // A tile's halo leaves are clipped off before writing: no attributes for them.
-      if (owned && !owned->isInside(leaf.origin())) continue;
-      w.xyz.clear();
-      w.offsets.clear();
-      double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-      for (auto it = leaf.cbeginValueOn(); it; ++it) {
-        const openvdb::Coord ijk = it.getCoord();
-        openvdb::Vec3d p = xform.indexToWorld(ijk);
-        const double d = *it;
-        if (d > -kInsideDepth * h) {
-          // Central differences of the level set: its gradient is the outward normal.
-          openvdb::Vec3d g(acc.getValue(ijk.offsetBy(1, 0, 0)) - acc.getValue(ijk.offsetBy(-1, 0, 0)),
-                           acc.getValue(ijk.offsetBy(0, 1, 0)) - acc.getValue(ijk.offsetBy(0, -1, 0)),
-                           acc.getValue(ijk.offsetBy(0, 0, 1)) - acc.getValue(ijk.offsetBy(0, 0, -1)));
-          const double len = g.length();
-          if (len > 1e-12) p -= g * ((d + kInsideDepth * h) / len);
-        }
-        for (int a = 0; a < 3; ++a) {
-          w.xyz.push_back(p[a]);
-          lo[a] = std::min(lo[a], p[a]);
-          hi[a] = std::max(hi[a], p[a]);
-        }
-        w.offsets.push_back(it.pos());
-      }
-      const size_t n = w.offsets.size();
-      if (n == 0) continue;
-      w.values.resize(n * k);
-      w.error.resize(n);
-      errors += w.points.eval(n, w.xyz.data(), lo, hi, w.values.data(), w.error.data());
-      points += static_cast<long>(n);
-      for (size_t mi = 0; mi < req.maps.size(); ++mi) {
-        const GridMap& m = req.maps[mi];
-        if (out.floats[mi]) {
-          auto* dst = out.floats[mi]->tree().probeLeaf(leaf.origin());
-          const size_t c = column(m.s[0]);
-          for (size_t q = 0; q < n; ++q) dst->setValueOnly(w.offsets[q], w.values[q * k + c]);
-        } else {
-          w.rgb.resize(n * 3);
-          const size_t c0 = column(m.s[0]), c1 = column(m.s[1]), c2 = column(m.s[2]);
-          for (size_t q = 0; q < n; ++q) {
-            w.rgb[q * 3] = w.values[q * k + c0];
-            w.rgb[q * 3 + 1] = w.values[q * k + c1];
-            w.rgb[q * 3 + 2] = w.values[q * k + c2];
+    w.group.resize(kGroup);
+    for (size_t gi = range.begin(); gi != range.end(); ++gi) {
+      const size_t first = gi * kGroup, last = std::min(first + kGroup, leaf_count);
+      double glo[3] = {INFINITY, INFINITY, INFINITY}, ghi[3] = {-INFINITY, -INFINITY, -INFINITY};
+      for (size_t li = first; li != last; ++li) {
+        // One leaf is at most 512 points: checked this often, a cancel stops the pass at once.
+        if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
+        const openvdb::FloatTree::LeafNodeType& leaf = leaves.leaf(li);
+        LeafPoints& lp = w.group[li - first];
+        lp.xyz.clear();
+        lp.offsets.clear();
+        for (int a = 0; a < 3; ++a) lp.lo[a] = INFINITY, lp.hi[a] = -INFINITY;
+        // A tile's halo leaves are clipped off before writing: no attributes for them.
+        if (owned && !owned->isInside(leaf.origin())) continue;
+        for (auto it = leaf.cbeginValueOn(); it; ++it) {
+          const openvdb::Coord ijk = it.getCoord();
+          openvdb::Vec3d p = xform.indexToWorld(ijk);
+          const double d = *it;
+          if (d > -kInsideDepth * h) {
+            // Central differences of the level set: its gradient is the outward normal.
+            openvdb::Vec3d g(acc.getValue(ijk.offsetBy(1, 0, 0)) - acc.getValue(ijk.offsetBy(-1, 0, 0)),
+                             acc.getValue(ijk.offsetBy(0, 1, 0)) - acc.getValue(ijk.offsetBy(0, -1, 0)),
+                             acc.getValue(ijk.offsetBy(0, 0, 1)) - acc.getValue(ijk.offsetBy(0, 0, -1)));
+            const double len = g.length();
+            if (len > 1e-12) p -= g * ((d + kInsideDepth * h) / len);
           }
-          if (is_color(m, req) && to_target && !to_target->is_noop()) to_target->apply(w.rgb.data(), n);
-          auto* dst = out.vectors[mi]->tree().probeLeaf(leaf.origin());
-          for (size_t q = 0; q < n; ++q) {
-            openvdb::Vec3s v(w.rgb[q * 3], w.rgb[q * 3 + 1], w.rgb[q * 3 + 2]);
-            for (int a = 0; a < 3; ++a)
-              if (!std::isfinite(v[a])) v[a] = 0;  // a conversion can overflow: still no NaN
-            dst->setValueOnly(w.offsets[q], v);
+          for (int a = 0; a < 3; ++a) {
+            lp.xyz.push_back(p[a]);
+            lp.lo[a] = std::min(lp.lo[a], p[a]);
+            lp.hi[a] = std::max(lp.hi[a], p[a]);
+          }
+          lp.offsets.push_back(it.pos());
+        }
+        for (int a = 0; a < 3; ++a) glo[a] = std::min(glo[a], lp.lo[a]), ghi[a] = std::max(ghi[a], lp.hi[a]);
+      }
+      if (!(glo[0] <= ghi[0])) {  // no points in the group
+        leaves_done += last - first;
+        continue;
+      }
+      w.points.narrow(glo, ghi);
+      for (size_t li = first; li != last; ++li) {
+        if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
+        const openvdb::FloatTree::LeafNodeType& leaf = leaves.leaf(li);
+        LeafPoints& lp = w.group[li - first];
+        const size_t n = lp.offsets.size();
+        if (n == 0) {
+          ++leaves_done;
+          continue;
+        }
+        w.values.resize(n * k);
+        w.error.resize(n);
+        errors += w.points.eval(n, lp.xyz.data(), lp.lo, lp.hi, w.values.data(), w.error.data());
+        points += static_cast<long>(n);
+        for (size_t mi = 0; mi < req.maps.size(); ++mi) {
+          const GridMap& m = req.maps[mi];
+          if (out.floats[mi]) {
+            auto* dst = out.floats[mi]->tree().probeLeaf(leaf.origin());
+            const size_t c = column(m.s[0]);
+            for (size_t q = 0; q < n; ++q) dst->setValueOnly(lp.offsets[q], w.values[q * k + c]);
+          } else {
+            w.rgb.resize(n * 3);
+            const size_t c0 = column(m.s[0]), c1 = column(m.s[1]), c2 = column(m.s[2]);
+            for (size_t q = 0; q < n; ++q) {
+              w.rgb[q * 3] = w.values[q * k + c0];
+              w.rgb[q * 3 + 1] = w.values[q * k + c1];
+              w.rgb[q * 3 + 2] = w.values[q * k + c2];
+            }
+            if (is_color(m, req) && to_target && !to_target->is_noop()) to_target->apply(w.rgb.data(), n);
+            auto* dst = out.vectors[mi]->tree().probeLeaf(leaf.origin());
+            for (size_t q = 0; q < n; ++q) {
+              openvdb::Vec3s v(w.rgb[q * 3], w.rgb[q * 3 + 1], w.rgb[q * 3 + 2]);
+              for (int a = 0; a < 3; ++a)
+                if (!std::isfinite(v[a])) v[a] = 0;  // a conversion can overflow: still no NaN
+              dst->setValueOnly(lp.offsets[q], v);
+            }
           }
         }
+        if (progress) progress(double(++leaves_done) / double(leaf_count));
       }
-      if (progress) progress(double(++leaves_done) / double(leaf_count));
     }
   });
   out.points = points;
