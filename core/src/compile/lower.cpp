@@ -1,21 +1,41 @@
 // Expansions of library functions into tape ops (see lower.h). Each must agree bit for bit
 // with its kernel in src/library: the same operations in the same order, the same sentinel
 // for bad array sizes, the same error messages (and the NaN check of library_table.cpp).
+// The GENERIC rows of library/frep_table.h get theirs from the one definition the kernel is
+// made of; the others are written here beside their kernels.
+#include <iterator>
 #include <string_view>
 
-#include "lower_internal.h"
+#include "library/frep_primitives.h"
+#include "library/frep_table.h"
+#include "library/frep_transforms.h"
+#include "lower_generic.h"
 
 namespace hfx {
 namespace {
 
 using namespace lowering;
+namespace gen = lib::gen;
 
 struct Entry {
   std::string_view name;
   Lowering lower;
 };
 
-// By canonical name (lib::Function::name). Absent: no expansion (iterative, table-driven
+// The expansions of the GENERIC rows of library/frep_table.h: their definitions
+// instantiated with SymCtx, in the table's order (lib::functions() begins with these rows).
+#define HFX_EXPAND_GENERIC(name, params, signature, summary, def) &expand<gen::def>,
+#define HFX_EXPAND_GENERIC_MAP(name, params, signature, summary, def) &expand_map<gen::def>,
+#define HFX_EXPAND_NONE(name, params, signature, summary, kernel) nullptr,
+constexpr Lowering kGenerated[] = {
+    HFX_FREP_FUNCTIONS(HFX_EXPAND_GENERIC, HFX_EXPAND_GENERIC_MAP, HFX_EXPAND_NONE, HFX_EXPAND_NONE)};
+#undef HFX_EXPAND_GENERIC
+#undef HFX_EXPAND_GENERIC_MAP
+#undef HFX_EXPAND_NONE
+
+// The expansions written apart from their kernels, by canonical name (lib::Function::name):
+// hfBlock, the blends and the convolution surfaces (lower_primitives.cpp), the texturing
+// functions (lower_texture.cpp, lower_tables.cpp). Absent from both: no expansion (iterative, table-driven
 // or too large: hfDEllipsoid, the SARDF quartics, hfBezierVolume, hfConvArc/Triangle/Mesh,
 // and the texturing functions built on Perlin's tables or colour spaces: hfA_Circles,
 // Crackles, NoiseP, Turbulence, the colour conversions, Mix, BlendUnion; in a model colour
@@ -23,55 +43,11 @@ struct Entry {
 // and hfA_Spline are expanded up to a size (lower_tables.cpp) and stay native beyond it;
 // hfA_Union is expanded for a constant mode.
 constexpr Entry kLowerings[] = {
-    {"hfSphere", lower_sphere},
-    {"hfEllipsoid", lower_ellipsoid},
-    {"hfCylinderX", lower_cylinder<0>},
-    {"hfCylinderY", lower_cylinder<1>},
-    {"hfCylinderZ", lower_cylinder<2>},
-    {"hfEllCylX", lower_ell_cyl<0>},
-    {"hfEllCylY", lower_ell_cyl<1>},
-    {"hfEllCylZ", lower_ell_cyl<2>},
-    {"hfTorusX", lower_torus<0>},
-    {"hfTorusY", lower_torus<1>},
-    {"hfTorusZ", lower_torus<2>},
     {"hfBlock", lower_block},
-    {"hfConeX", lower_cone<0>},
-    {"hfConeY", lower_cone<1>},
-    {"hfConeZ", lower_cone<2>},
-    {"hfEllConeX", lower_ell_cone<0>},
-    {"hfEllConeY", lower_ell_cone<1>},
-    {"hfEllConeZ", lower_ell_cone<2>},
-    {"hfSuperell", lower_superell},
-    {"hfBlobby", lower_blobby},
-    {"hfMetaball", lower_metaball},
-    {"hfSoft", lower_soft},
     {"hfConvPoint", lower_conv_point},
     {"hfConvLine", lower_conv_line},
     {"hfConvLineR", lower_conv_line_r},
     {"hfConvCurve", lower_conv_curve},
-    {"hfNoiseG", lower_noise_g},
-    {"hfSawtooth", lower_sawtooth},
-    {"hfDConeX", lower_d_cone<0>},
-    {"hfDConeY", lower_d_cone<1>},
-    {"hfDConeZ", lower_d_cone<2>},
-    {"hfDCylinder", lower_d_cylinder},
-    {"hfDTorusX", lower_d_torus<0>},
-    {"hfDTorusY", lower_d_torus<1>},
-    {"hfDTorusZ", lower_d_torus<2>},
-    {"hfShift3D", lower_shift},
-    {"hfScale3D", lower_scale},
-    {"hfRotate3DX", lower_rotate<0>},
-    {"hfRotate3DY", lower_rotate<1>},
-    {"hfRotate3DZ", lower_rotate<2>},
-    {"hfTwistX", lower_twist<0>},
-    {"hfTwistY", lower_twist<1>},
-    {"hfTwistZ", lower_twist<2>},
-    {"hfStretch3D", lower_stretch},
-    {"hfTaperX", lower_taper<0>},
-    {"hfTaperY", lower_taper<1>},
-    {"hfTaperZ", lower_taper<2>},
-    {"hfSpaceMapCubic", lower_space_map<true>},
-    {"hfSpaceMapExp", lower_space_map<false>},
     {"hfBlendUni", lower_blend<false>},
     {"hfBlendInt", lower_blend<true>},
     {"hfA_Step", lower_a_step},
@@ -99,16 +75,16 @@ constexpr Entry kLowerings[] = {
 bool lower_call(Emitter& em, int fn, std::vector<LoweredArg>& args, int guard, int loc, int& result) {
   const auto fns = lib::functions();
   if (fn < 0 || static_cast<size_t>(fn) >= fns.size()) return false;
-  const std::string_view name = fns[fn].name;
-  for (const Entry& e : kLowerings) {
-    if (e.name != name) continue;
-    Ops o{em, guard, loc};
-    std::vector<LoweredArg> work = args;  // untouched if the expansion gives up
-    if (!e.lower(o, work, result) || o.failed) return false;
-    args = std::move(work);
-    return true;
-  }
-  return false;
+  Lowering lower = static_cast<size_t>(fn) < std::size(kGenerated) ? kGenerated[fn] : nullptr;
+  if (!lower)
+    for (const Entry& e : kLowerings)
+      if (e.name == fns[fn].name) lower = e.lower;
+  if (!lower) return false;
+  Ops o{em, guard, loc};
+  std::vector<LoweredArg> work = args;  // untouched if the expansion gives up
+  if (!lower(o, work, result) || o.failed) return false;
+  args = std::move(work);
+  return true;
 }
 
 }  // namespace hfx

@@ -94,7 +94,7 @@ inline bool tex_done(Ops& o, int value, const std::vector<int>* out, int& result
   return true;
 }
 
-// kern::gardner_series (frep_noise.cpp) at the first three elements of x: the product of
+// gen::gardner_series (library/frep_primitives.h) at the first three elements of x: the product of
 // hfNoiseG, which hfA_NoiseG rescales (lower_primitives.cpp).
 int gardner_series(Ops& o, const std::vector<int>& x, int a1, int freq, int phase);
 
@@ -102,37 +102,14 @@ using Args = std::vector<LoweredArg>;
 // One expansion: fills `result` (F) or the 'w' elements; false leaves the call native.
 using Lowering = bool (*)(Ops& o, Args& args, int& result);
 
-// The families (lower_primitives.cpp, lower_maps.cpp, lower_texture.cpp, lower_tables.cpp).
-bool lower_sphere(Ops&, Args&, int&);
-bool lower_ellipsoid(Ops&, Args&, int&);
-template <int K> bool lower_cylinder(Ops&, Args&, int&);
-template <int K> bool lower_ell_cyl(Ops&, Args&, int&);
-template <int K> bool lower_torus(Ops&, Args&, int&);
+// The expansions written apart from their kernels (lower_primitives.cpp, lower_texture.cpp).
 bool lower_block(Ops&, Args&, int&);
-template <int K> bool lower_cone(Ops&, Args&, int&);
-template <int K> bool lower_ell_cone(Ops&, Args&, int&);
-bool lower_superell(Ops&, Args&, int&);
-bool lower_blobby(Ops&, Args&, int&);
-bool lower_metaball(Ops&, Args&, int&);
-bool lower_soft(Ops&, Args&, int&);
-bool lower_noise_g(Ops&, Args&, int&);
-bool lower_sawtooth(Ops&, Args&, int&);
-template <int K> bool lower_d_cone(Ops&, Args&, int&);
-template <int K> bool lower_d_torus(Ops&, Args&, int&);
-bool lower_d_cylinder(Ops&, Args&, int&);
 bool lower_conv_point(Ops&, Args&, int&);
 bool lower_conv_line(Ops&, Args&, int&);
 bool lower_conv_line_r(Ops&, Args&, int&);
 bool lower_conv_curve(Ops&, Args&, int&);
 template <bool Int> bool lower_blend(Ops&, Args&, int&);
 
-bool lower_shift(Ops&, Args&, int&);
-bool lower_scale(Ops&, Args&, int&);
-template <int K> bool lower_rotate(Ops&, Args&, int&);
-template <int K> bool lower_twist(Ops&, Args&, int&);
-bool lower_stretch(Ops&, Args&, int&);
-template <int K> bool lower_taper(Ops&, Args&, int&);
-template <bool Cubic> bool lower_space_map(Ops&, Args&, int&);
 
 bool lower_a_step(Ops&, Args&, int&);
 bool lower_a_pulse(Ops&, Args&, int&);

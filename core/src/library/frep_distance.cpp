@@ -1,5 +1,6 @@
-// Distance-like primitives (the SARDF family): positive inside, about the Euclidean
-// distance to the surface near it.
+// hfDEllipsoid, the distance primitive iterated to convergence (the cones, tori and the
+// cylinder of the family are written once over the value type in frep_primitives.h).
+// Positive inside, about the Euclidean distance to the surface near it.
 #include <cmath>
 
 #include "kernels.h"
@@ -13,50 +14,7 @@ bool delta(const Arg* a, double d[3]) {
   return true;
 }
 
-// Double cone about axis k with slope R: minus the distance to the cone's surface.
-double d_cone(Arg* a, int k) {
-  double d[3];
-  if (!delta(a, d)) return kSentinel;
-  const double t = std::atan(a[2].value);
-  const double p = d[(k + 1) % 3], q = d[(k + 2) % 3];
-  const double dist = std::sqrt(q * q + p * p) * std::cos(t) - std::fabs(d[k]) * std::sin(t);
-  return -dist;
-}
-
-// Torus about axis k: r0 - distance to the core circle of radius R.
-double d_torus(Arg* a, int k) {
-  double d[3];
-  if (!delta(a, d)) return kSentinel;
-  const double R = a[2].value, r0 = a[3].value;
-  const double p = d[(k + 1) % 3], q = d[(k + 2) % 3];
-  const double ring = std::sqrt(p * p + q * q) - R;
-  return -(std::sqrt(ring * ring + d[k] * d[k]) - r0);
-}
-
 }  // namespace
-
-double d_cone_x(Arg* a, Status&) { return d_cone(a, 0); }
-double d_cone_y(Arg* a, Status&) { return d_cone(a, 1); }
-double d_cone_z(Arg* a, Status&) { return d_cone(a, 2); }
-
-double d_torus_x(Arg* a, Status&) { return d_torus(a, 0); }
-double d_torus_y(Arg* a, Status&) { return d_torus(a, 1); }
-double d_torus_z(Arg* a, Status&) { return d_torus(a, 2); }
-
-// hfDCylinder(x, center, u, R): infinite cylinder of radius R about the line center + t u;
-// the distance to the line is |u x (center - x)| / |u|.
-double d_cylinder(Arg* a, Status& s) {
-  if (!is_point(a[0]) || !has(a[1], 3) || !has(a[2], 3)) return kSentinel;
-  const double* x = a[0].data;
-  const double* c = a[1].data;
-  const double* u = a[2].data;
-  const double w[3] = {c[0] - x[0], c[1] - x[1], c[2] - x[2]};
-  const double cp[3] = {u[1] * w[2] - w[1] * u[2], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
-  const double num = cp[0] * cp[0] + cp[1] * cp[1] + cp[2] * cp[2];
-  const double den = u[0] * u[0] + u[1] * u[1] + u[2] * u[2];
-  if (den == 0) return s.error = "hfDCylinder: the axis vector u is zero", 0;
-  return a[3].value - std::sqrt(num / den);
-}
 
 // hfDEllipsoid(x, center, a, b, c): signed distance to the ellipsoid. The closest point is
 // c + a^2 d/(t + a^2) (per axis) where t is a root of

@@ -13,29 +13,8 @@ inline constexpr double kAlpha = 0.0;  // R-function parameter ALPHA of the orig
 inline bool is_point(const Arg& a) { return a.data != nullptr && a.size == 3; }
 inline bool has(const Arg& a, long n) { return n <= 0 || (a.data != nullptr && a.size >= n); }
 
-// ---- primitives (frep_primitives.cpp)
-double sphere(Arg* a, Status& s);
-double ellipsoid(Arg* a, Status& s);
-double cylinder_x(Arg* a, Status& s);
-double cylinder_y(Arg* a, Status& s);
-double cylinder_z(Arg* a, Status& s);
-double ell_cyl_x(Arg* a, Status& s);
-double ell_cyl_y(Arg* a, Status& s);
-double ell_cyl_z(Arg* a, Status& s);
-double torus_x(Arg* a, Status& s);
-double torus_y(Arg* a, Status& s);
-double torus_z(Arg* a, Status& s);
-double block(Arg* a, Status& s);
-double cone_x(Arg* a, Status& s);
-double cone_y(Arg* a, Status& s);
-double cone_z(Arg* a, Status& s);
-double ell_cone_x(Arg* a, Status& s);
-double ell_cone_y(Arg* a, Status& s);
-double ell_cone_z(Arg* a, Status& s);
-double superell(Arg* a, Status& s);
-double blobby(Arg* a, Status& s);
-double metaball(Arg* a, Status& s);
-double soft(Arg* a, Status& s);
+// ---- the primitives written once over the value type are in frep_primitives.h
+double block(Arg* a, Status& s);  // frep_primitives.cpp
 
 // ---- convolution surfaces, Cauchy kernel (frep_convolution.cpp)
 double conv_point(Arg* a, Status& s);
@@ -46,21 +25,7 @@ double conv_curve(Arg* a, Status& s);
 double conv_triangle(Arg* a, Status& s);
 double conv_mesh(Arg* a, Status& s);
 
-// ---- space mappings, modify args[0] in place and return 1 (frep_transforms.cpp)
-double shift3d(Arg* a, Status& s);
-double scale3d(Arg* a, Status& s);
-double rotate3d_x(Arg* a, Status& s);
-double rotate3d_y(Arg* a, Status& s);
-double rotate3d_z(Arg* a, Status& s);
-double twist_x(Arg* a, Status& s);
-double twist_y(Arg* a, Status& s);
-double twist_z(Arg* a, Status& s);
-double stretch3d(Arg* a, Status& s);
-double taper_x(Arg* a, Status& s);
-double taper_y(Arg* a, Status& s);
-double taper_z(Arg* a, Status& s);
-double space_map_cubic(Arg* a, Status& s);
-double space_map_exp(Arg* a, Status& s);
+// ---- the space mappings are written once over the value type in frep_transforms.h
 
 // ---- blends and SARDF set operations (frep_blends.cpp)
 double blend_uni(Arg* a, Status& s);
@@ -72,23 +37,14 @@ double d_blend_uni(Arg* a, Status& s);
 double d_blend_int(Arg* a, Status& s);
 
 // ---- distance primitives (frep_distance.cpp)
-double d_cone_x(Arg* a, Status& s);
-double d_cone_y(Arg* a, Status& s);
-double d_cone_z(Arg* a, Status& s);
-double d_cylinder(Arg* a, Status& s);
 double d_ellipsoid(Arg* a, Status& s);
-double d_torus_x(Arg* a, Status& s);
-double d_torus_y(Arg* a, Status& s);
-double d_torus_z(Arg* a, Status& s);
 
 // ---- Bezier volume (frep_bezier.cpp)
 double bezier_volume(Arg* a, Status& s);
 
 // ---- Gardner noise and the sawtooth signal (frep_noise.cpp)
-// Gardner's sine series at x[0..2] with amplitude a1 (also behind hfA_NoiseG).
+// Gardner's sine series at x[0..2] with amplitude a1 (behind hfA_NoiseG).
 double gardner_series(const double* x, double a1, double freq, double phase);
-double noise_g(Arg* a, Status& s);
-double sawtooth(Arg* a, Status& s);
 
 // Real roots of c4 x^4 + c3 x^3 + c2 x^2 + c1 x + c0 (Ferrari, resolvent cubic), in the
 // order the SARDF code of the original relies on; returns the count (at most 4).

@@ -1,0 +1,117 @@
+// Internal: the symbolic side of the generic library definitions (library/generic.h). A
+// Sym is a register of the op builder; its operators and functions emit the op the native
+// kernel's C++ performs (IEEE +, -, *, /, sqrt, pow; `==` exact; `+` with the emitter's
+// 0 + -0 rule, add_nz without), so a definition instantiated with SymCtx emits the same
+// arithmetic as its native kernel.
+#pragma once
+#include <vector>
+
+#include "library/generic.h"
+#include "lower_internal.h"
+
+namespace hfx::lowering {
+
+struct Sym {
+  int r = -1;
+  Ops* o = nullptr;
+};
+
+namespace sym_detail {
+inline Sym lift(Ops* o, double v) { return {o->c(v), o}; }
+}  // namespace sym_detail
+
+#define HFX_SYM_BINARY(OPER, CALL)                                                                  \
+  inline Sym operator OPER(Sym a, Sym b) { return {a.o->CALL(a.r, b.r), a.o}; }                    \
+  inline Sym operator OPER(Sym a, double b) { return a OPER sym_detail::lift(a.o, b); }            \
+  inline Sym operator OPER(double a, Sym b) { return sym_detail::lift(b.o, a) OPER b; }
+HFX_SYM_BINARY(+, add)
+HFX_SYM_BINARY(-, sub)
+HFX_SYM_BINARY(*, mul)
+HFX_SYM_BINARY(/, div)
+HFX_SYM_BINARY(<, lt)
+HFX_SYM_BINARY(>, gt)
+HFX_SYM_BINARY(<=, le)
+HFX_SYM_BINARY(>=, ge)
+HFX_SYM_BINARY(==, exactly)
+HFX_SYM_BINARY(||, or_)
+HFX_SYM_BINARY(&&, and_)
+#undef HFX_SYM_BINARY
+
+inline Sym operator-(Sym a) { return {a.o->neg(a.r), a.o}; }
+inline Sym operator!(Sym a) { return {a.o->not_(a.r), a.o}; }
+inline Sym sq(Sym a) { return {a.o->sq(a.r), a.o}; }
+inline Sym sqrt(Sym a) { return {a.o->sqrt(a.r), a.o}; }
+inline Sym abs(Sym a) { return {a.o->abs(a.r), a.o}; }
+inline Sym exp(Sym a) { return {a.o->op(Op::Exp, a.r), a.o}; }
+inline Sym sin(Sym a) { return {a.o->op(Op::Sin, a.r), a.o}; }
+inline Sym cos(Sym a) { return {a.o->op(Op::Cos, a.r), a.o}; }
+inline Sym atan(Sym a) { return {a.o->op(Op::Atan, a.r), a.o}; }
+inline Sym pow(Sym a, Sym b) { return {a.o->pow(a.r, b.r), a.o}; }
+inline Sym add_nz(Sym a, Sym b) { return {a.o->add_nz(a.r, b.r), a.o}; }
+inline Sym select(Sym cond, Sym t, Sym f) { return {t.o->select(cond.r, t.r, f.r), t.o}; }
+inline Sym r_union(Sym a, Sym b) { return {a.o->op(Op::Union, a.r, b.r), a.o}; }
+inline Sym r_inter(Sym a, Sym b) { return {a.o->op(Op::Inter, a.r, b.r), a.o}; }
+
+// The expansion's side of a definition: the call's lowered arguments.
+struct SymCtx {
+  using V = Sym;
+  Ops& o;
+  Args& a;
+  int size(int i) const { return static_cast<int>(a[i].elements.size()); }
+  Sym value(int i) { return {a[i].value, &o}; }
+  Sym elem(int i, int k) { return {a[i].elements[k], &o}; }
+  void set(int i, int k, Sym v) { a[i].elements[k] = v.r; }
+  Sym k(double v) { return {o.c(v), &o}; }
+  bool check(Sym ok, const char* message) {
+    o.require(ok.r, message);
+    return true;
+  }
+  // A check of compile-time facts: a certain failure leaves the call native.
+  bool check(bool ok, const char*) {
+    if (!ok) o.failed = true;
+    return ok;
+  }
+  template <class T, class E>
+  Sym pick(Sym cond, T&& then, E&& otherwise) {
+    const Sym t = then(), f = otherwise();
+    return select(cond, t, f);
+  }
+  template <class B>
+  void when(Sym cond, int arg, B&& body) {
+    const std::vector<int> before = a[arg].elements;
+    body();
+    auto& after = a[arg].elements;
+    for (size_t k = 0; k < after.size(); ++k)
+      if (after[k] != before[k]) after[k] = o.select(cond.r, after[k], before[k]);
+  }
+  bool known(Sym v, double limit, double& n) {
+    if (o.em.is_const(v.r, &n) && !(n > limit)) return true;
+    o.failed = true;
+    return false;
+  }
+};
+
+// The expansion of definition F (a Lowering): F's value, with guarded<>'s NaN check.
+template <Sym (*F)(SymCtx&)>
+bool expand(Ops& o, Args& a, int& result) {
+  SymCtx c{o, a};
+  result = F(c).r;
+  if (!o.failed) o.result_not_nan(result);
+  return true;
+}
+
+// The same for a space mapping (guarded_map): where F returns 1, the mapped point (the first
+// three elements of the 'w' array) must not be NaN.
+template <Sym (*F)(SymCtx&)>
+bool expand_map(Ops& o, Args& a, int& result) {
+  SymCtx c{o, a};
+  result = F(c).r;
+  double v;
+  if (o.failed || !o.em.is_const(result, &v) || v != 1.0) return true;
+  const auto& x = a[0].elements;
+  o.require(o.and_(o.and_(o.not_nan(x[0]), o.not_nan(x[1])), o.not_nan(x[2])),
+            "space mapping: the mapped point is not a number for these arguments");
+  return true;
+}
+
+}  // namespace hfx::lowering

@@ -1,0 +1,83 @@
+// Internal: library functions written once, generic over the value type. A definition is a
+// function template over a context C; instantiated with NativeCtx (V = double) it is the
+// native kernel, with compile/'s symbolic context (V = a register of the op builder) it is
+// the expansion of a call into tape ops. One text, so the two agree bit for bit.
+//
+// A definition sees its arguments and its vocabulary through the context `c`:
+//   C::V                 the value type
+//   c.size(i)            element count of array argument i (0: not an array); a fact at
+//                        compile time for the expansion, read at run time by the kernel
+//   c.value(i)           real argument i;  c.elem(i, k): element k of array argument i
+//   c.set(i, k, v)       element k of 'w' argument i becomes v
+//   c.k(v)               the constant v
+//   c.check(ok, msg)     the error msg where ok is false. Native: false at once (return);
+//                        symbolic: emits the check and goes on (true)
+//   c.pick(cond, t, e)   t() where cond holds, else e(): a branch natively (one side runs),
+//                        a select symbolically
+//   c.when(cond, i, body) body() where cond holds, body changing only elements of 'w'
+//                        argument i: a branch natively, selects of the changed elements
+//                        symbolically
+//   c.known(v, limit, n) n = v, a count. Native: always; symbolic: only a constant of at most
+//                        `limit` (else the call stays native)
+// and the free functions below (for V = double; compile/lower_generic.h has the symbolic
+// ones): sq, sqrt, abs, exp, sin, cos, atan, pow, add_nz, select, r_union.
+// Comparisons give bool natively and a 0/1 register symbolically; `==` is exact.
+// add_nz is `a + b` where neither can be -0 (sums of squares, positive terms): the emitter
+// may then fold 0 + b to b, which `+` does not (0 + -0 is +0).
+#pragma once
+#include <cmath>
+
+#include "hfx/library.h"
+
+namespace hfx::lib::gen {
+
+inline double sq(double v) { return v * v; }
+inline double sqrt(double v) { return std::sqrt(v); }
+inline double abs(double v) { return std::fabs(v); }
+inline double exp(double v) { return std::exp(v); }
+inline double sin(double v) { return std::sin(v); }
+inline double cos(double v) { return std::cos(v); }
+inline double atan(double v) { return std::atan(v); }
+inline double pow(double a, double b) { return std::pow(a, b); }
+inline double add_nz(double a, double b) { return a + b; }
+inline double select(bool cond, double t, double f) { return cond ? t : f; }
+// The R-union f1 + f2 + sqrt(f1^2 + f2^2) (Op::Union symbolically, which computes exactly so).
+inline double r_union(double a, double b) { return a + b + std::sqrt(a * a + b * b); }
+inline double r_inter(double a, double b) { return a + b - std::sqrt(a * a + b * b); }
+
+// The native side of a definition: the kernel's Args and Status.
+struct NativeCtx {
+  using V = double;
+  Arg* a;
+  Status& s;
+  int size(int i) const { return a[i].data != nullptr ? a[i].size : 0; }
+  double value(int i) const { return a[i].value; }
+  double elem(int i, int k) const { return a[i].data[k]; }
+  void set(int i, int k, double v) { a[i].data[k] = v; }
+  static double k(double v) { return v; }
+  bool check(bool ok, const char* message) {
+    if (!ok) s.error = message;
+    return ok;
+  }
+  template <class T, class E>
+  static double pick(bool cond, T&& then, E&& otherwise) {
+    return cond ? then() : otherwise();
+  }
+  template <class B>
+  static void when(bool cond, int /*arg*/, B&& body) {
+    if (cond) body();
+  }
+  static bool known(double v, double /*limit*/, double& n) {
+    n = v;
+    return true;
+  }
+};
+
+// The native kernel of definition F (a lib::Kernel).
+template <double (*F)(NativeCtx&)>
+double native(Arg* a, Status& s) {
+  NativeCtx c{a, s};
+  return F(c);
+}
+
+}  // namespace hfx::lib::gen

@@ -1,0 +1,149 @@
+// The library functions written once over the value type (core/src/library/generic.h):
+// the native kernel and the expansion into tape ops are two instantiations of one
+// definition and must agree bit for bit, with the same errors, for arguments a model may
+// pass: every real and array element a free input, taking edge values (zeros of both signs,
+// tiny and huge magnitudes, infinities, NaN), arrays of the right size and of sizes that
+// give the sentinel.
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "hfx/compile.h"
+#include "hfx/library.h"
+#include "library/frep_table.h"
+#include "test_util.h"
+
+using namespace hfx;
+using namespace hfx::test;
+
+namespace {
+
+// The functions written once over the value type: the GENERIC rows of the table.
+#define HFX_NAME(name, params, signature, summary, def) name,
+#define HFX_SKIP(name, params, signature, summary, kernel)
+const char* const kGeneric[] = {HFX_FREP_FUNCTIONS(HFX_NAME, HFX_NAME, HFX_SKIP, HFX_SKIP)};
+#undef HFX_NAME
+#undef HFX_SKIP
+
+int calls_of(const Tape& t, int fn) {
+  int n = 0;
+  for (const Instr& in : t.code) n += in.op == Op::Call && in.a == fn;
+  return n;
+}
+
+// hfSawtooth's term count must be a constant for the expansion: these, around its limits.
+const char* const kSawtoothCounts[] = {"1", "2", "3.7", "6", "65"};
+
+struct Model {
+  std::string text;
+  int x_dim = 0, s_dim = 0;
+};
+
+// The call of f with every real argument and array element an input x[k]; array i has
+// sizes[i] elements; the elements of 'w' arrays are copied to s[] after the call.
+Model call_model(const lib::Function& f, const std::vector<int>& sizes, const char* fixed_count) {
+  Model m;
+  std::string decl, fill, args, out;
+  int x = 0;
+  const std::string params = f.params;
+  for (size_t i = 0; i < params.size(); ++i) {
+    if (i) args += ", ";
+    if (params[i] == 'r') {
+      if (fixed_count && i == 1) args += fixed_count;
+      else args += "x[" + std::to_string(++x) + "]";
+      continue;
+    }
+    const std::string name = "p" + std::to_string(i);
+    decl += (decl.empty() ? "array " : ", ") + name + "[" + std::to_string(sizes[i]) + "]";
+    for (int k = 1; k <= sizes[i]; ++k) {
+      fill += " " + name + "[" + std::to_string(k) + "] = x[" + std::to_string(++x) + "];";
+      if (params[i] == 'w') out += " s[" + std::to_string(++m.s_dim) + "] = " + name + "[" + std::to_string(k) + "];";
+    }
+    args += name;
+  }
+  m.x_dim = x;
+  m.text = "my_model(x[" + std::to_string(std::max(x, 1)) + "], a[1]" +
+           (m.s_dim ? ", s[" + std::to_string(m.s_dim) + "]" : std::string()) + ")\n{\n " +
+           (decl.empty() ? "" : decl + ";\n") + fill + "\n v = " + f.name + "(" + args + ");\n" + out +
+           "\n my_model = v;\n}\n";
+  return m;
+}
+
+// The sizes to try for the array parameters: the size that fits (3 for points, a few
+// elements for lists) and sizes that give the sentinel.
+std::vector<std::vector<int>> size_sets(const lib::Function& f) {
+  const std::string params = f.params;
+  std::vector<std::vector<int>> sets;
+  for (int fit : {3, 6, 2, 4, 1}) {
+    std::vector<int> s(params.size(), 0);
+    for (size_t i = 0; i < params.size(); ++i)
+      if (params[i] != 'r') s[i] = fit;
+    sets.push_back(s);
+  }
+  // The point argument alone of another size.
+  std::vector<int> s(params.size(), 3);
+  if (params[0] != 'r') s[0] = 4, sets.push_back(s);
+  return sets;
+}
+
+double edge_value(std::mt19937& rng) {
+  const double inf = std::numeric_limits<double>::infinity();
+  static const double kEdges[] = {0.0, -0.0, 1.0, -1.0, 0.5, 2.0, 3.0, 1e-7, -1e-7, 1e300, -1e300, inf, -inf, std::nan("")};
+  std::uniform_int_distribution<int> pick(0, 3 * static_cast<int>(std::size(kEdges)) - 1);
+  std::uniform_real_distribution<double> u(-2.5, 2.5);
+  const int k = pick(rng);
+  return k < static_cast<int>(std::size(kEdges)) ? kEdges[k] : u(rng);
+}
+
+TEST(GenericLibrary, NativeAndExpansionAgreeOnEdgeArguments) {
+  std::mt19937 rng(2026);
+  int compared = 0, errors = 0, functions = 0;
+  for (const char* name : kGeneric) {
+    const int fi = lib::find(name);
+    ASSERT_GE(fi, 0) << name;
+    const lib::Function& f = lib::functions()[fi];
+    ++functions;
+    const bool sawtooth = std::string(f.name) == "hfSawtooth";
+    for (const auto& sizes : size_sets(f)) {
+      for (const char* count : sawtooth ? std::vector<const char*>(std::begin(kSawtoothCounts), std::end(kSawtoothCounts))
+                                        : std::vector<const char*>{nullptr}) {
+        const Model m = call_model(f, sizes, count);
+        CompileOptions on, off;
+        off.lower = false;
+        Compiled lowered = compile_text(m.text, on), native = compile_text(m.text, off);
+        ASSERT_TRUE(lowered.tape && native.tape) << m.text << lowered.messages << native.messages;
+        EXPECT_EQ(calls_of(*lowered.tape, fi), 0) << m.text << disassemble(*lowered.tape);
+        ScalarEvaluator en(native.tape), el(lowered.tape);
+        for (int p = 0; p < 300; ++p) {
+          std::vector<double> x(std::max(m.x_dim, 1));
+          for (double& v : x) v = edge_value(rng);
+          double fn = 0, fl = 0;
+          std::vector<double> sn(m.s_dim), sl(m.s_dim);
+          RuntimeError rn, rl;
+          const bool okn = en.eval(x.data(), nullptr, &fn, sn.data(), &rn);
+          const bool okl = el.eval(x.data(), nullptr, &fl, sl.data(), &rl);
+          ASSERT_EQ(okn, okl) << m.text << rn.message << " / " << rl.message;
+          ++compared;
+          if (!okn) {
+            ++errors;
+            EXPECT_EQ(rn.message, rl.message) << m.text;
+            continue;
+          }
+          EXPECT_EQ(fn, fl) << m.text;
+          EXPECT_EQ(std::signbit(fn), std::signbit(fl)) << m.text;
+          for (int i = 0; i < m.s_dim; ++i) {
+            EXPECT_EQ(sn[i], sl[i]) << m.text << " s[" << i + 1 << "]";
+            EXPECT_EQ(std::signbit(sn[i]), std::signbit(sl[i])) << m.text << " s[" << i + 1 << "]";
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GE(functions, 40);
+  EXPECT_GT(errors, compared / 50);  // the error paths (NaN results, zero radii) were reached
+  EXPECT_LT(errors, compared);
+}
+
+}  // namespace
