@@ -71,20 +71,24 @@ Model call_model(const lib::Function& f, const std::vector<int>& sizes, const ch
   return m;
 }
 
-// The sizes to try for the array parameters: the size that fits (3 for points, a few
-// elements for lists) and sizes that give the sentinel.
+// The sizes to try for the array parameters: the point argument 3 (and once 4), the others
+// all of one size or with the last one shorter (per-item lists such as S[n] beside
+// coordinate lists of 3n): sizes that fit and sizes that give the sentinel.
 std::vector<std::vector<int>> size_sets(const lib::Function& f) {
   const std::string params = f.params;
   std::vector<std::vector<int>> sets;
-  for (int fit : {3, 6, 2, 4, 1}) {
+  int last = -1;
+  for (size_t i = 1; i < params.size(); ++i)
+    if (params[i] != 'r') last = static_cast<int>(i);
+  auto make = [&](int first, int others, int last_size) {
     std::vector<int> s(params.size(), 0);
     for (size_t i = 0; i < params.size(); ++i)
-      if (params[i] != 'r') s[i] = fit;
+      if (params[i] != 'r') s[i] = i == 0 ? first : static_cast<int>(i) == last ? last_size : others;
     sets.push_back(s);
-  }
-  // The point argument alone of another size.
-  std::vector<int> s(params.size(), 3);
-  if (params[0] != 'r') s[0] = 4, sets.push_back(s);
+  };
+  for (int n : {3, 6, 2, 4, 1, 9}) make(3, n, n);
+  if (last > 0) make(3, 6, 2), make(3, 6, 1), make(3, 9, 2), make(3, 9, 3);
+  if (params[0] != 'r') make(4, 3, 3), make(2, 3, 3);
   return sets;
 }
 

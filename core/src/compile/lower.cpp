@@ -6,6 +6,8 @@
 #include <iterator>
 #include <string_view>
 
+#include "library/frep_blends.h"
+#include "library/frep_convolution.h"
 #include "library/frep_primitives.h"
 #include "library/frep_table.h"
 #include "library/frep_transforms.h"
@@ -34,7 +36,7 @@ constexpr Lowering kGenerated[] = {
 #undef HFX_EXPAND_NONE
 
 // The expansions written apart from their kernels, by canonical name (lib::Function::name):
-// hfBlock, the blends and the convolution surfaces (lower_primitives.cpp), the texturing
+// hfBlock (lower_primitives.cpp), the texturing
 // functions (lower_texture.cpp, lower_tables.cpp). Absent from both: no expansion (iterative, table-driven
 // or too large: hfDEllipsoid, the SARDF quartics, hfBezierVolume, hfConvArc/Triangle/Mesh,
 // and the texturing functions built on Perlin's tables or colour spaces: hfA_Circles,
@@ -44,12 +46,6 @@ constexpr Lowering kGenerated[] = {
 // hfA_Union is expanded for a constant mode.
 constexpr Entry kLowerings[] = {
     {"hfBlock", lower_block},
-    {"hfConvPoint", lower_conv_point},
-    {"hfConvLine", lower_conv_line},
-    {"hfConvLineR", lower_conv_line_r},
-    {"hfConvCurve", lower_conv_curve},
-    {"hfBlendUni", lower_blend<false>},
-    {"hfBlendInt", lower_blend<true>},
     {"hfA_Step", lower_a_step},
     {"hfA_Pulse", lower_a_pulse},
     {"hfA_Floor", lower_a_floor},

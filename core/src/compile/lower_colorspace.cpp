@@ -12,8 +12,9 @@
 #include <strings.h>
 
 #include "library/color_lut.h"
+#include "library/frep_blends.h"
 #include "lower_colorspace.h"
-#include "lower_internal.h"
+#include "lower_generic.h"
 
 namespace hfx::lowering {
 namespace {
@@ -251,9 +252,8 @@ bool lower_color_call(Emitter& em, std::string_view name, std::vector<LoweredArg
     if (!perceptual(a[8].text, ok)) return false;
     const int f1 = a[0].value, f2 = a[1].value, a0 = a[5].value, a1 = a[6].value, a2 = a[7].value;
     o.require(o.not_(o.or_(o.exactly(a1, o.c(0)), o.exactly(a2, o.c(0)))), "hfA_BlendUnion: a1 or a2 is zero");
-    // kern::blend_uni, as lower_blend<false>
-    const int q1 = o.div(f1, a1), q2 = o.div(f2, a2);
-    const int v = o.add(o.op(Op::Union, f1, f2), o.div(a0, o.add(o.add(o.c(1), o.mul(q1, q1)), o.mul(q2, q2))));
+    auto sym = [&](int r) { return Sym{r, &o}; };
+    const int v = lib::gen::blend_value<false>(sym(f1), sym(f2), sym(a0), sym(a1), sym(a2)).r;
     done = col.mix(a[2].elements, a[3].elements, a[4].elements, blend_union_weight(o, f1, f2), ok) &&
            tex_done(o, v, &a[2].elements, result);
   }

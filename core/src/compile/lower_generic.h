@@ -4,6 +4,7 @@
 // 0 + -0 rule, add_nz without), so a definition instantiated with SymCtx emits the same
 // arithmetic as its native kernel.
 #pragma once
+#include <utility>
 #include <vector>
 
 #include "library/generic.h"
@@ -62,9 +63,18 @@ struct SymCtx {
   Sym elem(int i, int k) { return {a[i].elements[k], &o}; }
   void set(int i, int k, Sym v) { a[i].elements[k] = v.r; }
   Sym k(double v) { return {o.c(v), &o}; }
+  // The checks, emitted in order once the whole definition has been expanded (emit_checks):
+  // a later certain failure leaves the call native and then no check of it may stay behind.
+  std::vector<std::pair<int, const char*>> checks;
   bool check(Sym ok, const char* message) {
-    o.require(ok.r, message);
-    return true;
+    double v;
+    if (o.em.is_const(ok.r, &v) && v == 0) o.failed = true;
+    checks.push_back({ok.r, message});
+    return !o.failed;
+  }
+  void emit_checks() {
+    if (!o.failed)
+      for (auto [ok, message] : checks) o.require(ok, message);
   }
   // A check of compile-time facts: a certain failure leaves the call native.
   bool check(bool ok, const char*) {
@@ -94,8 +104,9 @@ struct SymCtx {
 // The expansion of definition F (a Lowering): F's value, with guarded<>'s NaN check.
 template <Sym (*F)(SymCtx&)>
 bool expand(Ops& o, Args& a, int& result) {
-  SymCtx c{o, a};
+  SymCtx c{o, a, {}};
   result = F(c).r;
+  c.emit_checks();
   if (!o.failed) o.result_not_nan(result);
   return true;
 }
@@ -104,8 +115,9 @@ bool expand(Ops& o, Args& a, int& result) {
 // three elements of the 'w' array) must not be NaN.
 template <Sym (*F)(SymCtx&)>
 bool expand_map(Ops& o, Args& a, int& result) {
-  SymCtx c{o, a};
+  SymCtx c{o, a, {}};
   result = F(c).r;
+  c.emit_checks();
   double v;
   if (o.failed || !o.em.is_const(result, &v) || v != 1.0) return true;
   const auto& x = a[0].elements;

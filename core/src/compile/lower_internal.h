@@ -104,11 +104,6 @@ using Lowering = bool (*)(Ops& o, Args& args, int& result);
 
 // The expansions written apart from their kernels (lower_primitives.cpp, lower_texture.cpp).
 bool lower_block(Ops&, Args&, int&);
-bool lower_conv_point(Ops&, Args&, int&);
-bool lower_conv_line(Ops&, Args&, int&);
-bool lower_conv_line_r(Ops&, Args&, int&);
-bool lower_conv_curve(Ops&, Args&, int&);
-template <bool Int> bool lower_blend(Ops&, Args&, int&);
 
 
 bool lower_a_step(Ops&, Args&, int&);

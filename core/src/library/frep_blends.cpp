@@ -203,13 +203,6 @@ double band_blend(double x, double y, double r, bool uni) {
   return 0;  // r is NaN
 }
 
-double blend_term(Arg* a, Status& s, const char* msg, bool& bad) {
-  const double f1 = a[0].value, f2 = a[1].value, a0 = a[2].value, a1 = a[3].value, a2 = a[4].value;
-  bad = a1 == 0 || a2 == 0;
-  if (bad) return s.error = msg, 0;
-  return a0 / (1 + (f1 / a1) * (f1 / a1) + (f2 / a2) * (f2 / a2));
-}
-
 }  // namespace
 
 int quartic_roots(double c4, double c3, double c2, double c1, double c0, double out[5]) {
@@ -243,23 +236,6 @@ int quartic_roots(double c4, double c3, double c2, double c1, double c0, double 
   }
   for (int i = 0; i < 5; ++i) out[i] = r.v[i];
   return r.n;
-}
-
-// hfBlendUni(f1, f2, a0, a1, a2): R-union plus the displacement a0/(1 + (f1/a1)^2 + (f2/a2)^2).
-double blend_uni(Arg* a, Status& s) {
-  bool bad;
-  const double t = blend_term(a, s, "hfBlendUni: a1 or a2 is zero", bad);
-  if (bad) return 0;
-  const double f1 = a[0].value, f2 = a[1].value;
-  return f1 + f2 + std::sqrt(f1 * f1 + f2 * f2) + t;
-}
-
-double blend_int(Arg* a, Status& s) {
-  bool bad;
-  const double t = blend_term(a, s, "hfBlendInt: a1 or a2 is zero", bad);
-  if (bad) return 0;
-  const double f1 = a[0].value, f2 = a[1].value;
-  return f1 + f2 - std::sqrt(f1 * f1 + f2 * f2) + t;
 }
 
 // hfDUni(f1, f2, r, alpha)

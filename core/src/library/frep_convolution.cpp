@@ -1,5 +1,6 @@
 // Convolution surfaces with the Cauchy kernel 1/(1 + S^2 r^2)^2 (McCormack & Sherstyuk),
-// integrated analytically over points, segments, arcs and triangles; result = field - T.
+// integrated analytically over arcs, triangles and meshes; result = field - T. The points
+// and segments are written once over the value type in frep_convolution.h.
 #include <cmath>
 
 #include "kernels.h"
@@ -16,22 +17,6 @@ V3 at(const double* p) { return {p[0], p[1], p[2]}; }
 V3 sub(V3 a, V3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 double dot(V3 a, V3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 double len(V3 a) { return std::sqrt(dot(a, a)); }
-
-// Field of one segment b->e of length l (> 0) with kernel width S (!= 0) at point x.
-double segment_field(V3 x, V3 b, V3 e, double S) {
-  const V3 be = sub(e, b);
-  const double l = len(be);
-  const V3 u = {be.x / l, be.y / l, be.z / l};
-  const V3 d = sub(x, b);
-  const double xx = dot(d, u);
-  const double d2 = dot(d, d);
-  const double S2 = S * S;
-  const double p2 = 1 + S2 * (d2 - xx * xx);
-  const double p = std::sqrt(p2);
-  const double q2 = 1 + S2 * (d2 + l * l - 2 * l * xx);
-  return xx / (2 * p2 * (p2 + S2 * xx * xx)) + (l - xx) / (2 * p2 * q2) +
-         (std::atan(S * xx / p) + std::atan(S * (l - xx) / p)) / (2 * S * p2 * p);
-}
 
 // Field of one triangle: the longest edge becomes a1-a2, b is the foot of the height from
 // a3; the integral splits into three arctangent terms. False on a degenerate triangle.
@@ -110,82 +95,6 @@ double arc_field(V3 p, double r, double S, double th) {
 }
 
 }  // namespace
-
-// hfConvPoint(x, vect, S, T): N = size(S) points, vect holds their 3N coordinates.
-double conv_point(Arg* a, Status&) {
-  if (!is_point(a[0])) return kSentinel;
-  const int n = a[2].size;
-  if (!has(a[1], 3L * n)) return kSentinel;
-  const V3 x = at(a[0].data);
-  double f = 0;
-  for (int i = 0; i < n; ++i) {
-    const double S = a[2].data[i];
-    f += 1 / sq(1 + S * S * dot(sub(at(a[1].data + 3 * i), x), sub(at(a[1].data + 3 * i), x)));
-  }
-  return f - a[3].value;
-}
-
-// hfConvLine(x, begin, end, S, T): N = size(S) segments begin_i -> end_i.
-double conv_line(Arg* a, Status& s) {
-  if (!is_point(a[0])) return kSentinel;
-  const int n = a[3].size;
-  if (!has(a[1], 3L * n) || !has(a[2], 3L * n)) return kSentinel;
-  const V3 x = at(a[0].data);
-  double f = 0;
-  for (int i = 0; i < n; ++i) {
-    const V3 b = at(a[1].data + 3 * i), e = at(a[2].data + 3 * i);
-    const double S = a[3].data[i];
-    if (len(sub(e, b)) == 0) return s.error = "hfConvLine: a segment has zero length", 0;
-    if (S == 0) return s.error = "hfConvLine: a kernel width S is zero", 0;
-    f += segment_field(x, b, e, S);
-  }
-  return f - a[4].value;
-}
-
-// hfConvLineR(x, begin, end, R): segments with S = 1 (1/R when R < 1); the threshold is the
-// field of a segment at distance R from it, so the surface passes at about radius R; the
-// running sum is clamped at 1. N = size(end)/3; the threshold uses the last segment's length.
-double conv_line_r(Arg* a, Status& s) {
-  if (!is_point(a[0])) return kSentinel;
-  const int n = a[2].size / 3;
-  if (n <= 0 || !has(a[1], 3L * n)) return kSentinel;
-  const double R = a[3].value;
-  if (R == 0) return s.error = "hfConvLineR: R is zero", 0;
-  const double S = R < 1 ? 1 / R : 1.0;
-  const V3 x = at(a[0].data);
-  double f = 0, T = 0;
-  for (int i = 0; i < n; ++i) {
-    const V3 b = at(a[1].data + 3 * i), e = at(a[2].data + 3 * i);
-    const double l = len(sub(e, b));
-    if (l == 0) return s.error = "hfConvLineR: a segment has zero length", 0;
-    const double pT2 = 1 + S * S * R * R;
-    const double pT = std::sqrt(pT2);
-    const double qT2 = 1 + S * S * (R * R + l * l);
-    T = l / (2.0 * pT * pT * qT2) + std::atan(S * l / pT) / (2.0 * S * pT * pT * pT);
-    if (f < 1.0) {
-      f += segment_field(x, b, e, S);
-      if (f > 1.0) f = 1.0;
-    }
-  }
-  return f - T;
-}
-
-// hfConvCurve(x, vect, S, T): the polyline through the points of vect, N = size(S) segments.
-double conv_curve(Arg* a, Status& s) {
-  if (!is_point(a[0])) return kSentinel;
-  const int n = a[2].size;
-  if (!has(a[1], 3L * (n + 1))) return kSentinel;
-  const V3 x = at(a[0].data);
-  double f = 0;
-  for (int i = 0; i < n; ++i) {
-    const V3 b = at(a[1].data + 3 * i), e = at(a[1].data + 3 * (i + 1));
-    const double S = a[2].data[i];
-    if (len(sub(e, b)) == 0) return s.error = "hfConvCurve: a segment has zero length", 0;
-    if (S == 0) return s.error = "hfConvCurve: a kernel width S is zero", 0;
-    f += segment_field(x, b, e, S);
-  }
-  return f - a[3].value;
-}
 
 // hfConvTriangle(x, vect, S, T): N = size(S) triangles, 9 coordinates each in vect.
 double conv_triangle(Arg* a, Status& s) {

@@ -36,11 +36,11 @@
   GENERIC("hfBlobby", "aaaaaar", "hfBlobby(x[3], x0[n], y0[n], z0[n], a[n], b[n], T)", "blobby object: sum b exp(-a r^2) - T", blobby) \
   GENERIC("hfMetaball", "aaaaaar", "hfMetaball(x[3], x0[n], y0[n], z0[n], b[n], d[n], T)", "metaballs (Nishimura): piecewise quadratic field - T", metaball) \
   GENERIC("hfSoft", "aaaaar", "hfSoft(x[3], x0[n], y0[n], z0[n], d[n], T)", "soft objects (Wyvill): degree-6 field - T", soft) \
-  NATIVE("hfConvPoint", "aaar", "hfConvPoint(x[3], vect[3n], S[n], T)", "Cauchy convolution surface of points", conv_point) \
-  NATIVE("hfConvLine", "aaaar", "hfConvLine(x[3], begin[3n], end[3n], S[n], T)", "Cauchy convolution surface of segments", conv_line) \
-  NATIVE("hfConvLineR", "aaar", "hfConvLineR(x[3], begin[3n], end[3n], R)", "convolution segments with threshold set for radius R", conv_line_r) \
+  GENERIC("hfConvPoint", "aaar", "hfConvPoint(x[3], vect[3n], S[n], T)", "Cauchy convolution surface of points", conv_point) \
+  GENERIC("hfConvLine", "aaaar", "hfConvLine(x[3], begin[3n], end[3n], S[n], T)", "Cauchy convolution surface of segments", conv_line) \
+  GENERIC("hfConvLineR", "aaar", "hfConvLineR(x[3], begin[3n], end[3n], R)", "convolution segments with threshold set for radius R", conv_line_r) \
   NATIVE("hfConvArc", "aaaaaaar", "hfConvArc(x[3], center[3n], radius[n], theta[n], axis[3n], angle[n], S[n], T)", "Cauchy convolution surface of circular arcs (angles in degrees)", conv_arc) \
-  NATIVE("hfConvCurve", "aaar", "hfConvCurve(x[3], vect[3(n+1)], S[n], T)", "Cauchy convolution surface of a polyline", conv_curve) \
+  GENERIC("hfConvCurve", "aaar", "hfConvCurve(x[3], vect[3(n+1)], S[n], T)", "Cauchy convolution surface of a polyline", conv_curve) \
   NATIVE("hfConvTriangle", "aaar", "hfConvTriangle(x[3], vect[9n], S[n], T)", "Cauchy convolution surface of triangles", conv_triangle) \
   NATIVE("hfConvMesh", "aaaar", "hfConvMesh(x[3], vect[3v], tri[3n], S[n], T)", "Cauchy convolution surface of an indexed triangle mesh (1-based)", conv_mesh) \
   GENERIC("hfNoiseG", "arrr", "hfNoiseG(x[3], amp, freq, phase)", "Gardner's sine-series solid noise", noise_g) \
@@ -71,8 +71,8 @@
   GENERIC_MAP("hfSpaceMapCubic", "waaa", "hfSpaceMapCubic(xt[3], source[3n], target[3n], ratio[3n])", "space mapping moving source to target, cubic falloff", space_map<true>) \
   GENERIC_MAP("hfSpaceMapExp", "waaa", "hfSpaceMapExp(xt[3], source[3n], target[3n], ratio[3n])", "space mapping moving source to target, Gaussian falloff", space_map<false>) \
   /* --- blends and SARDF operations */ \
-  NATIVE("hfBlendUni", "rrrrr", "hfBlendUni(f1, f2, a0, a1, a2)", "blending union: R-union + a0/(1 + (f1/a1)^2 + (f2/a2)^2)", blend_uni) \
-  NATIVE("hfBlendInt", "rrrrr", "hfBlendInt(f1, f2, a0, a1, a2)", "blending intersection: R-intersection + a0/(1 + (f1/a1)^2 + (f2/a2)^2)", blend_int) \
+  GENERIC("hfBlendUni", "rrrrr", "hfBlendUni(f1, f2, a0, a1, a2)", "blending union: R-union + a0/(1 + (f1/a1)^2 + (f2/a2)^2)", blend<false>) \
+  GENERIC("hfBlendInt", "rrrrr", "hfBlendInt(f1, f2, a0, a1, a2)", "blending intersection: R-intersection + a0/(1 + (f1/a1)^2 + (f2/a2)^2)", blend<true>) \
   NATIVE("hfDUni", "rrrr", "hfDUni(f1, f2, r, alpha)", "SARDF union (blend radius r, angle alpha)", d_uni) \
   NATIVE("hfDInt", "rrrr", "hfDInt(f1, f2, r, alpha)", "SARDF intersection (blend radius r, angle alpha)", d_int) \
   NATIVE("hfDSub", "rrrr", "hfDSub(f1, f2, r, alpha)", "SARDF subtraction: hfDInt(f1, -f2, r, alpha)", d_sub) \

@@ -17,19 +17,13 @@ inline bool has(const Arg& a, long n) { return n <= 0 || (a.data != nullptr && a
 double block(Arg* a, Status& s);  // frep_primitives.cpp
 
 // ---- convolution surfaces, Cauchy kernel (frep_convolution.cpp)
-double conv_point(Arg* a, Status& s);
-double conv_line(Arg* a, Status& s);
-double conv_line_r(Arg* a, Status& s);
 double conv_arc(Arg* a, Status& s);
-double conv_curve(Arg* a, Status& s);
 double conv_triangle(Arg* a, Status& s);
 double conv_mesh(Arg* a, Status& s);
 
 // ---- the space mappings are written once over the value type in frep_transforms.h
 
 // ---- blends and SARDF set operations (frep_blends.cpp)
-double blend_uni(Arg* a, Status& s);
-double blend_int(Arg* a, Status& s);
 double d_uni(Arg* a, Status& s);
 double d_int(Arg* a, Status& s);
 double d_sub(Arg* a, Status& s);

@@ -5,6 +5,8 @@
 
 #include "hfx/library.h"
 #include "interval_forms.h"
+#include "frep_blends.h"
+#include "frep_convolution.h"
 #include "frep_primitives.h"
 #include "frep_table.h"
 #include "frep_transforms.h"

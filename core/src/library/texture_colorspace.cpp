@@ -6,6 +6,7 @@
 #include <strings.h>
 
 #include "color_lut.h"
+#include "frep_blends.h"
 #include "kernels.h"
 #include "lanes.h"
 #include "texture.h"
@@ -243,11 +244,7 @@ double blend_union_weight(double f1, double f2) {
 // with c2 by blend_union_weight(f1, f2) in `space`.
 double blend_union(Arg* a, Status& s) {
   if (a[6].value == 0 || a[7].value == 0) return s.error = "hfA_BlendUnion: a1 or a2 is zero", 0;
-  Arg b[5];
-  b[0].value = a[0].value, b[1].value = a[1].value;
-  b[2].value = a[5].value, b[3].value = a[6].value, b[4].value = a[7].value;
-  const double v = kern::blend_uni(b, s);
-  if (s.error) return 0;
+  const double v = gen::blend_value<false>(a[0].value, a[1].value, a[5].value, a[6].value, a[7].value);
   mix_colors(a[2], a[3], a[4], blend_union_weight(a[0].value, a[1].value), a[8].text,
              "hfA_BlendUnion: unknown colour space (valid: RGB, HLS, Lab, OkLab)", s);
   return v;
