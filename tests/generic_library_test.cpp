@@ -13,6 +13,7 @@
 #include "hfx/compile.h"
 #include "hfx/library.h"
 #include "library/frep_table.h"
+#include "library/texture_math.h"
 #include "test_util.h"
 
 using namespace hfx;
@@ -20,10 +21,14 @@ using namespace hfx::test;
 
 namespace {
 
-// The functions written once over the value type: the GENERIC rows of the table.
+// The functions written once over the value type: the GENERIC rows of the FRep table and
+// the texturing functions of texture_math.h.
 #define HFX_NAME(name, params, signature, summary, def) name,
 #define HFX_SKIP(name, params, signature, summary, kernel)
-const char* const kGeneric[] = {HFX_FREP_FUNCTIONS(HFX_NAME, HFX_NAME, HFX_SKIP, HFX_SKIP)};
+#define HFX_TEXTURE_NAME(name, def) name,
+const char* const kGeneric[] = {HFX_FREP_FUNCTIONS(HFX_NAME, HFX_NAME, HFX_SKIP, HFX_SKIP)
+                                    HFX_TEXTURE_GENERIC(HFX_TEXTURE_NAME)};
+#undef HFX_TEXTURE_NAME
 #undef HFX_NAME
 #undef HFX_SKIP
 

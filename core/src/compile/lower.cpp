@@ -11,6 +11,7 @@
 #include "library/frep_primitives.h"
 #include "library/frep_table.h"
 #include "library/frep_transforms.h"
+#include "library/texture_math.h"
 #include "lower_generic.h"
 
 namespace hfx {
@@ -35,22 +36,20 @@ constexpr Lowering kGenerated[] = {
 #undef HFX_EXPAND_GENERIC_MAP
 #undef HFX_EXPAND_NONE
 
-// The expansions written apart from their kernels, by canonical name (lib::Function::name):
-// hfBlock (lower_primitives.cpp), the texturing
-// functions (lower_texture.cpp, lower_tables.cpp). Absent from both: no expansion (iterative, table-driven
-// or too large: hfDEllipsoid, the SARDF quartics, hfBezierVolume, hfConvArc/Triangle/Mesh,
-// and the texturing functions built on Perlin's tables or colour spaces: hfA_Circles,
-// Crackles, NoiseP, Turbulence, the colour conversions, Mix, BlendUnion; in a model colour
-// space other than sRGB the Lab / OkLab ones are expanded by lower_colorspace.cpp). The lookup tables
-// and hfA_Spline are expanded up to a size (lower_tables.cpp) and stay native beyond it;
-// hfA_Union is expanded for a constant mode.
+// The other expansions, by canonical name (lib::Function::name): the texturing functions of
+// library/texture_math.h, from their one definition; and those written apart from their
+// kernels: hfBlock (lower_primitives.cpp), the other texturing functions (lower_texture.cpp,
+// lower_tables.cpp). Absent: no expansion (iterative, table-driven or too large:
+// hfDEllipsoid, the SARDF quartics, hfBezierVolume, hfConvArc/Triangle/Mesh, and the
+// texturing functions built on Perlin's tables or colour spaces: hfA_Circles, Crackles,
+// NoiseP, Turbulence, the colour conversions, Mix, BlendUnion; in a model colour space other
+// than sRGB the Lab / OkLab ones are expanded by lower_colorspace.cpp). The lookup tables and
+// hfA_Spline are expanded up to a size (lower_tables.cpp) and stay native beyond it; hfA_Union
+// is expanded for a constant mode.
+#define HFX_EXPAND_TEXTURE(name, def) {name, &expand_tex<gen::def>},
 constexpr Entry kLowerings[] = {
+    HFX_TEXTURE_GENERIC(HFX_EXPAND_TEXTURE)
     {"hfBlock", lower_block},
-    {"hfA_Step", lower_a_step},
-    {"hfA_Pulse", lower_a_pulse},
-    {"hfA_Floor", lower_a_floor},
-    {"hfA_SmoothStep", lower_a_smooth_step},
-    {"hfA_Modulo", lower_a_modulo},
     {"hfA_SetColor", lower_a_set_color},
     {"hfA_Lerp", lower_a_interpolate<false>},
     {"hfA_Cerp", lower_a_interpolate<true>},
@@ -58,13 +57,11 @@ constexpr Entry kLowerings[] = {
     {"hfA_LookUpTable", lower_a_look_up_table},
     {"hfA_SmoothLookUpTable", lower_a_smooth_look_up_table},
     {"hfA_Spline", lower_a_spline},
-    {"hfA_Clamp", lower_a_clamp},
-    {"hfA_Wave", lower_a_wave},
-    {"hfA_Gradient", lower_a_gradient},
-    {"hfA_NoiseG", lower_a_noise_g},
     {"hfA_CheckerBoard", lower_a_checker_board},
     {"hfA_Wall", lower_a_wall},
 };
+
+#undef HFX_EXPAND_TEXTURE
 
 }  // namespace
 

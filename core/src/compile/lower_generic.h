@@ -52,6 +52,9 @@ inline Sym add_nz(Sym a, Sym b) { return {a.o->add_nz(a.r, b.r), a.o}; }
 inline Sym select(Sym cond, Sym t, Sym f) { return {t.o->select(cond.r, t.r, f.r), t.o}; }
 inline Sym r_union(Sym a, Sym b) { return {a.o->op(Op::Union, a.r, b.r), a.o}; }
 inline Sym r_inter(Sym a, Sym b) { return {a.o->op(Op::Inter, a.r, b.r), a.o}; }
+inline Sym is_nan(Sym a) { return {a.o->not_(a.o->not_nan(a.r)), a.o}; }
+inline Sym is_finite(Sym a) { return {a.o->finite(a.r), a.o}; }
+inline Sym trunc(Sym a) { return {a.o->op(Op::Int, a.r), a.o}; }
 
 // The expansion's side of a definition: the call's lowered arguments.
 struct SymCtx {
@@ -109,6 +112,17 @@ bool expand(Ops& o, Args& a, int& result) {
   c.emit_checks();
   if (!o.failed) o.result_not_nan(result);
   return true;
+}
+
+// The same for a texturing function without 'w' arrays (guarded<> of texture_table.cpp):
+// the value's check stays while the value is live (tex_done).
+template <Sym (*F)(SymCtx&)>
+bool expand_tex(Ops& o, Args& a, int& result) {
+  SymCtx c{o, a, {}};
+  const int value = F(c).r;
+  c.emit_checks();
+  if (o.failed) return true;
+  return tex_done(o, value, nullptr, result);
 }
 
 // The same for a space mapping (guarded_map): where F returns 1, the mapped point (the first

@@ -94,10 +94,6 @@ inline bool tex_done(Ops& o, int value, const std::vector<int>* out, int& result
   return true;
 }
 
-// gen::gardner_series (library/frep_primitives.h) at the first three elements of x: the product of
-// hfNoiseG, which hfA_NoiseG rescales (lower_primitives.cpp).
-int gardner_series(Ops& o, const std::vector<int>& x, int a1, int freq, int phase);
-
 using Args = std::vector<LoweredArg>;
 // One expansion: fills `result` (F) or the 'w' elements; false leaves the call native.
 using Lowering = bool (*)(Ops& o, Args& args, int& result);
@@ -106,11 +102,6 @@ using Lowering = bool (*)(Ops& o, Args& args, int& result);
 bool lower_block(Ops&, Args&, int&);
 
 
-bool lower_a_step(Ops&, Args&, int&);
-bool lower_a_pulse(Ops&, Args&, int&);
-bool lower_a_floor(Ops&, Args&, int&);
-bool lower_a_smooth_step(Ops&, Args&, int&);
-bool lower_a_modulo(Ops&, Args&, int&);
 bool lower_a_set_color(Ops&, Args&, int&);
 template <bool Smooth> bool lower_a_interpolate(Ops&, Args&, int&);
 bool lower_a_union(Ops&, Args&, int&);
@@ -119,10 +110,6 @@ bool lower_a_union(Ops&, Args&, int&);
 bool lower_a_look_up_table(Ops&, Args&, int&);
 bool lower_a_smooth_look_up_table(Ops&, Args&, int&);
 bool lower_a_spline(Ops&, Args&, int&);
-bool lower_a_clamp(Ops&, Args&, int&);
-bool lower_a_wave(Ops&, Args&, int&);
-bool lower_a_gradient(Ops&, Args&, int&);
-bool lower_a_noise_g(Ops&, Args&, int&);
 bool lower_a_checker_board(Ops&, Args&, int&);
 bool lower_a_wall(Ops&, Args&, int&);
 

@@ -1,5 +1,5 @@
 // The expansion of hfBlock, written apart from its kernel (frep_primitives.cpp) as Op::Inter
-// with the checks that give the kernel's NaN; and Gardner's series for hfA_NoiseG. The other
+// with the checks that give the kernel's NaN. The other
 // FRep expansions come from their one definition in library/frep_*.h (lower.cpp).
 
 #include "library/frep_primitives.h"
@@ -35,11 +35,6 @@ bool lower_block(Ops& o, Args& a, int& result) {
   result = o.select(bad, o.c(kSentinel), f2);
   o.require(o.or_(bad, ok), "library function: the result is not a number for these arguments");
   return true;
-}
-
-int gardner_series(Ops& o, const std::vector<int>& x, int a1, int freq, int phase) {
-  auto v = [&](int r) { return Sym{r, &o}; };
-  return lib::gen::gardner_series(v(x[0]), v(x[1]), v(x[2]), v(a1), v(freq), v(phase)).r;
 }
 
 }  // namespace hfx::lowering

@@ -1,6 +1,8 @@
-// Expansions of the texturing kernels made of arithmetic and comparisons (texture_math.cpp,
-// texture_color.cpp, texture_blend.cpp, texture_pattern.cpp, texture_noise.cpp). std::fmin
-// and std::fmax, which treat NaN and -0 unlike Op::Min/Max, are spelt out with selects.
+// Expansions of the texturing kernels written apart from them: CheckerBoard, Wall, Lerp, Cerp,
+// Union and SetColor (texture_pattern.cpp, texture_blend.cpp, texture_color.cpp). std::fmin
+// and std::fmax, which treat NaN and -0 unlike Op::Min/Max, are spelt out with selects. The
+// scalar ones (Clamp, Step, Wave, Gradient, NoiseG, ...) come from their one definition in
+// library/texture_math.h (lower.cpp).
 #include <cmath>
 
 #include "lower_internal.h"
@@ -34,39 +36,6 @@ int cell_offset(Ops& o, int c, int p, int* k = nullptr) {
 int strictly_within(Ops& o, int v, int hi) { return o.and_(o.gt(v, o.c(0)), o.lt(v, hi)); }
 
 }  // namespace
-
-// fmin(fmax(f, a), b)
-bool lower_a_clamp(Ops& o, Args& a, int& result) {
-  return tex_done(o, fmin(o, fmax(o, a[0].value, a[1].value), a[2].value), nullptr, result);
-}
-
-// lo + t (hi - lo), t = (1 + sin(freq v)) / 2, lo = fmin(c1, c2), hi = fmax(c1, c2)
-bool lower_a_wave(Ops& o, Args& a, int& result) {
-  const int v = a[0].value, c1 = a[1].value, c2 = a[2].value, freq = a[3].value;
-  const int t = o.mul(o.c(0.5), o.add(o.c(1), o.op(Op::Sin, o.mul(freq, v))));
-  const int lo = fmin(o, c1, c2), hi = fmax(o, c1, c2);
-  return tex_done(o, o.add(lo, o.mul(t, o.sub(hi, lo))), nullptr, result);
-}
-
-// c1 + (c2 - c1) t, t = (v - vmin) / (vmax - vmin) clamped to [0, 1]; a step at vmin if vmin == vmax.
-bool lower_a_gradient(Ops& o, Args& a, int& result) {
-  const int v = a[0].value, c1 = a[1].value, c2 = a[2].value, vmin = a[3].value, vmax = a[4].value;
-  const int zero = o.c(0), one = o.c(1);
-  const int den = o.sub(vmax, vmin);
-  int t = o.select(o.exactly(den, zero), o.select(o.lt(v, vmin), zero, one), o.div(o.sub(v, vmin), den));
-  t = o.select(o.lt(t, zero), zero, t);
-  t = o.select(o.gt(t, one), one, t);
-  return tex_done(o, o.add(c1, o.mul(o.sub(c2, c1), t)), nullptr, result);
-}
-
-// (gardner_series(x, 1, freq, phase) + c) / (2c), c = (2.17/1.17)^3; the sentinel if x has
-// fewer than 3 elements.
-bool lower_a_noise_g(Ops& o, Args& a, int& result) {
-  if (a[0].elements.size() < 3) return tex_done(o, o.c(kSentinel), nullptr, result);
-  const double c = std::pow(2.17 / 1.17, 3);  // the very expression of tex::noise_g
-  const int series = gardner_series(o, a[0].elements, o.c(1), a[1].value, a[2].value);
-  return tex_done(o, o.div(o.add(series, o.c(c)), o.c(2 * c)), nullptr, result);
-}
 
 // hfA_CheckerBoard(x, blk, gap, out, cBlock, cGap): out = cBlock where the offset in the cell
 // of size blk[i] + gap[i] lies in (0, blk[i]) on every axis, else cGap (only when both colours
@@ -114,40 +83,6 @@ bool lower_a_wall(Ops& o, Args& a, int& result) {
     out[i] = o.select(bad, out[i], o.select(brick, in_brick, in_mortar));
   }
   return tex_done(o, o.select(bad, o.c(kSentinel), brick), &out, result);
-}
-
-// (f < a) ? 0 : 1
-bool lower_a_step(Ops& o, Args& a, int& result) {
-  return tex_done(o, o.select(o.lt(a[0].value, a[1].value), o.c(0), o.c(1)), nullptr, result);
-}
-
-// (f < lo || f > hi) ? 0 : 1, hi first
-bool lower_a_pulse(Ops& o, Args& a, int& result) {
-  const int f = a[0].value, hi = a[1].value, lo = a[2].value;
-  return tex_done(o, o.select(o.or_(o.lt(f, lo), o.gt(f, hi)), o.c(0), o.c(1)), nullptr, result);
-}
-
-bool lower_a_floor(Ops& o, Args& a, int& result) { return tex_done(o, o.op(Op::Int, a[0].value), nullptr, result); }
-
-// 0 below fmin, 1 above fmax or for an empty range, else smooth01((f - fmin) / den).
-bool lower_a_smooth_step(Ops& o, Args& a, int& result) {
-  const int f = a[3].value, fmin = a[4].value, fmax = a[5].value;
-  const int zero = o.c(0), one = o.c(1);
-  const int den = o.sub(fmax, fmin);
-  const int t = o.div(o.sub(f, fmin), den);
-  const int v =
-      o.select(o.lt(f, fmin), zero, o.select(o.gt(f, fmax), one, o.select(o.gt(den, zero), smooth01(o, t), one)));
-  return tex_done(o, v, nullptr, result);
-}
-
-// x - trunc(x / b) * b, plus b if negative; 0 for b == 0 or a non-finite operand.
-bool lower_a_modulo(Ops& o, Args& a, int& result) {
-  const int x = a[0].value, b = a[1].value;
-  const int zero = o.c(0);
-  const int bad = o.or_(o.exactly(b, zero), o.not_(o.and_(o.finite(x), o.finite(b))));
-  const int r = o.sub(x, o.mul(o.op(Op::Int, o.div(x, b)), b));
-  const int v = o.select(bad, zero, o.select(o.lt(r, zero), o.add(r, b), r));
-  return tex_done(o, v, nullptr, result);
 }
 
 // hfA_Lerp / hfA_Cerp (out, c1, c2, f, fmin, fmax): out = c1 for t < 0, c2 for t > 1, else

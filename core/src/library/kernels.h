@@ -36,10 +36,6 @@ double d_ellipsoid(Arg* a, Status& s);
 // ---- Bezier volume (frep_bezier.cpp)
 double bezier_volume(Arg* a, Status& s);
 
-// ---- Gardner noise and the sawtooth signal (frep_noise.cpp)
-// Gardner's sine series at x[0..2] with amplitude a1 (behind hfA_NoiseG).
-double gardner_series(const double* x, double a1, double freq, double phase);
-
 // Real roots of c4 x^4 + c3 x^3 + c2 x^2 + c1 x + c0 (Ferrari, resolvent cubic), in the
 // order the SARDF code of the original relies on; returns the count (at most 4).
 int quartic_roots(double c4, double c3, double c2, double c1, double c0, double out[5]);

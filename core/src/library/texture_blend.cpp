@@ -4,6 +4,7 @@
 
 #include "lanes.h"
 #include "texture.h"
+#include "texture_math.h"
 
 namespace hfx::lib::tex {
 namespace {
@@ -174,17 +175,8 @@ double smooth_look_up_table(Arg* a, Status& status) {
   return 1;
 }
 
-// hfA_Gradient(v, c1, c2, vmin, vmax) = c1 + (c2 - c1) clamp((v - vmin)/(vmax - vmin), 0, 1):
-// c1 at vmin, c2 at vmax, linear between (the paper's "linearly interpolated within an
-// interval"). vmin == vmax is a step: c1 below, c2 from vmin on.
-double gradient(Arg* a, Status&) {
-  const double v = a[0].value, c1 = a[1].value, c2 = a[2].value, vmin = a[3].value, vmax = a[4].value;
-  const double den = vmax - vmin;
-  double t = den == 0 ? (v < vmin ? 0.0 : 1.0) : (v - vmin) / den;
-  if (t < 0) t = 0;
-  if (t > 1) t = 1;
-  return c1 + (c2 - c1) * t;
-}
+// hfA_Gradient: written once over the value type in texture_math.h.
+double gradient(Arg* a, Status& s) { return gen::native<gen::gradient>(a, s); }
 
 // hfA_Union over lanes, written out (it is the call textured models make most, five times
 // per point in Fig. 8's example): the same arithmetic as union_attr, lane by lane, without

@@ -9,6 +9,7 @@
 #include "kernels.h"
 #include "lanes.h"
 #include "texture.h"
+#include "texture_math.h"
 
 namespace hfx::lib::tex {
 namespace {
@@ -74,14 +75,8 @@ double perlin01(double x, double y, double z) {
   return n < 0 ? 0 : n > 1 ? 1 : n;  // guards the documented [0, 1] against any excursion of P
 }
 
-// hfA_NoiseG(x, freq, phase): Gardner's series with amplitude 1, scaled from its bounds
-// [-c, c], c = (2.17/1.17)^3, to [0, 1].
-double noise_g(Arg* a, Status&) {
-  if (!has(a[0], 3)) return kSentinel;
-  const double c = std::pow(2.17 / 1.17, 3);
-  const double ss = kern::gardner_series(a[0].data, 1.0, a[1].value, a[2].value);
-  return (ss + c) / (2 * c);
-}
+// hfA_NoiseG: written once over the value type in texture_math.h.
+double noise_g(Arg* a, Status& s) { return gen::native<gen::noise_g_scaled>(a, s); }
 
 // hfA_NoiseP(x): Perlin noise at (x1, x2, x3), in [0, 1] (0.5 on the integer lattice).
 double noise_p(Arg* a, Status&) {

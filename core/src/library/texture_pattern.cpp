@@ -3,6 +3,7 @@
 
 #include "lanes.h"
 #include "texture.h"
+#include "texture_math.h"
 
 namespace hfx::lib::tex {
 namespace {
@@ -34,13 +35,8 @@ inline double cell_of(double c, double p, double& local) {
 
 }  // namespace
 
-// hfA_Wave(v, c1, c2, freq): (1 + sin(freq v))/2 mapped onto [min(c1, c2), max(c1, c2)].
-double wave(Arg* a, Status&) {
-  const double v = a[0].value, c1 = a[1].value, c2 = a[2].value, freq = a[3].value;
-  const double t = 0.5 * (1 + std::sin(freq * v));
-  const double lo = fmin_ab(c1, c2), hi = fmax_ab(c1, c2);
-  return lo + t * (hi - lo);
-}
+// hfA_Wave: written once over the value type in texture_math.h.
+double wave(Arg* a, Status& s) { return gen::native<gen::wave>(a, s); }
 
 // hfA_CheckerBoard(x, blk, gap, out, cBlock, cGap): space is cut into cells of size
 // blk[i] + gap[i] along axis i, each starting with its block part; a point whose offset in its
