@@ -13,7 +13,7 @@
 #include "hfx/compile.h"
 #include "hfx/library.h"
 #include "library/frep_table.h"
-#include "library/texture_math.h"
+#include "library/texture_colours.h"
 #include "test_util.h"
 
 using namespace hfx;
@@ -26,9 +26,11 @@ namespace {
 #define HFX_NAME(name, params, signature, summary, def) name,
 #define HFX_SKIP(name, params, signature, summary, kernel)
 #define HFX_TEXTURE_NAME(name, def) name,
+#define HFX_TEXTURE_OUT_NAME(name, def, w) name,
 const char* const kGeneric[] = {HFX_FREP_FUNCTIONS(HFX_NAME, HFX_NAME, HFX_SKIP, HFX_SKIP)
-                                    HFX_TEXTURE_GENERIC(HFX_TEXTURE_NAME)};
+                                    HFX_TEXTURE_GENERIC(HFX_TEXTURE_NAME) HFX_TEXTURE_GENERIC_OUT(HFX_TEXTURE_OUT_NAME)};
 #undef HFX_TEXTURE_NAME
+#undef HFX_TEXTURE_OUT_NAME
 #undef HFX_NAME
 #undef HFX_SKIP
 
@@ -38,17 +40,26 @@ int calls_of(const Tape& t, int fn) {
   return n;
 }
 
-// hfSawtooth's term count must be a constant for the expansion: these, around its limits.
-const char* const kSawtoothCounts[] = {"1", "2", "3.7", "6", "65"};
+// Arguments the expansion needs as constants: hfSawtooth's term count (around its limits)
+// and hfA_Union's mode (every mode, one rounded, out of range, huge).
+struct Fixed {
+  const char* fn;
+  size_t param;
+  std::vector<const char*> values;
+};
+const Fixed kFixed[] = {
+    {"hfSawtooth", 1, {"1", "2", "3.7", "6", "65"}},
+    {"hfA_Union", 5, {"0", "1", "2", "3", "4", "5", "6", "-1", "4.2", "2e7"}},
+};
 
 struct Model {
   std::string text;
   int x_dim = 0, s_dim = 0;
 };
 
-// The call of f with every real argument and array element an input x[k]; array i has
-// sizes[i] elements; the elements of 'w' arrays are copied to s[] after the call.
-Model call_model(const lib::Function& f, const std::vector<int>& sizes, const char* fixed_count) {
+// The call of f with every real argument and array element an input x[k] (but `fixed`'s,
+// which is `value`); array i has sizes[i] elements; the elements of 'w' arrays are copied to s[] after the call.
+Model call_model(const lib::Function& f, const std::vector<int>& sizes, const Fixed* fixed, const char* value) {
   Model m;
   std::string decl, fill, args, out;
   int x = 0;
@@ -56,7 +67,7 @@ Model call_model(const lib::Function& f, const std::vector<int>& sizes, const ch
   for (size_t i = 0; i < params.size(); ++i) {
     if (i) args += ", ";
     if (params[i] == 'r') {
-      if (fixed_count && i == 1) args += fixed_count;
+      if (fixed && i == fixed->param) args += value;
       else args += "x[" + std::to_string(++x) + "]";
       continue;
     }
@@ -114,11 +125,12 @@ TEST(GenericLibrary, NativeAndExpansionAgreeOnEdgeArguments) {
     ASSERT_GE(fi, 0) << name;
     const lib::Function& f = lib::functions()[fi];
     ++functions;
-    const bool sawtooth = std::string(f.name) == "hfSawtooth";
+    const Fixed* fixed = nullptr;
+    for (const Fixed& x : kFixed)
+      if (std::string(x.fn) == f.name) fixed = &x;
     for (const auto& sizes : size_sets(f)) {
-      for (const char* count : sawtooth ? std::vector<const char*>(std::begin(kSawtoothCounts), std::end(kSawtoothCounts))
-                                        : std::vector<const char*>{nullptr}) {
-        const Model m = call_model(f, sizes, count);
+      for (const char* value : fixed ? fixed->values : std::vector<const char*>{nullptr}) {
+        const Model m = call_model(f, sizes, fixed, value);
         CompileOptions on, off;
         off.lower = false;
         Compiled lowered = compile_text(m.text, on), native = compile_text(m.text, off);

@@ -11,7 +11,7 @@
 #include "library/frep_primitives.h"
 #include "library/frep_table.h"
 #include "library/frep_transforms.h"
-#include "library/texture_math.h"
+#include "library/texture_colours.h"
 #include "lower_generic.h"
 
 namespace hfx {
@@ -37,9 +37,9 @@ constexpr Lowering kGenerated[] = {
 #undef HFX_EXPAND_NONE
 
 // The other expansions, by canonical name (lib::Function::name): the texturing functions of
-// library/texture_math.h, from their one definition; and those written apart from their
-// kernels: hfBlock (lower_primitives.cpp), the other texturing functions (lower_texture.cpp,
-// lower_tables.cpp). Absent: no expansion (iterative, table-driven or too large:
+// library/texture_math.h and texture_colours.h, from their one definition; and those written
+// apart from their kernels: hfBlock (lower_primitives.cpp), the lookup tables and the spline
+// (lower_tables.cpp). Absent: no expansion (iterative, table-driven or too large:
 // hfDEllipsoid, the SARDF quartics, hfBezierVolume, hfConvArc/Triangle/Mesh, and the
 // texturing functions built on Perlin's tables or colour spaces: hfA_Circles, Crackles,
 // NoiseP, Turbulence, the colour conversions, Mix, BlendUnion; in a model colour space other
@@ -47,21 +47,18 @@ constexpr Lowering kGenerated[] = {
 // hfA_Spline are expanded up to a size (lower_tables.cpp) and stay native beyond it; hfA_Union
 // is expanded for a constant mode.
 #define HFX_EXPAND_TEXTURE(name, def) {name, &expand_tex<gen::def>},
+#define HFX_EXPAND_TEXTURE_OUT(name, def, w) {name, &expand_tex_out<gen::def, w>},
 constexpr Entry kLowerings[] = {
     HFX_TEXTURE_GENERIC(HFX_EXPAND_TEXTURE)
+    HFX_TEXTURE_GENERIC_OUT(HFX_EXPAND_TEXTURE_OUT)
     {"hfBlock", lower_block},
-    {"hfA_SetColor", lower_a_set_color},
-    {"hfA_Lerp", lower_a_interpolate<false>},
-    {"hfA_Cerp", lower_a_interpolate<true>},
-    {"hfA_Union", lower_a_union},
     {"hfA_LookUpTable", lower_a_look_up_table},
     {"hfA_SmoothLookUpTable", lower_a_smooth_look_up_table},
     {"hfA_Spline", lower_a_spline},
-    {"hfA_CheckerBoard", lower_a_checker_board},
-    {"hfA_Wall", lower_a_wall},
 };
 
 #undef HFX_EXPAND_TEXTURE
+#undef HFX_EXPAND_TEXTURE_OUT
 
 }  // namespace
 

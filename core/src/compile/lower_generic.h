@@ -55,10 +55,17 @@ inline Sym r_inter(Sym a, Sym b) { return {a.o->op(Op::Inter, a.r, b.r), a.o}; }
 inline Sym is_nan(Sym a) { return {a.o->not_(a.o->not_nan(a.r)), a.o}; }
 inline Sym is_finite(Sym a) { return {a.o->finite(a.r), a.o}; }
 inline Sym trunc(Sym a) { return {a.o->op(Op::Int, a.r), a.o}; }
+inline Sym floor(Sym a) { return {a.o->op(Op::Floor, a.r), a.o}; }
+inline Sym r_union_hypot(Sym a, Sym b) { return {a.o->op(Op::UnionHypot, a.r, b.r), a.o}; }
+inline Sym odd_integer(Sym n) {
+  Ops& o = *n.o;
+  return {o.exactly(o.abs(o.op(Op::Frac, o.div(n.r, o.c(2)))), o.c(0.5)), n.o};
+}
 
 // The expansion's side of a definition: the call's lowered arguments.
 struct SymCtx {
   using V = Sym;
+  using B = Sym;
   Ops& o;
   Args& a;
   int size(int i) const { return static_cast<int>(a[i].elements.size()); }
@@ -97,6 +104,27 @@ struct SymCtx {
     for (size_t k = 0; k < after.size(); ++k)
       if (after[k] != before[k]) after[k] = o.select(cond.r, after[k], before[k]);
   }
+  template <class Body>
+  void unless(Sym cond, int arg, Body&& body) {
+    const std::vector<int> before = a[arg].elements;
+    body();
+    auto& after = a[arg].elements;
+    for (size_t k = 0; k < after.size(); ++k)
+      if (after[k] != before[k]) after[k] = o.select(cond.r, before[k], after[k]);
+  }
+  template <class T, class E>
+  void branch(Sym cond, int arg, T&& then, E&& otherwise) {
+    auto& elements = a[arg].elements;
+    const std::vector<int> before = elements;
+    then();
+    const std::vector<int> taken = elements;
+    elements = before;
+    otherwise();
+    for (size_t k = 0; k < elements.size(); ++k)
+      if (taken[k] != elements[k]) elements[k] = o.select(cond.r, taken[k], elements[k]);
+  }
+  Sym truth(bool b) { return k(b ? 1 : 0); }
+  static Sym num(Sym b) { return b; }
   bool known(Sym v, double limit, double& n) {
     if (o.em.is_const(v.r, &n) && !(n > limit)) return true;
     o.failed = true;
@@ -123,6 +151,17 @@ bool expand_tex(Ops& o, Args& a, int& result) {
   c.emit_checks();
   if (o.failed) return true;
   return tex_done(o, value, nullptr, result);
+}
+
+// The same for a texturing function with a 'w' array, argument W: the checks of its
+// elements stay while one of them is live.
+template <Sym (*F)(SymCtx&), int W>
+bool expand_tex_out(Ops& o, Args& a, int& result) {
+  SymCtx c{o, a, {}};
+  const int value = F(c).r;
+  c.emit_checks();
+  if (o.failed) return true;
+  return tex_done(o, value, &a[W].elements, result);
 }
 
 // The same for a space mapping (guarded_map): where F returns 1, the mapped point (the first

@@ -98,19 +98,10 @@ using Args = std::vector<LoweredArg>;
 // One expansion: fills `result` (F) or the 'w' elements; false leaves the call native.
 using Lowering = bool (*)(Ops& o, Args& args, int& result);
 
-// The expansions written apart from their kernels (lower_primitives.cpp, lower_texture.cpp).
+// The expansions written apart from their kernels (lower_primitives.cpp, lower_tables.cpp).
 bool lower_block(Ops&, Args&, int&);
-
-
-bool lower_a_set_color(Ops&, Args&, int&);
-template <bool Smooth> bool lower_a_interpolate(Ops&, Args&, int&);
-bool lower_a_union(Ops&, Args&, int&);
-
-// lower_tables.cpp
 bool lower_a_look_up_table(Ops&, Args&, int&);
 bool lower_a_smooth_look_up_table(Ops&, Args&, int&);
 bool lower_a_spline(Ops&, Args&, int&);
-bool lower_a_checker_board(Ops&, Args&, int&);
-bool lower_a_wall(Ops&, Args&, int&);
 
 }  // namespace hfx::lowering

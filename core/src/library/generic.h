@@ -17,10 +17,16 @@
 //   c.when(cond, i, body) body() where cond holds, body changing only elements of 'w'
 //                        argument i: a branch natively, selects of the changed elements
 //                        symbolically
+//   c.unless(cond, i, body)  the same where cond does not hold
+//   c.branch(cond, i, then, otherwise)  then() where cond holds, else otherwise(), both
+//                        changing only elements of 'w' argument i
+//   c.truth(b)           the condition b (a C++ bool) as C::B, the type comparisons give
+//   c.num(b)             condition b as the value 1 or 0
 //   c.known(v, limit, n) n = v, a count. Native: always; symbolic: only a constant of at most
 //                        `limit` (else the call stays native)
 // and the free functions below (for V = double; compile/lower_generic.h has the symbolic
-// ones): sq, sqrt, abs, exp, sin, cos, atan, pow, add_nz, select, r_union.
+// ones): sq, sqrt, abs, exp, sin, cos, atan, pow, add_nz, select, r_union, r_union_hypot,
+// odd_integer (and floor, trunc, is_nan, is_finite in texture_math.h).
 // Comparisons give bool natively and a 0/1 register symbolically; `==` is exact.
 // add_nz is `a + b` where neither can be -0 (sums of squares, positive terms): the emitter
 // may then fold 0 + b to b, which `+` does not (0 + -0 is +0).
@@ -44,10 +50,16 @@ inline double select(bool cond, double t, double f) { return cond ? t : f; }
 // The R-union f1 + f2 + sqrt(f1^2 + f2^2) (Op::Union symbolically, which computes exactly so).
 inline double r_union(double a, double b) { return a + b + std::sqrt(a * a + b * b); }
 inline double r_inter(double a, double b) { return a + b - std::sqrt(a * a + b * b); }
+// f1 + f2 + hypot(f1, f2) (Op::UnionHypot): the R-union without overflow for huge f.
+inline double r_union_hypot(double a, double b) { return a + b + std::hypot(a, b); }
+// |fmod(n, 2)| == 1 for n an integer or inf or NaN (a sum of floors): every other course.
+// Symbolically |frac(n/2)| == 1/2 (n/2 is exact, and every n beyond 2^53 is even for both).
+inline bool odd_integer(double n) { return std::fabs(std::fmod(n, 2.0)) == 1; }
 
 // The native side of a definition: the kernel's Args and Status.
 struct NativeCtx {
   using V = double;
+  using B = bool;
   Arg* a;
   Status& s;
   int size(int i) const { return a[i].data != nullptr ? a[i].size : 0; }
@@ -67,6 +79,17 @@ struct NativeCtx {
   static void when(bool cond, int /*arg*/, B&& body) {
     if (cond) body();
   }
+  template <class Body>
+  static void unless(bool cond, int /*arg*/, Body&& body) {
+    if (!cond) body();
+  }
+  template <class T, class E>
+  static void branch(bool cond, int /*arg*/, T&& then, E&& otherwise) {
+    if (cond) then();
+    else otherwise();
+  }
+  static bool truth(bool b) { return b; }
+  static double num(bool b) { return b ? 1.0 : 0.0; }
   static bool known(double v, double /*limit*/, double& n) {
     n = v;
     return true;

@@ -4,85 +4,23 @@
 
 #include "lanes.h"
 #include "texture.h"
-#include "texture_math.h"
+#include "texture_colours.h"
 
 namespace hfx::lib::tex {
 namespace {
-
-// out = (1 - w) c1 + w c2, over the elements all three hold.
-void mix_into(Arg& out, const Arg& c1, const Arg& c2, double w) {
-  if (!out.data || !c1.data || !c2.data) return;
-  const int n = min_size(out, c1, c2);
-  for (int i = 0; i < n; ++i) out.data[i] = (1 - w) * c1.data[i] + w * c2.data[i];
-}
 
 // Row r of a table of rows of `dim` values, copied into out.
 void copy_row(Arg& out, const Arg& table, int dim, int r) {
   for (int i = 0; i < dim; ++i) out.data[i] = table.data[dim * r + i];
 }
 
-// Lerp and Cerp: t = (f - fmin)/(fmax - fmin); c1 below 0, c2 above 1, else mixed with
-// weight w(t). A zero-length interval is a step at fmin (t = 0 below it, 1 from it on).
-template <bool Smooth>
-double interpolate(Arg* a) {
-  Arg& out = a[0];
-  const Arg &c1 = a[1], &c2 = a[2];
-  const double f = a[3].value, fmin = a[4].value, fmax = a[5].value;
-  const double den = fmax - fmin;
-  const double t = den == 0 ? (f < fmin ? 0.0 : 1.0) : (f - fmin) / den;
-  if (t < 0) {
-    copy_into(out, c1);
-  } else if (t > 1) {
-    copy_into(out, c2);
-  } else {
-    mix_into(out, c1, c2, Smooth ? smooth01(t) : t);
-  }
-  return t;
-}
-
 }  // namespace
 
-// hfA_Union(f1, f2, out, c1, c2, mode): returns the R-union f1 | f2. Near or inside it
-// (union > -EPS) out takes c1 where only f1 holds the point, c2 where only f2 does, and where
-// both or neither do the combination `mode`: 0 c1, 1 c2, 2 c1 + c2, 3 min, 4 max
-// (componentwise), 5 c1 - c2 (hfx addition: Fig. 4's difference union). Elsewhere, or for
-// another mode, out is left as it is.
-double union_attr(Arg* a, Status&) {
-  const double f1 = a[0].value, f2 = a[1].value;
-  Arg& out = a[2];
-  const Arg &c1 = a[3], &c2 = a[4];
-  const double u = f1 + f2 + std::hypot(f1, f2);  // hypot: no overflow for huge f
-  if (!(u > -kEps) || !out.data) return u;
-  const bool in1 = f1 >= 0, in2 = f2 >= 0;
-  if (in1 && !in2) {
-    copy_into(out, c1);
-    return u;
-  }
-  if (in2 && !in1) {
-    copy_into(out, c2);
-    return u;
-  }
-  const double m = a[5].value;
-  if (!(std::fabs(m) < 1e6)) return u;
-  const long mode = std::lround(m);
-  if (mode == 0) {
-    copy_into(out, c1);
-  } else if (mode == 1) {
-    copy_into(out, c2);
-  } else if (mode >= 2 && mode <= 5 && c1.data && c2.data) {
-    const int n = min_size(out, c1, c2);
-    for (int i = 0; i < n; ++i) {
-      const double p = c1.data[i], q = c2.data[i];
-      out.data[i] = mode == 2 ? p + q : mode == 3 ? fmin_ab(p, q) : mode == 4 ? fmax_ab(p, q) : p - q;
-    }
-  }
-  return u;
-}
-
-double lerp(Arg* a, Status&) { return interpolate<false>(a); }
-
+// Written once over the value type in texture_colours.h (the compiler expands the same text).
+double union_attr(Arg* a, Status& s) { return gen::native<gen::union_attr>(a, s); }
+double lerp(Arg* a, Status& s) { return gen::native<gen::interpolate<false>>(a, s); }
 // The original registered hfA_Cerp to hfA_Lerp's code; here it is the smoothstep weight.
-double cerp(Arg* a, Status&) { return interpolate<true>(a); }
+double cerp(Arg* a, Status& s) { return gen::native<gen::interpolate<true>>(a, s); }
 
 // hfA_Spline(out, knots, v, vmin, vmax): Catmull-Rom spline through the knot rows (each of
 // size(out) values, at least 4 rows); v in [vmin, vmax] runs from knot 2 to knot n-1 (the

@@ -5,6 +5,7 @@
 
 #include "lanes.h"
 #include "texture.h"
+#include "texture_colours.h"
 
 namespace hfx::lib::tex {
 namespace {
@@ -43,14 +44,8 @@ void emit(Arg& out, double v0, double v1, double v2) {
 
 }  // namespace
 
-// hfA_SetColor(f, s, r, g, b): where f >= 0, s[1..3] = r, g, b (as many as s holds).
-double set_color(Arg* a, Status&) {
-  Arg& s = a[1];
-  if (!(a[0].value >= 0) || !s.data) return 1;
-  const double c[3] = {a[2].value, a[3].value, a[4].value};
-  for (int i = 0; i < 3 && i < s.size; ++i) s.data[i] = c[i];
-  return 1;
-}
+// hfA_SetColor: written once over the value type in texture_colours.h.
+double set_color(Arg* a, Status& s) { return gen::native<gen::set_color>(a, s); }
 
 // hfA_SetAttributes(f, s, s1): where f >= 0, s = s1 (over the shorter of the two).
 double set_attributes(Arg* a, Status&) {
