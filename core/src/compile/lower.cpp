@@ -12,6 +12,7 @@
 #include "library/frep_table.h"
 #include "library/frep_transforms.h"
 #include "library/texture_colours.h"
+#include "library/texture_tables.h"
 #include "lower_generic.h"
 
 namespace hfx {
@@ -37,9 +38,8 @@ constexpr Lowering kGenerated[] = {
 #undef HFX_EXPAND_NONE
 
 // The other expansions, by canonical name (lib::Function::name): the texturing functions of
-// library/texture_math.h and texture_colours.h, from their one definition; and those written
-// apart from their kernels: hfBlock (lower_primitives.cpp), the lookup tables and the spline
-// (lower_tables.cpp). Absent: no expansion (iterative, table-driven or too large:
+// library/texture_math.h, texture_colours.h and texture_tables.h, from their one definition; and those written
+// apart from their kernels: hfBlock (lower_primitives.cpp) and hfA_Spline (lower_tables.cpp). Absent: no expansion (iterative, table-driven or too large:
 // hfDEllipsoid, the SARDF quartics, hfBezierVolume, hfConvArc/Triangle/Mesh, and the
 // texturing functions built on Perlin's tables or colour spaces: hfA_Circles, Crackles,
 // NoiseP, Turbulence, the colour conversions, Mix, BlendUnion; in a model colour space other
@@ -52,8 +52,6 @@ constexpr Entry kLowerings[] = {
     HFX_TEXTURE_GENERIC(HFX_EXPAND_TEXTURE)
     HFX_TEXTURE_GENERIC_OUT(HFX_EXPAND_TEXTURE_OUT)
     {"hfBlock", lower_block},
-    {"hfA_LookUpTable", lower_a_look_up_table},
-    {"hfA_SmoothLookUpTable", lower_a_smooth_look_up_table},
     {"hfA_Spline", lower_a_spline},
 };
 

@@ -123,6 +123,24 @@ struct SymCtx {
     for (size_t k = 0; k < elements.size(); ++k)
       if (taken[k] != elements[k]) elements[k] = o.select(cond.r, taken[k], elements[k]);
   }
+  template <class Cond, class T, class E>
+  void first(int n, int arg, Cond&& cond, T&& then, E&& otherwise) {
+    auto& elements = a[arg].elements;
+    const std::vector<int> start = elements;
+    otherwise();
+    for (int j = n - 1; j >= 0; --j) {
+      const std::vector<int> later = elements;
+      elements = start;
+      then(j);
+      const Sym holds = cond(j);
+      for (size_t k = 0; k < elements.size(); ++k)
+        elements[k] = elements[k] != later[k] ? o.select(holds.r, elements[k], later[k]) : later[k];
+    }
+  }
+  bool expandable(bool small) {
+    if (!small) o.failed = true;
+    return small;
+  }
   Sym truth(bool b) { return k(b ? 1 : 0); }
   static Sym num(Sym b) { return b; }
   bool known(Sym v, double limit, double& n) {

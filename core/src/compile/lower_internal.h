@@ -100,8 +100,6 @@ using Lowering = bool (*)(Ops& o, Args& args, int& result);
 
 // The expansions written apart from their kernels (lower_primitives.cpp, lower_tables.cpp).
 bool lower_block(Ops&, Args&, int&);
-bool lower_a_look_up_table(Ops&, Args&, int&);
-bool lower_a_smooth_look_up_table(Ops&, Args&, int&);
 bool lower_a_spline(Ops&, Args&, int&);
 
 }  // namespace hfx::lowering

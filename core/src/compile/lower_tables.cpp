@@ -1,7 +1,7 @@
-// Expansions of the table-driven texturing kernels of texture_blend.cpp: hfA_LookUpTable,
-// hfA_SmoothLookUpTable and hfA_Spline. Array sizes are known when compiling, so the
-// sentinel cases are decided here; the row (or span) a point takes may vary per point, so
-// each candidate's value is computed and a chain of selects picks the kernel's choice
+// The expansion of hfA_Spline (texture_blend.cpp), written apart from its kernel (the lookup
+// tables come from their one definition in library/texture_tables.h). Array sizes are known
+// when compiling, so the sentinel cases are decided here; the span a point takes may vary per
+// point, so each candidate's value is computed and a chain of selects picks the kernel's choice
 // (exact at every point; an interval pass keeps the hull of the candidates it cannot rule
 // out, and pruning drops the rest). Tables with more candidates than the limits below stay
 // native calls.
@@ -10,11 +10,9 @@
 namespace hfx::lowering {
 namespace {
 
-// Most intervals (entries - 1) or spans (knot rows - 3) expanded, and most candidate
-// elements (candidates x size(out)): a lookup costs ~4 ops per interval plus 1-4 per element
-// and candidate, a spline span ~7 ops per element with constant knots, ~24 with varying ones.
+// Most spans (knot rows - 3) expanded, and most candidate elements (spans x size(out)): a
+// spline span costs ~7 ops per element with constant knots, ~24 with varying ones.
 constexpr int kMaxCandidates = 64;
-constexpr int kMaxTableElements = 192;
 constexpr int kMaxSplineElements = 64;
 
 int add(Ops& o, int a, int b) { return o.op(Op::Add, a, b); }  // IEEE a + b (never folded)
@@ -24,80 +22,10 @@ int add(Ops& o, int a, int b) { return o.op(Op::Add, a, b); }  // IEEE a + b (ne
 // non-degenerate interval, so pruning keeps the NaN case, which here is a value, not an error.
 int is_number(Ops& o, int v) { return o.le(v, v); }
 
-// The arguments (t, out, colors, entries) of both lookup tables, as read_table sees them.
-struct Table {
-  int t;
-  std::vector<int>& out;
-  const std::vector<int>& colors;
-  const std::vector<int>& entries;
-  int dim, rows, n;
-  int row(int i) const { return i < rows ? i : rows - 1; }
-  int color(int r, int k) const { return colors[dim * r + k]; }
-};
-
-Table read_table(Args& a) {
-  const int dim = static_cast<int>(a[1].elements.size());
-  const int rows = dim > 0 ? static_cast<int>(a[2].elements.size()) / dim : 0;
-  return {a[0].value, a[1].elements, a[2].elements, a[3].elements, dim, rows, static_cast<int>(a[3].elements.size())};
-}
-
-// kSentinel with out left alone (read_table's unusable arrays).
+// kSentinel with out left alone (unusable arrays).
 bool sentinel(Ops& o, std::vector<int>& out, int& result) { return tex_done(o, o.c(lib::kSentinel), &out, result); }
 
-// find_interval: entries[i] <= t < entries[i+1].
-int in_interval(Ops& o, const Table& tab, int i) {
-  return o.and_(o.le(tab.entries[i], tab.t), o.lt(tab.t, tab.entries[i + 1]));
-}
-
-// The lookup tables' end: out[k] = value[k] unless t is NaN (out left alone); returns 1.
-bool table_done(Ops& o, Table& tab, const std::vector<int>& value, int& result) {
-  const int ok = is_number(o, tab.t);
-  for (int k = 0; k < tab.dim; ++k) tab.out[k] = o.select(ok, value[k], tab.out[k]);
-  return tex_done(o, o.c(1), &tab.out, result);
-}
-
-bool too_large(const Table& tab) {
-  const int intervals = tab.n - 1;
-  return intervals > kMaxCandidates || intervals * tab.dim > kMaxTableElements;
-}
-
 }  // namespace
-
-// hfA_LookUpTable(t, out, colors, entries): row(i) for the first i with e[i] <= t < e[i+1],
-// else row(n - 1). Selects from the last interval to the first, so the earliest wins.
-bool lower_a_look_up_table(Ops& o, Args& a, int& result) {
-  Table tab = read_table(a);
-  if (tab.dim <= 0 || tab.n <= 0 || tab.rows <= 0) return sentinel(o, tab.out, result);
-  if (too_large(tab)) return false;
-  std::vector<int> value(tab.dim);
-  for (int k = 0; k < tab.dim; ++k) value[k] = tab.color(tab.row(tab.n - 1), k);
-  for (int i = tab.n - 2; i >= 0; --i) {
-    const int in = in_interval(o, tab, i);
-    for (int k = 0; k < tab.dim; ++k) value[k] = o.select(in, tab.color(tab.row(i), k), value[k]);
-  }
-  return table_done(o, tab, value, result);
-}
-
-// hfA_SmoothLookUpTable: in interval i, (1 - w) row(i) + w row(i + 1) with
-// w = (t - e[i]) / (e[i+1] - e[i]); outside every interval row(n - 1), as the lookup.
-bool lower_a_smooth_look_up_table(Ops& o, Args& a, int& result) {
-  Table tab = read_table(a);
-  if (tab.dim <= 0 || tab.n <= 0 || tab.rows <= 0) return sentinel(o, tab.out, result);
-  if (too_large(tab)) return false;
-  const int one = o.c(1);
-  std::vector<int> value(tab.dim);
-  for (int k = 0; k < tab.dim; ++k) value[k] = tab.color(tab.row(tab.n - 1), k);
-  for (int i = tab.n - 2; i >= 0; --i) {
-    const int in = in_interval(o, tab, i);
-    const int e0 = tab.entries[i], e1 = tab.entries[i + 1];
-    const int w = o.div(o.sub(tab.t, e0), o.sub(e1, e0));
-    const int w1 = o.sub(one, w);
-    const int r0 = tab.row(i), r1 = tab.row(i + 1);
-    for (int k = 0; k < tab.dim; ++k)
-      value[k] = o.select(in, add(o, o.mul(w1, tab.color(r0, k)), o.mul(w, tab.color(r1, k))), value[k]);
-  }
-  return table_done(o, tab, value, result);
-}
 
 // hfA_Spline(out, knots, v, vmin, vmax): knot row 0 below vmin, the last above vmax, out
 // left alone for NaN v, else the Catmull-Rom segment span = min(floor(xs), nk - 4) (0 for a

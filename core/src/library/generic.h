@@ -20,6 +20,11 @@
 //   c.unless(cond, i, body)  the same where cond does not hold
 //   c.branch(cond, i, then, otherwise)  then() where cond holds, else otherwise(), both
 //                        changing only elements of 'w' argument i
+//   c.first(n, i, cond, then, otherwise)  then(j) for the first j < n where cond(j) holds,
+//                        else otherwise(), changing only elements of 'w' argument i: a loop
+//                        natively, a chain of selects from the last candidate symbolically
+//   c.expandable(small)  false leaves the call native when expanding (too many candidates);
+//                        natively always true
 //   c.truth(b)           the condition b (a C++ bool) as C::B, the type comparisons give
 //   c.num(b)             condition b as the value 1 or 0
 //   c.known(v, limit, n) n = v, a count. Native: always; symbolic: only a constant of at most
@@ -88,6 +93,13 @@ struct NativeCtx {
     if (cond) then();
     else otherwise();
   }
+  template <class Cond, class T, class E>
+  static void first(int n, int /*arg*/, Cond&& cond, T&& then, E&& otherwise) {
+    for (int j = 0; j < n; ++j)
+      if (cond(j)) return then(j);
+    otherwise();
+  }
+  static bool expandable(bool /*small*/) { return true; }
   static bool truth(bool b) { return b; }
   static double num(bool b) { return b ? 1.0 : 0.0; }
   static bool known(double v, double /*limit*/, double& n) {

@@ -4,7 +4,7 @@
 
 #include "lanes.h"
 #include "texture.h"
-#include "texture_colours.h"
+#include "texture_tables.h"
 
 namespace hfx::lib::tex {
 namespace {
@@ -60,58 +60,9 @@ double spline(Arg* a, Status&) {
   return 1;
 }
 
-// The arguments (t, out, colors, entries) both lookup tables take: colors in rows of
-// size(out), and the interval entries[i] <= t < entries[i+1] that holds t (-1: none).
-struct Table {
-  double t = 0;
-  Arg* out = nullptr;
-  const Arg* colors = nullptr;
-  const Arg* entries = nullptr;
-  int dim = 0, rows = 0, interval = -1;
-  int row(int i) const { return i < rows ? i : rows - 1; }  // colors may hold fewer rows
-};
-
-// kSentinel for unusable arrays, 1 when t is NaN (out is left alone), else 0 with `tab` set.
-double read_table(Arg* a, Table& tab) {
-  tab.t = a[0].value;
-  tab.out = &a[1];
-  tab.colors = &a[2];
-  tab.entries = &a[3];
-  tab.dim = tab.out->size;
-  if (!tab.out->data || !tab.colors->data || !tab.entries->data || tab.dim <= 0 || tab.entries->size <= 0)
-    return kSentinel;
-  tab.rows = tab.colors->size / tab.dim;
-  if (tab.rows <= 0) return kSentinel;
-  if (!(tab.t == tab.t)) return 1;
-  tab.interval = find_interval(*tab.entries, tab.t);
-  return 0;
-}
-
-// hfA_LookUpTable(t, out, colors, entries): row i of colors (rows of size(out)) for
-// entries[i] <= t < entries[i+1]; outside every such interval (below the first entry too)
-// the last row, row n of n entries (or the last row colors holds, if fewer).
-double look_up_table(Arg* a, Status&) {
-  Table tab;
-  if (double r = read_table(a, tab)) return r;
-  const int i = tab.interval < 0 ? tab.entries->size - 1 : tab.interval;
-  copy_row(*tab.out, *tab.colors, tab.dim, tab.row(i));
-  return 1;
-}
-
-// hfA_SmoothLookUpTable: as hfA_LookUpTable, but for entries[i] <= t < entries[i+1] out is
-// the linear mix of rows i and i+1 by (t - entries[i])/(entries[i+1] - entries[i]).
-double smooth_look_up_table(Arg* a, Status& status) {
-  Table tab;
-  if (double r = read_table(a, tab)) return r;
-  const int i = tab.interval;
-  if (i < 0) return look_up_table(a, status);  // outside every interval: the same row
-  const int r0 = tab.row(i), r1 = tab.row(i + 1);
-  const double* e = tab.entries->data;
-  const double w = (tab.t - e[i]) / (e[i + 1] - e[i]);  // > 0: e[i] <= t < e[i+1]
-  const double* c = tab.colors->data;
-  for (int k = 0; k < tab.dim; ++k) tab.out->data[k] = (1 - w) * c[tab.dim * r0 + k] + w * c[tab.dim * r1 + k];
-  return 1;
-}
+// Written once over the value type in texture_tables.h.
+double look_up_table(Arg* a, Status& s) { return gen::native<gen::look_up_table>(a, s); }
+double smooth_look_up_table(Arg* a, Status& s) { return gen::native<gen::smooth_look_up_table>(a, s); }
 
 // hfA_Gradient: written once over the value type in texture_math.h.
 double gradient(Arg* a, Status& s) { return gen::native<gen::gradient>(a, s); }

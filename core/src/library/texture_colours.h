@@ -17,7 +17,9 @@
   X("hfA_Cerp", interpolate<true>, 0)       \
   X("hfA_Union", union_attr, 2)             \
   X("hfA_CheckerBoard", checker_board, 3)   \
-  X("hfA_Wall", wall, 3)
+  X("hfA_Wall", wall, 3)                    \
+  X("hfA_LookUpTable", look_up_table, 1)    \
+  X("hfA_SmoothLookUpTable", smooth_look_up_table, 1)
 
 namespace hfx::lib::gen {
 
