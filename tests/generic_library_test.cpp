@@ -13,7 +13,7 @@
 #include "hfx/compile.h"
 #include "hfx/library.h"
 #include "library/frep_table.h"
-#include "library/texture_colours.h"
+#include "library/texture_tables.h"
 #include "test_util.h"
 
 using namespace hfx;

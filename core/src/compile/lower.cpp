@@ -38,21 +38,20 @@ constexpr Lowering kGenerated[] = {
 #undef HFX_EXPAND_NONE
 
 // The other expansions, by canonical name (lib::Function::name): the texturing functions of
-// library/texture_math.h, texture_colours.h and texture_tables.h, from their one definition; and those written
-// apart from their kernels: hfBlock (lower_primitives.cpp) and hfA_Spline (lower_tables.cpp). Absent: no expansion (iterative, table-driven or too large:
-// hfDEllipsoid, the SARDF quartics, hfBezierVolume, hfConvArc/Triangle/Mesh, and the
-// texturing functions built on Perlin's tables or colour spaces: hfA_Circles, Crackles,
-// NoiseP, Turbulence, the colour conversions, Mix, BlendUnion; in a model colour space other
-// than sRGB the Lab / OkLab ones are expanded by lower_colorspace.cpp). The lookup tables and
-// hfA_Spline are expanded up to a size (lower_tables.cpp) and stay native beyond it; hfA_Union
-// is expanded for a constant mode.
+// library/texture_math.h, texture_colours.h and texture_tables.h, from their one definition,
+// and hfBlock, written apart from its kernel (lower_primitives.cpp). Absent: no expansion
+// (iterative, table-driven or too large: hfDEllipsoid, the SARDF quartics, hfBezierVolume,
+// hfConvArc/Triangle/Mesh, and the texturing functions built on Perlin's tables or colour
+// spaces: hfA_Circles, Crackles, NoiseP, Turbulence, the colour conversions, Mix, BlendUnion;
+// in a model colour space other than sRGB the Lab / OkLab ones are expanded by
+// lower_colorspace.cpp). The lookup tables and hfA_Spline are expanded up to a size
+// (texture_tables.h) and stay native beyond it; hfA_Union is expanded for a constant mode.
 #define HFX_EXPAND_TEXTURE(name, def) {name, &expand_tex<gen::def>},
 #define HFX_EXPAND_TEXTURE_OUT(name, def, w) {name, &expand_tex_out<gen::def, w>},
 constexpr Entry kLowerings[] = {
     HFX_TEXTURE_GENERIC(HFX_EXPAND_TEXTURE)
     HFX_TEXTURE_GENERIC_OUT(HFX_EXPAND_TEXTURE_OUT)
     {"hfBlock", lower_block},
-    {"hfA_Spline", lower_a_spline},
 };
 
 #undef HFX_EXPAND_TEXTURE

@@ -137,6 +137,20 @@ struct SymCtx {
         elements[k] = elements[k] != later[k] ? o.select(holds.r, elements[k], later[k]) : later[k];
     }
   }
+  template <class Body>
+  void span(Sym x, int n, int arg, Body&& body) {
+    auto& elements = a[arg].elements;
+    const std::vector<int> start = elements;
+    for (int j = 0; j < n; ++j) {
+      const std::vector<int> lower = elements;
+      elements = start;
+      body(j, x - k(j));  // span 0 keeps a +0, as the kernel's int: x - 0 is x
+      if (j == 0) continue;
+      const int take = o.ge(x.r, o.c(j));
+      for (size_t e = 0; e < elements.size(); ++e)
+        elements[e] = elements[e] != lower[e] ? o.select(take, elements[e], lower[e]) : lower[e];
+    }
+  }
   bool expandable(bool small) {
     if (!small) o.failed = true;
     return small;

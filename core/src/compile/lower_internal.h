@@ -98,8 +98,7 @@ using Args = std::vector<LoweredArg>;
 // One expansion: fills `result` (F) or the 'w' elements; false leaves the call native.
 using Lowering = bool (*)(Ops& o, Args& args, int& result);
 
-// The expansions written apart from their kernels (lower_primitives.cpp, lower_tables.cpp).
+// The expansion written apart from its kernel (lower_primitives.cpp).
 bool lower_block(Ops&, Args&, int&);
-bool lower_a_spline(Ops&, Args&, int&);
 
 }  // namespace hfx::lowering

@@ -23,6 +23,10 @@
 //   c.first(n, i, cond, then, otherwise)  then(j) for the first j < n where cond(j) holds,
 //                        else otherwise(), changing only elements of 'w' argument i: a loop
 //                        natively, a chain of selects from the last candidate symbolically
+//   c.span(x, n, i, body) body(j, x - j) for the span j = floor(x) clamped to [0, n - 1]
+//                        (0 for NaN), changing only elements of 'w' argument i: computed
+//                        natively, a chain of selects on x >= j symbolically (the largest
+//                        such j, the same span)
 //   c.expandable(small)  false leaves the call native when expanding (too many candidates);
 //                        natively always true
 //   c.truth(b)           the condition b (a C++ bool) as C::B, the type comparisons give
@@ -98,6 +102,13 @@ struct NativeCtx {
     for (int j = 0; j < n; ++j)
       if (cond(j)) return then(j);
     otherwise();
+  }
+  template <class Body>
+  static void span(double x, int n, int /*arg*/, Body&& body) {
+    int j = static_cast<int>(std::floor(x));
+    if (j > n - 1) j = n - 1;
+    if (j < 0) j = 0;
+    body(j, x - j);
   }
   static bool expandable(bool /*small*/) { return true; }
   static bool truth(bool b) { return b; }

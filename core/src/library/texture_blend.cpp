@@ -7,14 +7,6 @@
 #include "texture_tables.h"
 
 namespace hfx::lib::tex {
-namespace {
-
-// Row r of a table of rows of `dim` values, copied into out.
-void copy_row(Arg& out, const Arg& table, int dim, int r) {
-  for (int i = 0; i < dim; ++i) out.data[i] = table.data[dim * r + i];
-}
-
-}  // namespace
 
 // Written once over the value type in texture_colours.h (the compiler expands the same text).
 double union_attr(Arg* a, Status& s) { return gen::native<gen::union_attr>(a, s); }
@@ -22,47 +14,10 @@ double lerp(Arg* a, Status& s) { return gen::native<gen::interpolate<false>>(a, 
 // The original registered hfA_Cerp to hfA_Lerp's code; here it is the smoothstep weight.
 double cerp(Arg* a, Status& s) { return gen::native<gen::interpolate<true>>(a, s); }
 
-// hfA_Spline(out, knots, v, vmin, vmax): Catmull-Rom spline through the knot rows (each of
-// size(out) values, at least 4 rows); v in [vmin, vmax] runs from knot 2 to knot n-1 (the
-// first and last rows steer the ends); below vmin out = knot 1, above vmax out = knot n.
-double spline(Arg* a, Status&) {
-  Arg& out = a[0];
-  const Arg& knots = a[1];
-  const double v = a[2].value, vmin = a[3].value, vmax = a[4].value;
-  const int dim = out.size;
-  if (!out.data || !knots.data || dim <= 0) return kSentinel;
-  const int nk = knots.size / dim;
-  if (nk < 4) return kSentinel;
-  if (v < vmin) {
-    copy_row(out, knots, dim, 0);
-    return 1;
-  }
-  if (v > vmax) {
-    copy_row(out, knots, dim, nk - 1);
-    return 1;
-  }
-  if (!(v == v)) return 1;  // NaN: leave out as it is
-  const double den = vmax - vmin;
-  const double t = den > 0 ? (v - vmin) / den : 0.0;
-  const double xs = t * (nk - 3);
-  int span = static_cast<int>(std::floor(xs));
-  if (span > nk - 4) span = nk - 4;
-  if (span < 0) span = 0;
-  const double u = xs - span;
-  for (int i = 0; i < dim; ++i) {
-    const double k0 = knots.data[dim * span + i], k1 = knots.data[dim * (span + 1) + i];
-    const double k2 = knots.data[dim * (span + 2) + i], k3 = knots.data[dim * (span + 3) + i];
-    const double c3 = -0.5 * k0 + 1.5 * k1 - 1.5 * k2 + 0.5 * k3;
-    const double c2 = k0 - 2.5 * k1 + 2.0 * k2 - 0.5 * k3;
-    const double c1 = -0.5 * k0 + 0.5 * k2;
-    out.data[i] = ((c3 * u + c2) * u + c1) * u + k1;
-  }
-  return 1;
-}
-
 // Written once over the value type in texture_tables.h.
 double look_up_table(Arg* a, Status& s) { return gen::native<gen::look_up_table>(a, s); }
 double smooth_look_up_table(Arg* a, Status& s) { return gen::native<gen::smooth_look_up_table>(a, s); }
+double spline(Arg* a, Status& s) { return gen::native<gen::spline>(a, s); }
 
 // hfA_Gradient: written once over the value type in texture_math.h.
 double gradient(Arg* a, Status& s) { return gen::native<gen::gradient>(a, s); }

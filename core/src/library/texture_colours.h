@@ -19,7 +19,8 @@
   X("hfA_CheckerBoard", checker_board, 3)   \
   X("hfA_Wall", wall, 3)                    \
   X("hfA_LookUpTable", look_up_table, 1)    \
-  X("hfA_SmoothLookUpTable", smooth_look_up_table, 1)
+  X("hfA_SmoothLookUpTable", smooth_look_up_table, 1) \
+  X("hfA_Spline", spline, 0)
 
 namespace hfx::lib::gen {
 
