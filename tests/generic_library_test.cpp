@@ -13,7 +13,7 @@
 #include "hfx/compile.h"
 #include "hfx/library.h"
 #include "library/frep_table.h"
-#include "library/texture_tables.h"
+#include "library/texture_table.h"
 #include "test_util.h"
 
 using namespace hfx;
@@ -21,18 +21,17 @@ using namespace hfx::test;
 
 namespace {
 
-// The functions written once over the value type: the GENERIC rows of the FRep table and
-// the texturing functions of texture_math.h.
+// The functions written once over the value type: the GENERIC rows of the tables.
 #define HFX_NAME(name, params, signature, summary, def) name,
-#define HFX_SKIP(name, params, signature, summary, kernel)
-#define HFX_TEXTURE_NAME(name, def) name,
-#define HFX_TEXTURE_OUT_NAME(name, def, w) name,
-const char* const kGeneric[] = {HFX_FREP_FUNCTIONS(HFX_NAME, HFX_NAME, HFX_SKIP, HFX_SKIP)
-                                    HFX_TEXTURE_GENERIC(HFX_TEXTURE_NAME) HFX_TEXTURE_GENERIC_OUT(HFX_TEXTURE_OUT_NAME)};
-#undef HFX_TEXTURE_NAME
-#undef HFX_TEXTURE_OUT_NAME
+#define HFX_SKIP(name, params, signature, summary, kernel, interval)
+#define HFX_TEXTURE_NAME(name, params, signature, summary, def, interval, lanes) name,
+#define HFX_TEXTURE_SKIP(name, params, signature, summary, kernel, interval, lanes, choices)
+const char* const kGeneric[] = {HFX_FREP_FUNCTIONS(HFX_NAME, HFX_NAME, HFX_SKIP)
+                                    HFX_TEXTURE_FUNCTIONS(HFX_TEXTURE_NAME, HFX_TEXTURE_SKIP)};
 #undef HFX_NAME
 #undef HFX_SKIP
+#undef HFX_TEXTURE_NAME
+#undef HFX_TEXTURE_SKIP
 
 int calls_of(const Tape& t, int fn) {
   int n = 0;

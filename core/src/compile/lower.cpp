@@ -12,6 +12,7 @@
 #include "library/frep_table.h"
 #include "library/frep_transforms.h"
 #include "library/texture_colours.h"
+#include "library/texture_table.h"
 #include "library/texture_tables.h"
 #include "lower_generic.h"
 
@@ -26,36 +27,35 @@ struct Entry {
   Lowering lower;
 };
 
-// The expansions of the GENERIC rows of library/frep_table.h: their definitions
-// instantiated with SymCtx, in the table's order (lib::functions() begins with these rows).
+// The expansions of the GENERIC rows of library/frep_table.h and texture_table.h: their
+// definitions instantiated with SymCtx, in the order of lib::functions() (the FRep rows,
+// then the texturing rows).
 #define HFX_EXPAND_GENERIC(name, params, signature, summary, def) &expand<gen::def>,
 #define HFX_EXPAND_GENERIC_MAP(name, params, signature, summary, def) &expand_map<gen::def>,
-#define HFX_EXPAND_NONE(name, params, signature, summary, kernel) nullptr,
+#define HFX_EXPAND_NONE(name, params, signature, summary, kernel, interval) nullptr,
+#define HFX_EXPAND_NONE_TEXTURE(name, params, signature, summary, kernel, interval, lanes, choices) nullptr,
+#define HFX_EXPAND_TEXTURE(name, params, signature, summary, def, interval, lanes) \
+  &expand_tex<gen::def, lib::texture_params::out_index(lib::texture_params::params)>,
 constexpr Lowering kGenerated[] = {
-    HFX_FREP_FUNCTIONS(HFX_EXPAND_GENERIC, HFX_EXPAND_GENERIC_MAP, HFX_EXPAND_NONE, HFX_EXPAND_NONE)};
+    HFX_FREP_FUNCTIONS(HFX_EXPAND_GENERIC, HFX_EXPAND_GENERIC_MAP, HFX_EXPAND_NONE)
+        HFX_TEXTURE_FUNCTIONS(HFX_EXPAND_TEXTURE, HFX_EXPAND_NONE_TEXTURE)};
 #undef HFX_EXPAND_GENERIC
 #undef HFX_EXPAND_GENERIC_MAP
 #undef HFX_EXPAND_NONE
+#undef HFX_EXPAND_TEXTURE
+#undef HFX_EXPAND_NONE_TEXTURE
 
-// The other expansions, by canonical name (lib::Function::name): the texturing functions of
-// library/texture_math.h, texture_colours.h and texture_tables.h, from their one definition,
-// and hfBlock, written apart from its kernel (lower_primitives.cpp). Absent: no expansion
-// (iterative, table-driven or too large: hfDEllipsoid, the SARDF quartics, hfBezierVolume,
-// hfConvArc/Triangle/Mesh, and the texturing functions built on Perlin's tables or colour
-// spaces: hfA_Circles, Crackles, NoiseP, Turbulence, the colour conversions, Mix, BlendUnion;
-// in a model colour space other than sRGB the Lab / OkLab ones are expanded by
-// lower_colorspace.cpp). The lookup tables and hfA_Spline are expanded up to a size
-// (texture_tables.h) and stay native beyond it; hfA_Union is expanded for a constant mode.
-#define HFX_EXPAND_TEXTURE(name, def) {name, &expand_tex<gen::def>},
-#define HFX_EXPAND_TEXTURE_OUT(name, def, w) {name, &expand_tex_out<gen::def, w>},
+// hfBlock's expansion, written apart from its kernel (lower_primitives.cpp), by canonical
+// name. The other functions have none (iterative, table-driven or too large: hfDEllipsoid,
+// the SARDF quartics, hfBezierVolume, hfConvArc/Triangle/Mesh, and the texturing functions
+// built on Perlin's tables or colour spaces: hfA_Circles, Crackles, NoiseP, Turbulence, the
+// colour conversions, Mix, BlendUnion; in a model colour space other than sRGB the Lab /
+// OkLab ones are expanded by lower_colorspace.cpp). The lookup tables and hfA_Spline are
+// expanded up to a size (texture_tables.h) and stay native beyond it; hfA_Union is expanded
+// for a constant mode.
 constexpr Entry kLowerings[] = {
-    HFX_TEXTURE_GENERIC(HFX_EXPAND_TEXTURE)
-    HFX_TEXTURE_GENERIC_OUT(HFX_EXPAND_TEXTURE_OUT)
     {"hfBlock", lower_block},
 };
-
-#undef HFX_EXPAND_TEXTURE
-#undef HFX_EXPAND_TEXTURE_OUT
 
 }  // namespace
 

@@ -174,26 +174,16 @@ bool expand(Ops& o, Args& a, int& result) {
   return true;
 }
 
-// The same for a texturing function without 'w' arrays (guarded<> of texture_table.cpp):
-// the value's check stays while the value is live (tex_done).
-template <Sym (*F)(SymCtx&)>
+// The same for a texturing function (guarded<> of texture_table.cpp) whose 'w' array, if it
+// has one, is argument W (-1: none): the value's check stays while the value is live, the
+// elements' while one of them is (tex_done).
+template <Sym (*F)(SymCtx&), int W>
 bool expand_tex(Ops& o, Args& a, int& result) {
   SymCtx c{o, a, {}};
   const int value = F(c).r;
   c.emit_checks();
   if (o.failed) return true;
-  return tex_done(o, value, nullptr, result);
-}
-
-// The same for a texturing function with a 'w' array, argument W: the checks of its
-// elements stay while one of them is live.
-template <Sym (*F)(SymCtx&), int W>
-bool expand_tex_out(Ops& o, Args& a, int& result) {
-  SymCtx c{o, a, {}};
-  const int value = F(c).r;
-  c.emit_checks();
-  if (o.failed) return true;
-  return tex_done(o, value, &a[W].elements, result);
+  return tex_done(o, value, W >= 0 ? &a[W].elements : nullptr, result);
 }
 
 // The same for a space mapping (guarded_map): where F returns 1, the mapped point (the first

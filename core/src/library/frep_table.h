@@ -4,15 +4,18 @@
 //   GENERIC(..., def)      written once over the value type (frep_primitives.h,
 //                          frep_transforms.h): the native kernel is gen::def<NativeCtx>, the
 //                          compiler's expansion gen::def<SymCtx> (compile/lower.cpp)
-//   NATIVE(..., kernel)    a native kernel of kernels.h only
-// and *_MAP for the space mappings, which modify their first argument and return 1.
-// library_table.cpp makes lib::functions() from it and compile/lower.cpp the expansions, in
-// the same order. Names, argument order and semantics follow the original interpreter's
+//   GENERIC_MAP(..., def)  the same for a space mapping, which modifies its first argument
+//                          and returns 1
+//   NATIVE(..., kernel, interval)  a native kernel of kernels.h only, and its interval form
+//                          (interval_frep.cpp; nullptr: the expansion gives the intervals)
+// library_table.cpp makes the first rows of lib::functions() from it and compile/lower.cpp
+// the expansions, in the same order; the batched evaluator runs these kernels lane by lane
+// (the expansions are what it evaluates, as ops). Names, argument order and semantics follow the original interpreter's
 // registration table (int_global.c).
 #pragma once
 
 // clang-format off
-#define HFX_FREP_FUNCTIONS(GENERIC, GENERIC_MAP, NATIVE, NATIVE_MAP) \
+#define HFX_FREP_FUNCTIONS(GENERIC, GENERIC_MAP, NATIVE) \
   /* --- primitives */ \
   GENERIC("hfSphere", "aar", "hfSphere(x[3], center[3], R)", "sphere: R^2 - |x - center|^2", sphere) \
   GENERIC("hfEllipsoid", "aarrr", "hfEllipsoid(x[3], center[3], a, b, c)", "ellipsoid with semi-axes a, b, c", ellipsoid) \
@@ -25,7 +28,7 @@
   GENERIC("hfTorusX", "aarr", "hfTorusX(x[3], center[3], R, r0)", "torus about the X axis, radii R (revolution) and r0 (disk)", torus<0>) \
   GENERIC("hfTorusY", "aarr", "hfTorusY(x[3], center[3], R, r0)", "torus about the Y axis, radii R (revolution) and r0 (disk)", torus<1>) \
   GENERIC("hfTorusZ", "aarr", "hfTorusZ(x[3], center[3], R, r0)", "torus about the Z axis, radii R (revolution) and r0 (disk)", torus<2>) \
-  NATIVE("hfBlock", "aarrr", "hfBlock(x[3], vertex[3], dx, dy, dz)", "box with minimum corner vertex and edge lengths dx, dy, dz", block) \
+  NATIVE("hfBlock", "aarrr", "hfBlock(x[3], vertex[3], dx, dy, dz)", "box with minimum corner vertex and edge lengths dx, dy, dz", block, nullptr) \
   GENERIC("hfConeX", "aar", "hfConeX(x[3], center[3], R)", "infinite double cone along X with slope R", cone<0>) \
   GENERIC("hfConeY", "aar", "hfConeY(x[3], center[3], R)", "infinite double cone along Y with slope R", cone<1>) \
   GENERIC("hfConeZ", "aar", "hfConeZ(x[3], center[3], R)", "infinite double cone along Z with slope R", cone<2>) \
@@ -39,18 +42,18 @@
   GENERIC("hfConvPoint", "aaar", "hfConvPoint(x[3], vect[3n], S[n], T)", "Cauchy convolution surface of points", conv_point) \
   GENERIC("hfConvLine", "aaaar", "hfConvLine(x[3], begin[3n], end[3n], S[n], T)", "Cauchy convolution surface of segments", conv_line) \
   GENERIC("hfConvLineR", "aaar", "hfConvLineR(x[3], begin[3n], end[3n], R)", "convolution segments with threshold set for radius R", conv_line_r) \
-  NATIVE("hfConvArc", "aaaaaaar", "hfConvArc(x[3], center[3n], radius[n], theta[n], axis[3n], angle[n], S[n], T)", "Cauchy convolution surface of circular arcs (angles in degrees)", conv_arc) \
+  NATIVE("hfConvArc", "aaaaaaar", "hfConvArc(x[3], center[3n], radius[n], theta[n], axis[3n], angle[n], S[n], T)", "Cauchy convolution surface of circular arcs (angles in degrees)", conv_arc, frep_forms::conv_arc) \
   GENERIC("hfConvCurve", "aaar", "hfConvCurve(x[3], vect[3(n+1)], S[n], T)", "Cauchy convolution surface of a polyline", conv_curve) \
-  NATIVE("hfConvTriangle", "aaar", "hfConvTriangle(x[3], vect[9n], S[n], T)", "Cauchy convolution surface of triangles", conv_triangle) \
-  NATIVE("hfConvMesh", "aaaar", "hfConvMesh(x[3], vect[3v], tri[3n], S[n], T)", "Cauchy convolution surface of an indexed triangle mesh (1-based)", conv_mesh) \
+  NATIVE("hfConvTriangle", "aaar", "hfConvTriangle(x[3], vect[9n], S[n], T)", "Cauchy convolution surface of triangles", conv_triangle, frep_forms::conv_triangle) \
+  NATIVE("hfConvMesh", "aaaar", "hfConvMesh(x[3], vect[3v], tri[3n], S[n], T)", "Cauchy convolution surface of an indexed triangle mesh (1-based)", conv_mesh, frep_forms::conv_mesh) \
   GENERIC("hfNoiseG", "arrr", "hfNoiseG(x[3], amp, freq, phase)", "Gardner's sine-series solid noise", noise_g) \
-  NATIVE("hfBezierVolume", "arrraa", "hfBezierVolume(x[3], l, m, n, bbox[6], w[l*m*n])", "Bezier volume clipped by its bounding box", bezier_volume) \
+  NATIVE("hfBezierVolume", "arrraa", "hfBezierVolume(x[3], l, m, n, bbox[6], w[l*m*n])", "Bezier volume clipped by its bounding box", bezier_volume, frep_forms::bezier_volume) \
   /* --- distance primitives */ \
   GENERIC("hfDConeX", "aar", "hfDConeX(x[3], center[3], R)", "signed distance to a double cone along X", d_cone<0>) \
   GENERIC("hfDConeY", "aar", "hfDConeY(x[3], center[3], R)", "signed distance to a double cone along Y", d_cone<1>) \
   GENERIC("hfDConeZ", "aar", "hfDConeZ(x[3], center[3], R)", "signed distance to a double cone along Z", d_cone<2>) \
   GENERIC("hfDCylinder", "aaar", "hfDCylinder(x[3], center[3], u[3], R)", "signed distance to an infinite cylinder of axis center + t u", d_cylinder) \
-  NATIVE("hfDEllipsoid", "aarrr", "hfDEllipsoid(x[3], center[3], a, b, c)", "signed distance to an ellipsoid (Newton iteration)", d_ellipsoid) \
+  NATIVE("hfDEllipsoid", "aarrr", "hfDEllipsoid(x[3], center[3], a, b, c)", "signed distance to an ellipsoid (Newton iteration)", d_ellipsoid, frep_forms::d_ellipsoid) \
   GENERIC("hfDTorusX", "aarr", "hfDTorusX(x[3], center[3], R, r0)", "signed distance to a torus about X", d_torus<0>) \
   GENERIC("hfDTorusY", "aarr", "hfDTorusY(x[3], center[3], R, r0)", "signed distance to a torus about Y", d_torus<1>) \
   GENERIC("hfDTorusZ", "aarr", "hfDTorusZ(x[3], center[3], R, r0)", "signed distance to a torus about Z", d_torus<2>) \
@@ -73,9 +76,9 @@
   /* --- blends and SARDF operations */ \
   GENERIC("hfBlendUni", "rrrrr", "hfBlendUni(f1, f2, a0, a1, a2)", "blending union: R-union + a0/(1 + (f1/a1)^2 + (f2/a2)^2)", blend<false>) \
   GENERIC("hfBlendInt", "rrrrr", "hfBlendInt(f1, f2, a0, a1, a2)", "blending intersection: R-intersection + a0/(1 + (f1/a1)^2 + (f2/a2)^2)", blend<true>) \
-  NATIVE("hfDUni", "rrrr", "hfDUni(f1, f2, r, alpha)", "SARDF union (blend radius r, angle alpha)", d_uni) \
-  NATIVE("hfDInt", "rrrr", "hfDInt(f1, f2, r, alpha)", "SARDF intersection (blend radius r, angle alpha)", d_int) \
-  NATIVE("hfDSub", "rrrr", "hfDSub(f1, f2, r, alpha)", "SARDF subtraction: hfDInt(f1, -f2, r, alpha)", d_sub) \
-  NATIVE("hfDBlendUni", "rrr", "hfDBlendUni(f1, f2, r)", "SARDF rounded union of radius r", d_blend_uni) \
-  NATIVE("hfDBlendInt", "rrr", "hfDBlendInt(f1, f2, r)", "SARDF rounded intersection of radius r", d_blend_int)
+  NATIVE("hfDUni", "rrrr", "hfDUni(f1, f2, r, alpha)", "SARDF union (blend radius r, angle alpha)", d_uni, frep_forms::d_uni) \
+  NATIVE("hfDInt", "rrrr", "hfDInt(f1, f2, r, alpha)", "SARDF intersection (blend radius r, angle alpha)", d_int, frep_forms::d_int) \
+  NATIVE("hfDSub", "rrrr", "hfDSub(f1, f2, r, alpha)", "SARDF subtraction: hfDInt(f1, -f2, r, alpha)", d_sub, frep_forms::d_sub) \
+  NATIVE("hfDBlendUni", "rrr", "hfDBlendUni(f1, f2, r)", "SARDF rounded union of radius r", d_blend_uni, frep_forms::d_blend_uni) \
+  NATIVE("hfDBlendInt", "rrr", "hfDBlendInt(f1, f2, r)", "SARDF rounded intersection of radius r", d_blend_int, frep_forms::d_blend_int)
 // clang-format on

@@ -1,23 +1,52 @@
 // Internal: the interval forms of the native library functions (interval_frep.cpp,
-// interval_texture.cpp), attached to lib::functions() by name in library_table.cpp.
+// interval_texture.cpp), named in the rows of the library's tables.
 // Each returns the range of its function over the argument intervals (see
 // lib::IntervalKernel); the evaluator widens the results by an ulp afterwards.
 #pragma once
-#include <span>
-#include <string_view>
-
 #include "ir/interval_math.h"
 #include "hfx/library.h"
 
 namespace hfx::lib {
 
-struct IntervalForm {
-  std::string_view name;
-  IntervalKernel kernel;
-};
+// The forms, named in the rows of frep_table.h and texture_table.h.
+namespace frep_forms {
+Interval d_ellipsoid(IntervalArg* a, bool& fail);
+Interval d_uni(IntervalArg* a, bool& fail);
+Interval d_int(IntervalArg* a, bool& fail);
+Interval d_sub(IntervalArg* a, bool& fail);
+Interval d_blend_uni(IntervalArg* a, bool& fail);
+Interval d_blend_int(IntervalArg* a, bool& fail);
+Interval bezier_volume(IntervalArg* a, bool& fail);
+Interval conv_arc(IntervalArg* a, bool& fail);
+Interval conv_triangle(IntervalArg* a, bool& fail);
+Interval conv_mesh(IntervalArg* a, bool& fail);
+}  // namespace frep_forms
 
-std::span<const IntervalForm> frep_interval_forms();
-std::span<const IntervalForm> texture_interval_forms();
+namespace texture_forms {
+Interval union_attr(IntervalArg* a, bool& fail);
+Interval spline(IntervalArg* a, bool& fail);
+template <bool Smooth>
+Interval look_up(IntervalArg* a, bool& fail);
+Interval set_attributes(IntervalArg* a, bool& fail);
+Interval gradient(IntervalArg* a, bool& fail);
+Interval wave(IntervalArg* a, bool& fail);
+Interval noise_g(IntervalArg* a, bool& fail);
+Interval noise_p(IntervalArg* a, bool& fail);
+Interval turbulence(IntervalArg* a, bool& fail);
+Interval checker_board(IntervalArg* a, bool& fail);
+Interval wall(IntervalArg* a, bool& fail);
+Interval circles(IntervalArg* a, bool& fail);
+Interval crackles(IntervalArg* a, bool& fail);
+Interval rgb_to_hsv(IntervalArg* a, bool& fail);
+Interval hsv_to_rgb(IntervalArg* a, bool& fail);
+Interval rgb_to_hls(IntervalArg* a, bool& fail);
+Interval hls_to_rgb(IntervalArg* a, bool& fail);
+Interval convert(IntervalArg* a, bool& fail);  // the Lab / OkLab conversions
+Interval mix(IntervalArg* a, bool& fail);
+Interval blend_union(IntervalArg* a, bool& fail);
+Interval clamp(IntervalArg* a, bool& fail);
+Interval color_lut_1d(IntervalArg* a, bool& fail);
+}  // namespace texture_forms
 
 namespace iform {
 

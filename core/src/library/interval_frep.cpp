@@ -8,8 +8,7 @@
 #include "interval_forms.h"
 #include "kernels.h"
 
-namespace hfx::lib {
-namespace {
+namespace hfx::lib::frep_forms {
 
 using namespace iform;
 
@@ -378,15 +377,4 @@ Interval conv_arc(IntervalArg* a, bool& fail) {
   return sub(f, a[7].value);
 }
 
-constexpr IntervalForm kForms[] = {
-    {"hfDEllipsoid", d_ellipsoid},   {"hfDUni", d_uni},           {"hfDInt", d_int},
-    {"hfDSub", d_sub},               {"hfDBlendUni", d_blend_uni}, {"hfDBlendInt", d_blend_int},
-    {"hfBezierVolume", bezier_volume}, {"hfConvArc", conv_arc},   {"hfConvTriangle", conv_triangle},
-    {"hfConvMesh", conv_mesh},
-};
-
-}  // namespace
-
-std::span<const IntervalForm> frep_interval_forms() { return kForms; }
-
-}  // namespace hfx::lib
+}  // namespace hfx::lib::frep_forms

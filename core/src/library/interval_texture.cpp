@@ -11,8 +11,7 @@
 #include "interval_forms.h"
 #include "texture.h"
 
-namespace hfx::lib {
-namespace {
+namespace hfx::lib::texture_forms {
 
 using namespace iform;
 
@@ -405,37 +404,7 @@ Interval color_lut_1d(IntervalArg* a, bool& fail) {
   return r;
 }
 
-constexpr IntervalForm kForms[] = {
-    {"hfA_Union", union_attr},
-    {"hfA_Spline", spline},
-    {"hfA_LookUpTable", look_up<false>},
-    {"hfA_SmoothLookUpTable", look_up<true>},
-    {"hfA_SetAttributes", set_attributes},
-    {"hfA_Gradient", gradient},
-    {"hfA_Wave", wave},
-    {"hfA_NoiseG", noise_g},
-    {"hfA_NoiseP", noise_p},
-    {"hfA_Turbulence", turbulence},
-    {"hfA_CheckerBoard", checker_board},
-    {"hfA_Wall", wall},
-    {"hfA_Circles", circles},
-    {"hfA_Crackles", crackles},
-    {"hfA_RGBToHSV", rgb_to_hsv},
-    {"hfA_HSVToRGB", hsv_to_rgb},
-    {"hfA_RGBToHLS", rgb_to_hls},
-    {"hfA_HLSToRGB", hls_to_rgb},
-    {"hfA_RGBToLab", convert},
-    {"hfA_LabToRGB", convert},
-    {"hfA_RGBToOkLab", convert},
-    {"hfA_OkLabToRGB", convert},
-    {"hfA_Mix", mix},
-    {"hfA_BlendUnion", blend_union},
-    {"hfA_Clamp", clamp},
-    {"hfA_ColorLut1D", color_lut_1d},
-};
+template Interval look_up<false>(IntervalArg* a, bool& fail);
+template Interval look_up<true>(IntervalArg* a, bool& fail);
 
-}  // namespace
-
-std::span<const IntervalForm> texture_interval_forms() { return kForms; }
-
-}  // namespace hfx::lib
+}  // namespace hfx::lib::texture_forms

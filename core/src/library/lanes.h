@@ -7,8 +7,6 @@
 //   HFX_LANES_KERNEL(wave, Guard::Texture)   // defines wave_lanes(const LaneCall&)
 #pragma once
 #include <cmath>
-#include <span>
-#include <string_view>
 
 #include "hfx/library.h"
 
@@ -17,13 +15,6 @@ namespace hfx::lib {
 // The messages of the table's NaN guards (library_table.cpp, texture_table.cpp).
 inline constexpr const char* kLibraryNaN = "library function: the result is not a number for these arguments";
 inline constexpr const char* kTextureNaN = "texturing function: the result is not a number for these arguments";
-
-// The batched kernels, attached to lib::functions() by name (library_table.cpp).
-struct LanesForm {
-  std::string_view name;
-  LanesKernel kernel;
-};
-std::span<const LanesForm> lanes_forms();
 
 // Which guard of the table wraps the kernel: the FRep one checks the value, the texturing one
 // the value and the 'w' outputs.

@@ -1,5 +1,5 @@
 // lib::functions(): the FRep rows of frep_table.h, then the hfA_* texturing rows of
-// texture_table.cpp, with the interval and batched forms attached.
+// texture_table.h (texture_table.cpp).
 #include <cmath>
 #include <vector>
 
@@ -50,14 +50,12 @@ using namespace kern;
   {name, params, signature, summary, &guarded<gen::native<gen::def>>},
 #define HFX_ROW_GENERIC_MAP(name, params, signature, summary, def) \
   {name, params, signature, summary, &guarded_map<gen::native<gen::def>>},
-#define HFX_ROW_NATIVE(name, params, signature, summary, kernel) {name, params, signature, summary, &guarded<kernel>},
-#define HFX_ROW_NATIVE_MAP(name, params, signature, summary, kernel) \
-  {name, params, signature, summary, &guarded_map<kernel>},
-const Function kFunctions[] = {HFX_FREP_FUNCTIONS(HFX_ROW_GENERIC, HFX_ROW_GENERIC_MAP, HFX_ROW_NATIVE, HFX_ROW_NATIVE_MAP)};
+#define HFX_ROW_NATIVE(name, params, signature, summary, kernel, interval) \
+  {name, params, signature, summary, &guarded<kernel>, nullptr, interval},
+const Function kFunctions[] = {HFX_FREP_FUNCTIONS(HFX_ROW_GENERIC, HFX_ROW_GENERIC_MAP, HFX_ROW_NATIVE)};
 #undef HFX_ROW_GENERIC
 #undef HFX_ROW_GENERIC_MAP
 #undef HFX_ROW_NATIVE
-#undef HFX_ROW_NATIVE_MAP
 
 char lower(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; }
 
@@ -68,13 +66,6 @@ std::span<const Function> functions() {
     std::vector<Function> v(std::begin(kFunctions), std::end(kFunctions));
     const auto tex = texture_functions();
     v.insert(v.end(), tex.begin(), tex.end());
-    for (const auto forms : {frep_interval_forms(), texture_interval_forms()})
-      for (const IntervalForm& form : forms)
-        for (Function& f : v)
-          if (form.name == f.name) f.interval = form.kernel;
-    for (const LanesForm& form : lanes_forms())
-      for (Function& f : v)
-        if (form.name == f.name) f.lanes = form.kernel;
     return v;
   }();
   return all;

@@ -15,23 +15,12 @@ std::span<const Function> texture_functions();
 namespace tex {
 
 // ---- attribute blending and interpolation (texture_blend.cpp)
-double union_attr(Arg* a, Status& s);         // hfA_Union(f1, f2, out, c1, c2, mode)
-double lerp(Arg* a, Status& s);               // hfA_Lerp(out, c1, c2, f, fmin, fmax)
-double cerp(Arg* a, Status& s);               // hfA_Cerp(out, c1, c2, f, fmin, fmax)
-double spline(Arg* a, Status& s);             // hfA_Spline(out, knots, v, vmin, vmax)
-double look_up_table(Arg* a, Status& s);      // hfA_LookUpTable(t, out, colors, entries)
-double smooth_look_up_table(Arg* a, Status& s);
-double gradient(Arg* a, Status& s);           // hfA_Gradient(v, c1, c2, vmin, vmax)
 
 // ---- patterns (texture_pattern.cpp)
-double wave(Arg* a, Status& s);               // hfA_Wave(v, c1, c2, freq)
-double checker_board(Arg* a, Status& s);      // hfA_CheckerBoard(x, blk, gap, out, cBlock, cGap)
 double circles(Arg* a, Status& s);            // hfA_Circles(x, out, colors, thresholds)
 double crackles(Arg* a, Status& s);           // hfA_Crackles(x, out, freq, colors, thresholds)
-double wall(Arg* a, Status& s);               // hfA_Wall(x, bricks, space, out, cBrick, cSpace)
 
 // ---- noise (texture_noise.cpp)
-double noise_g(Arg* a, Status& s);            // hfA_NoiseG(x, freq, phase), in [0, 1]
 double noise_p(Arg* a, Status& s);            // hfA_NoiseP(x), in [0, 1]
 double turbulence(Arg* a, Status& s);         // hfA_Turbulence(x, freq)
 
@@ -44,7 +33,6 @@ double perlin01(double x, double y, double z);
 std::span<const unsigned char, 256> perlin_permutation();
 
 // ---- colour (texture_color.cpp)
-double set_color(Arg* a, Status& s);          // hfA_SetColor(f, s, r, g, b)
 double set_attributes(Arg* a, Status& s);     // hfA_SetAttributes(f, s, s1)
 double rgb_to_hsv(Arg* a, Status& s);         // hfA_RGBToHSV(rgb, hsv)
 double hsv_to_rgb(Arg* a, Status& s);         // hfA_HSVToRGB(hsv, rgb)
@@ -65,30 +53,13 @@ double blend_union_weight(double f1, double f2);
 extern const char* const kColorSpaceChoices[];
 
 // ---- scalar helpers (texture_math.cpp)
-double clamp(Arg* a, Status& s);              // hfA_Clamp(f, a, b)
-double step(Arg* a, Status& s);               // hfA_Step(f, a)
-double pulse(Arg* a, Status& s);              // hfA_Pulse(f, p2, p3)
-double smooth_step(Arg* a, Status& s);        // hfA_SmoothStep(s, smin, smax, f, fmin, fmax)
-double modulo(Arg* a, Status& s);             // hfA_Modulo(a, b)
-double floor_trunc(Arg* a, Status& s);        // hfA_Floor(a)
 
 // ---- the batched forms of the kernels above (lanes.h, lanes_table.cpp)
 void union_attr_lanes(const LaneCall& c);
-void lerp_lanes(const LaneCall& c);
-void cerp_lanes(const LaneCall& c);
-void spline_lanes(const LaneCall& c);
-void look_up_table_lanes(const LaneCall& c);
-void smooth_look_up_table_lanes(const LaneCall& c);
-void gradient_lanes(const LaneCall& c);
-void wave_lanes(const LaneCall& c);
-void checker_board_lanes(const LaneCall& c);
 void circles_lanes(const LaneCall& c);
 void crackles_lanes(const LaneCall& c);
-void wall_lanes(const LaneCall& c);
-void noise_g_lanes(const LaneCall& c);
 void noise_p_lanes(const LaneCall& c);
 void turbulence_lanes(const LaneCall& c);
-void set_color_lanes(const LaneCall& c);
 void set_attributes_lanes(const LaneCall& c);
 void rgb_to_hsv_lanes(const LaneCall& c);
 void hsv_to_rgb_lanes(const LaneCall& c);
@@ -100,12 +71,6 @@ void rgb_to_oklab_lanes(const LaneCall& c);
 void oklab_to_rgb_lanes(const LaneCall& c);
 void mix_lanes(const LaneCall& c);
 void blend_union_lanes(const LaneCall& c);
-void clamp_lanes(const LaneCall& c);
-void step_lanes(const LaneCall& c);
-void pulse_lanes(const LaneCall& c);
-void smooth_step_lanes(const LaneCall& c);
-void modulo_lanes(const LaneCall& c);
-void floor_trunc_lanes(const LaneCall& c);
 
 // Shared helpers.
 inline int min_size(const Arg& a, const Arg& b) { return a.size < b.size ? a.size : b.size; }

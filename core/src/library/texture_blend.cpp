@@ -1,26 +1,12 @@
-// Attribute blending and interpolation: hfA_Union, Lerp, Cerp, Spline, LookUpTable,
-// SmoothLookUpTable and Gradient.
+// hfA_Union's batched kernel, written out (the scalar hfA_Union, Lerp, Cerp, Spline, the
+// lookup tables and Gradient are written once over the value type in texture_colours.h,
+// texture_tables.h and texture_math.h).
 #include <cmath>
 
 #include "lanes.h"
 #include "texture.h"
-#include "texture_tables.h"
 
 namespace hfx::lib::tex {
-
-// Written once over the value type in texture_colours.h (the compiler expands the same text).
-double union_attr(Arg* a, Status& s) { return gen::native<gen::union_attr>(a, s); }
-double lerp(Arg* a, Status& s) { return gen::native<gen::interpolate<false>>(a, s); }
-// The original registered hfA_Cerp to hfA_Lerp's code; here it is the smoothstep weight.
-double cerp(Arg* a, Status& s) { return gen::native<gen::interpolate<true>>(a, s); }
-
-// Written once over the value type in texture_tables.h.
-double look_up_table(Arg* a, Status& s) { return gen::native<gen::look_up_table>(a, s); }
-double smooth_look_up_table(Arg* a, Status& s) { return gen::native<gen::smooth_look_up_table>(a, s); }
-double spline(Arg* a, Status& s) { return gen::native<gen::spline>(a, s); }
-
-// hfA_Gradient: written once over the value type in texture_math.h.
-double gradient(Arg* a, Status& s) { return gen::native<gen::gradient>(a, s); }
 
 // hfA_Union over lanes, written out (it is the call textured models make most, five times
 // per point in Fig. 8's example): the same arithmetic as union_attr, lane by lane, without
@@ -62,13 +48,5 @@ void union_attr_lanes(const LaneCall& c) {
     c.error[i] = nan ? kTextureNaN : nullptr;
   }
 }
-
-// The batched forms (lanes.h): the kernels above inlined into a loop over the lanes.
-HFX_LANES_KERNEL(lerp, Guard::Texture)
-HFX_LANES_KERNEL(cerp, Guard::Texture)
-HFX_LANES_KERNEL(spline, Guard::Texture)
-HFX_LANES_KERNEL(look_up_table, Guard::Texture)
-HFX_LANES_KERNEL(smooth_look_up_table, Guard::Texture)
-HFX_LANES_KERNEL(gradient, Guard::Texture)
 
 }  // namespace hfx::lib::tex

@@ -1,11 +1,10 @@
-// Attribute assignment and colour-model conversions: hfA_SetColor, SetAttributes,
+// Attribute assignment and colour-model conversions: hfA_SetAttributes,
 // RGBToHSV, HSVToRGB, RGBToHLS, HLSToRGB. Hue is in degrees, everything else in [0, 1] for
 // colours in gamut; out-of-gamut input goes through the same formulas (no clamping).
 #include <cmath>
 
 #include "lanes.h"
 #include "texture.h"
-#include "texture_colours.h"
 
 namespace hfx::lib::tex {
 namespace {
@@ -43,9 +42,6 @@ void emit(Arg& out, double v0, double v1, double v2) {
 }
 
 }  // namespace
-
-// hfA_SetColor: written once over the value type in texture_colours.h.
-double set_color(Arg* a, Status& s) { return gen::native<gen::set_color>(a, s); }
 
 // hfA_SetAttributes(f, s, s1): where f >= 0, s = s1 (over the shorter of the two).
 double set_attributes(Arg* a, Status&) {
@@ -128,7 +124,6 @@ double hls_to_rgb(Arg* a, Status&) {
 }
 
 // The batched forms (lanes.h): the kernels above inlined into a loop over the lanes.
-HFX_LANES_KERNEL(set_color, Guard::Texture)
 HFX_LANES_KERNEL(set_attributes, Guard::Texture)
 HFX_LANES_KERNEL(rgb_to_hsv, Guard::Texture)
 HFX_LANES_KERNEL(hsv_to_rgb, Guard::Texture)

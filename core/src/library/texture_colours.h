@@ -8,20 +8,6 @@
 
 #include "texture_math.h"
 
-// The hfA_* functions defined here, by name, with the index of their 'w' argument:
-// compile/lower.cpp expands them from these definitions (the native rows are in
-// texture_table.cpp).
-#define HFX_TEXTURE_GENERIC_OUT(X)          \
-  X("hfA_SetColor", set_color, 1)           \
-  X("hfA_Lerp", interpolate<false>, 0)      \
-  X("hfA_Cerp", interpolate<true>, 0)       \
-  X("hfA_Union", union_attr, 2)             \
-  X("hfA_CheckerBoard", checker_board, 3)   \
-  X("hfA_Wall", wall, 3)                    \
-  X("hfA_LookUpTable", look_up_table, 1)    \
-  X("hfA_SmoothLookUpTable", smooth_look_up_table, 1) \
-  X("hfA_Spline", spline, 0)
-
 namespace hfx::lib::gen {
 
 // Elements of array argument src into 'w' argument dst, as many as both hold.

@@ -6,19 +6,6 @@
 
 #include "frep_primitives.h"
 
-// The hfA_* functions defined here, by name: compile/lower.cpp expands them from these
-// definitions (the native rows are in texture_table.cpp).
-#define HFX_TEXTURE_GENERIC(X) \
-  X("hfA_Clamp", clamp)         \
-  X("hfA_Step", step)           \
-  X("hfA_Pulse", pulse)         \
-  X("hfA_SmoothStep", smooth_step) \
-  X("hfA_Modulo", modulo)       \
-  X("hfA_Floor", floor_trunc)   \
-  X("hfA_Wave", wave)           \
-  X("hfA_Gradient", gradient)   \
-  X("hfA_NoiseG", noise_g_scaled)
-
 namespace hfx::lib::gen {
 
 inline bool is_nan(double v) { return std::isnan(v); }

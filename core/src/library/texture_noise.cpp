@@ -1,5 +1,5 @@
-// Solid noise for texturing: Gardner's series (hfA_NoiseG), Perlin's noise (hfA_NoiseP) and
-// turbulence (hfA_Turbulence).
+// Solid noise for texturing: Perlin's noise (hfA_NoiseP) and turbulence (hfA_Turbulence)
+// (Gardner's series, hfA_NoiseG, is in texture_math.h).
 //
 // The original filled Perlin's gradient tables from rand() seeded by the clock, so its values
 // changed from run to run. hfx uses Ken Perlin's "Improved Noise" (SIGGRAPH 2002) with the
@@ -9,7 +9,6 @@
 #include "kernels.h"
 #include "lanes.h"
 #include "texture.h"
-#include "texture_math.h"
 
 namespace hfx::lib::tex {
 namespace {
@@ -75,9 +74,6 @@ double perlin01(double x, double y, double z) {
   return n < 0 ? 0 : n > 1 ? 1 : n;  // guards the documented [0, 1] against any excursion of P
 }
 
-// hfA_NoiseG: written once over the value type in texture_math.h.
-double noise_g(Arg* a, Status& s) { return gen::native<gen::noise_g_scaled>(a, s); }
-
 // hfA_NoiseP(x): Perlin noise at (x1, x2, x3), in [0, 1] (0.5 on the integer lattice).
 double noise_p(Arg* a, Status&) {
   if (!has(a[0], 3)) return kSentinel;
@@ -98,7 +94,6 @@ double turbulence(Arg* a, Status&) {
 }
 
 // The batched forms (lanes.h): the kernels above inlined into a loop over the lanes.
-HFX_LANES_KERNEL(noise_g, Guard::Texture)
 HFX_LANES_KERNEL(noise_p, Guard::Texture)
 HFX_LANES_KERNEL(turbulence, Guard::Texture)
 

@@ -1,9 +1,9 @@
-// Procedural patterns: hfA_Wave, CheckerBoard, Circles, Crackles and Wall.
+// Procedural patterns: hfA_Circles and Crackles (hfA_Wave, CheckerBoard and Wall are in
+// texture_math.h and texture_colours.h).
 #include <cmath>
 
 #include "lanes.h"
 #include "texture.h"
-#include "texture_colours.h"
 
 namespace hfx::lib::tex {
 namespace {
@@ -28,12 +28,6 @@ double select_row(double v, Arg& out, const Arg& colors, const Arg& thr) {
 
 }  // namespace
 
-// hfA_Wave: written once over the value type in texture_math.h.
-double wave(Arg* a, Status& s) { return gen::native<gen::wave>(a, s); }
-
-// hfA_CheckerBoard: written once over the value type in texture_colours.h.
-double checker_board(Arg* a, Status& s) { return gen::native<gen::checker_board>(a, s); }
-
 // hfA_Circles(x, out, colors, thresholds): concentric shells about the origin; v = frac of
 // |x| (fmod(|x|, 1)) picks a colour row by the thresholds. (The original also wrote 1.1 one
 // past the end of thresholds; hfx does not.)
@@ -55,14 +49,8 @@ double crackles(Arg* a, Status&) {
   return select_row(s - std::floor(s), a[1], a[3], a[4]);
 }
 
-// hfA_Wall: written once over the value type in texture_colours.h.
-double wall(Arg* a, Status& s) { return gen::native<gen::wall>(a, s); }
-
 // The batched forms (lanes.h): the kernels above inlined into a loop over the lanes.
-HFX_LANES_KERNEL(wave, Guard::Texture)
-HFX_LANES_KERNEL(checker_board, Guard::Texture)
 HFX_LANES_KERNEL(circles, Guard::Texture)
 HFX_LANES_KERNEL(crackles, Guard::Texture)
-HFX_LANES_KERNEL(wall, Guard::Texture)
 
 }  // namespace hfx::lib::tex
