@@ -34,7 +34,7 @@ const std::set<std::string> kExpanded = {
     "hfA_SetColor", "hfA_Lerp", "hfA_Cerp", "hfA_Clamp", "hfA_Wave", "hfA_Gradient", "hfA_NoiseG",
     "hfA_CheckerBoard", "hfA_Wall"};
 // hfA_LookUpTable, hfA_SmoothLookUpTable and hfA_Spline are expanded up to a size
-// (lower_tables.cpp); their cases below use larger tables, which stay native calls.
+// (library/texture_tables.h); their cases below use larger tables, which stay native calls.
 // hfA_Union is expanded for a constant mode: its case has a mode per point.
 // Native, without an interval form (all of the reals, may fail): none today.
 const std::set<std::string> kNoIntervalForm = {};

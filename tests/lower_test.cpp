@@ -1,4 +1,4 @@
-// Library calls expanded into ops (compile/lower*.cpp) agree bit for bit with the native
+// Library calls expanded into ops (compile/lower.cpp) agree bit for bit with the native
 // kernels: values, sentinels and error messages; the expansions leave no Call behind, and
 // the batch and interval evaluators agree with the scalar one on the expanded tapes.
 #include <cmath>
@@ -141,7 +141,7 @@ const Case kCases[] = {
     {"hfA_Lerp", "array o[3], c1[3], c2[2]; o = [9, 9, 9]; c1 = [1, 0.5, 0]; c2[1] = 0; c2[2] = x[3];\n t = hfA_Lerp(o, c1, c2, x[1], -1, 1);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
     {"hfA_Lerp", "array o[2], c1[3], c2[3]; o = [9, 9]; c1 = [1, 0.5, 0]; c2 = [0, 1, 2];\n t = hfA_Lerp(o, c1, c2, x[1], floor(x[2]), floor(x[3]));\n my_model = t + o[1] + 2 * o[2];"},
     {"hfA_Cerp", "array o[3], c1[3], c2[3]; o = [9, 9, 9]; c1 = [1, 0.5, 0]; c2[1] = 0; c2[2] = 1; c2[3] = x[2];\n t = hfA_Cerp(o, c1, c2, x[1], floor(x[3]), 1);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
-    // lower_texture.cpp: hfA_Union (constant modes; a mode per point stays native)
+    // hfA_Union (constant modes; a mode per point stays native)
     {"hfA_Union", "array o[3], c1[3], c2[3], ce[3]; o = [9, 8, 7]; c1 = [1, 0.5, 0]; c2[1] = 0; c2[2] = x[3]; c2[3] = 1; ce = [0, 0, 0];\n f1 = 1 - x[1] * x[1] - x[2] * x[2]; f2 = 0.5 - x[3] * x[3];\n t = hfA_Union(f1, f2, o, c1, c2, 0);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
     {"hfA_Union", "array o[3], c1[3], c2[2]; o = [9, 8, 7]; c1 = [1, 0.5, 0]; c2[1] = x[2]; c2[2] = 0.25;\n f1 = 1 - x[1] * x[1]; f2 = x[2];\n t = hfA_Union(f1, f2, o, c1, c2, 1);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
     {"hfA_Union", "array o[2], c1[3], c2[3]; o = [9, 8]; c1[1] = x[1]; c1[2] = 0.5; c1[3] = 2; c2 = [0, 1, 2];\n f1 = 0.8 - x[2] * x[2]; f2 = 0.8 - x[3] * x[3];\n t = hfA_Union(f1, f2, o, c1, c2, 2);\n my_model = t + o[1] + 2 * o[2];"},
@@ -150,7 +150,7 @@ const Case kCases[] = {
     {"hfA_Union", "array o[3], c1[2], c2[3]; o = [9, 8, 7]; c1 = [1, 2]; c2[1] = x[1]; c2[2] = 3; c2[3] = 4;\n f1 = x[1]; f2 = x[2] - x[3];\n t = hfA_Union(f1, f2, o, c1, c2, 5);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
     {"hfA_Union", "array o[3], c1[3], c2[3]; o = [9, 8, 7]; c1 = [1, 2, 3]; c2 = [4, 5, 6];\n f1 = x[1]; f2 = x[2];\n t = hfA_Union(f1, f2, o, c1, c2, 2e7) + hfA_Union(f2, f1, o, c2, c1, 6);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
     {"hfA_Union", "array o[3], c1[3], c2[3]; o = [9, 8, 7]; c1 = [1, 2, 3]; c2 = [4, 5, 6];\n f1 = x[1]; f2 = x[2];\n t = hfA_Union(f1, f2, o, c1, c2, floor(x[3]));\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];", 2.5, "my_model(x[3], a[1])", true},
-    // lower_tables.cpp
+    // the lookup tables and the spline (library/texture_tables.h)
     // the corpus's tables (attr_toolbox.hf: a[1] = 2, 3, 5), t below, between and above the entries
     {"hfA_LookUpTable", "array o[3], cm[9], en[3]; o = [0, 0, 0]; cm = [1, 0, 0, 0, 1, 0, 0, 0, 1]; en = [-5, 0, 5];\n t = hfA_LookUpTable(3 * x[2], o, cm, en);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
     {"hfA_SmoothLookUpTable", "array o[3], cm[9], en[3]; o = [0, 0, 0]; cm = [1, 0, 0, 0, 1, 0, 0, 0, 1]; en = [-5, 0, 5];\n t = hfA_SmoothLookUpTable(3 * x[2], o, cm, en);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
@@ -171,7 +171,7 @@ const Case kCases[] = {
     // 6 knot rows of dim 3; too few rows (3 of dim 3, 3 of dim 1): the sentinel
     {"hfA_Spline", "array o[3], k[18]; o = [0, 0, 0]; k = [0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 1, 1, 0, 0, 1, 1]; k[7] = x[1];\n t = hfA_Spline(o, k, 2 * x[3], -4, 4);\n my_model = t + o[1] + 2 * o[2] + 3 * o[3];"},
     {"hfA_Spline", "array o[3], k[11], p[1], q[3]; o = [1, 2, 3]; k = [0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0]; p = [4]; q = [0, 1, 2];\n t = hfA_Spline(o, k, x[3], -1, 1) + hfA_Spline(p, q, x[1], -1, 1);\n my_model = t + p[1] + o[1] + 2 * o[2] + 3 * o[3];"},
-    // lower_texture.cpp: Clamp, Wave, Gradient, NoiseG, CheckerBoard, Wall
+    // Clamp, Wave, Gradient, NoiseG, CheckerBoard, Wall
     {"hfA_Clamp", "my_model = hfA_Clamp(x[1], -1, 1) + 10 * hfA_Clamp(x[2], x[3], 0.5);"},
     {"hfA_Clamp", "my_model = hfA_Clamp(x[1], x[2], x[3]);"},  // lo > hi: hi wins
     {"hfA_Clamp", "my_model = hfA_Clamp(floor(x[1]), floor(x[2]), floor(x[3]));"},  // equal values
@@ -430,7 +430,7 @@ TEST(Lower, ConstantErrorsStayNative) {
   EXPECT_EQ(p.error.message, "hfConeX: R is zero");
 }
 
-// Lookup tables and splines are expanded up to a size (lower_tables.cpp); larger ones stay
+// Lookup tables and splines are expanded up to a size (library/texture_tables.h); larger ones stay
 // native calls. A table of n entries has n - 1 intervals (at most 64); a spline of nk knot
 // rows nk - 3 spans (at most 64 elements: spans x size(out)).
 TEST(Lower, LargeTablesStayNative) {
