@@ -11,7 +11,8 @@
 //   c.set(i, k, v)       element k of 'w' argument i becomes v
 //   c.k(v)               the constant v
 //   c.check(ok, msg)     the error msg where ok is false. Native: false at once (return);
-//                        symbolic: emits the check and goes on (true)
+//                        symbolic: the check, emitted once the whole definition is expanded;
+//                        false only where it fails for certain (the call then stays native)
 //   c.pick(cond, t, e)   t() where cond holds, else e(): a branch natively (one side runs),
 //                        a select symbolically
 //   c.when(cond, i, body) body() where cond holds, body changing only elements of 'w'
