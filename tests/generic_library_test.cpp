@@ -26,7 +26,7 @@ namespace {
 #define HFX_SKIP(name, params, signature, summary, kernel, interval)
 #define HFX_TEXTURE_NAME(name, params, signature, summary, def, interval, lanes) name,
 #define HFX_TEXTURE_SKIP(name, params, signature, summary, kernel, interval, lanes, choices)
-const char* const kGeneric[] = {HFX_FREP_FUNCTIONS(HFX_NAME, HFX_NAME, HFX_SKIP)
+const char* const kGeneric[] = {HFX_FREP_FUNCTIONS(HFX_NAME, HFX_NAME, HFX_NAME, HFX_SKIP)
                                     HFX_TEXTURE_FUNCTIONS(HFX_TEXTURE_NAME, HFX_TEXTURE_SKIP)};
 #undef HFX_NAME
 #undef HFX_SKIP

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "library/generic.h"
+#include "library/lanes.h"
 #include "lower_internal.h"
 
 namespace hfx::lowering {
@@ -52,6 +53,8 @@ inline Sym add_nz(Sym a, Sym b) { return {a.o->add_nz(a.r, b.r), a.o}; }
 inline Sym select(Sym cond, Sym t, Sym f) { return {t.o->select(cond.r, t.r, f.r), t.o}; }
 inline Sym r_union(Sym a, Sym b) { return {a.o->op(Op::Union, a.r, b.r), a.o}; }
 inline Sym r_inter(Sym a, Sym b) { return {a.o->op(Op::Inter, a.r, b.r), a.o}; }
+inline Sym r_inter_alpha0(Sym a, Sym b) { return {a.o->op(Op::Inter, a.r, b.r), a.o}; }
+inline Sym not_nan(Sym a) { return {a.o->not_nan(a.r), a.o}; }
 inline Sym is_nan(Sym a) { return {a.o->not_(a.o->not_nan(a.r)), a.o}; }
 inline Sym is_finite(Sym a) { return {a.o->finite(a.r), a.o}; }
 inline Sym trunc(Sym a) { return {a.o->op(Op::Int, a.r), a.o}; }
@@ -82,6 +85,7 @@ struct SymCtx {
     checks.push_back({ok.r, message});
     return !o.failed;
   }
+  bool result_check(Sym ok) { return check(ok, lib::kLibraryNaN); }
   void emit_checks() {
     if (!o.failed)
       for (auto [ok, message] : checks) o.require(ok, message);
@@ -184,6 +188,15 @@ bool expand_tex(Ops& o, Args& a, int& result) {
   c.emit_checks();
   if (o.failed) return true;
   return tex_done(o, value, W >= 0 ? &a[W].elements : nullptr, result);
+}
+
+// The same for a definition that checks its own NaN (the guard's check is in it).
+template <Sym (*F)(SymCtx&)>
+bool expand_checked(Ops& o, Args& a, int& result) {
+  SymCtx c{o, a, {}};
+  result = F(c).r;
+  c.emit_checks();
+  return true;
 }
 
 // The same for a space mapping (guarded_map): where F returns 1, the mapped point (the first

@@ -98,7 +98,4 @@ using Args = std::vector<LoweredArg>;
 // One expansion: fills `result` (F) or the 'w' elements; false leaves the call native.
 using Lowering = bool (*)(Ops& o, Args& args, int& result);
 
-// The expansion written apart from its kernel (lower_primitives.cpp).
-bool lower_block(Ops&, Args&, int&);
-
 }  // namespace hfx::lowering

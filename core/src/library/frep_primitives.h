@@ -234,6 +234,26 @@ Val<C> sawtooth(C& c) {
   return res * (2 / (amp * std::numbers::pi));
 }
 
+// hfBlock(x, vertex, dx, dy, dz): the box with minimum corner vertex, the R-intersection of
+// its three slabs; negative edges give the sentinel. The formula is NaN exactly where a slab
+// term or an intersection is infinite or NaN: result_check says so for the expansion, which
+// uses Op::Inter (it keeps intervals tight); natively the table's guard sees the NaN.
+template <class C>
+Val<C> block(C& c) {
+  if (c.size(0) != 3 || c.size(1) < 3) return c.k(kSentinel);
+  const auto bad = c.value(2) < 0 || c.value(3) < 0 || c.value(4) < 0;
+  Val<C> t[3];
+  for (int i = 0; i < 3; ++i) {
+    const Val<C> x = c.elem(0, i), v = c.elem(1, i);
+    t[i] = (x - v) * (v + c.value(2 + i) - x);
+  }
+  const Val<C> f = r_inter_alpha0(t[0], t[1]);
+  const Val<C> f2 = r_inter_alpha0(f, t[2]);
+  const auto ok = ((is_finite(t[0]) && is_finite(t[1])) && (is_finite(f) && is_finite(t[2]))) && not_nan(f2);
+  if (!c.result_check(bad || ok)) return c.k(0);
+  return select(bad, c.k(kSentinel), f2);
+}
+
 // ---- distance primitives: p, q are the axes (k+1)%3, (k+2)%3.
 
 // Double cone about axis K with slope R: minus the distance to the cone's surface.

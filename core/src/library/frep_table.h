@@ -6,6 +6,8 @@
 //                          compiler's expansion gen::def<SymCtx> (compile/lower.cpp)
 //   GENERIC_MAP(..., def)  the same for a space mapping, which modifies its first argument
 //                          and returns 1
+//   GENERIC_CHECKED(..., def)  the same for a definition that checks its own NaN result
+//                          (hfBlock), so that the expansion adds no check of its own
 //   NATIVE(..., kernel, interval)  a native kernel of kernels.h only, and its interval form
 //                          (interval_frep.cpp; nullptr: the expansion gives the intervals)
 // library_table.cpp makes the first rows of lib::functions() from it and compile/lower.cpp
@@ -15,7 +17,7 @@
 #pragma once
 
 // clang-format off
-#define HFX_FREP_FUNCTIONS(GENERIC, GENERIC_MAP, NATIVE) \
+#define HFX_FREP_FUNCTIONS(GENERIC, GENERIC_MAP, GENERIC_CHECKED, NATIVE) \
   /* --- primitives */ \
   GENERIC("hfSphere", "aar", "hfSphere(x[3], center[3], R)", "sphere: R^2 - |x - center|^2", sphere) \
   GENERIC("hfEllipsoid", "aarrr", "hfEllipsoid(x[3], center[3], a, b, c)", "ellipsoid with semi-axes a, b, c", ellipsoid) \
@@ -28,7 +30,7 @@
   GENERIC("hfTorusX", "aarr", "hfTorusX(x[3], center[3], R, r0)", "torus about the X axis, radii R (revolution) and r0 (disk)", torus<0>) \
   GENERIC("hfTorusY", "aarr", "hfTorusY(x[3], center[3], R, r0)", "torus about the Y axis, radii R (revolution) and r0 (disk)", torus<1>) \
   GENERIC("hfTorusZ", "aarr", "hfTorusZ(x[3], center[3], R, r0)", "torus about the Z axis, radii R (revolution) and r0 (disk)", torus<2>) \
-  NATIVE("hfBlock", "aarrr", "hfBlock(x[3], vertex[3], dx, dy, dz)", "box with minimum corner vertex and edge lengths dx, dy, dz", block, nullptr) \
+  GENERIC_CHECKED("hfBlock", "aarrr", "hfBlock(x[3], vertex[3], dx, dy, dz)", "box with minimum corner vertex and edge lengths dx, dy, dz", block) \
   GENERIC("hfConeX", "aar", "hfConeX(x[3], center[3], R)", "infinite double cone along X with slope R", cone<0>) \
   GENERIC("hfConeY", "aar", "hfConeY(x[3], center[3], R)", "infinite double cone along Y with slope R", cone<1>) \
   GENERIC("hfConeZ", "aar", "hfConeZ(x[3], center[3], R)", "infinite double cone along Z with slope R", cone<2>) \

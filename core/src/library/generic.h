@@ -13,6 +13,10 @@
 //   c.check(ok, msg)     the error msg where ok is false. Native: false at once (return);
 //                        symbolic: the check, emitted once the whole definition is expanded;
 //                        false only where it fails for certain (the call then stays native)
+//   c.result_check(ok)   the table's NaN guard spelt out (where ok is false the result is NaN,
+//                        the library's NaN error): natively a no-op, the guard after the
+//                        kernel reports it; symbolically the check, for definitions whose
+//                        expansion uses ops that do not give the NaN (GENERIC_CHECKED rows)
 //   c.pick(cond, t, e)   t() where cond holds, else e(): a branch natively (one side runs),
 //                        a select symbolically
 //   c.when(cond, i, body) body() where cond holds, body changing only elements of 'w'
@@ -36,7 +40,7 @@
 //                        `limit` (else the call stays native)
 // and the free functions below (for V = double; compile/lower_generic.h has the symbolic
 // ones): sq, sqrt, abs, exp, sin, cos, atan, pow, add_nz, select, r_union, r_union_hypot,
-// odd_integer (and floor, trunc, is_nan, is_finite in texture_math.h).
+// r_inter_alpha0, not_nan, is_nan, is_finite, floor, trunc, odd_integer.
 // Comparisons give bool natively and a 0/1 register symbolically; `==` is exact.
 // add_nz is `a + b` where neither can be -0 (sums of squares, positive terms): the emitter
 // may then fold 0 + b to b, which `+` does not (0 + -0 is +0).
@@ -56,10 +60,19 @@ inline double cos(double v) { return std::cos(v); }
 inline double atan(double v) { return std::atan(v); }
 inline double pow(double a, double b) { return std::pow(a, b); }
 inline double add_nz(double a, double b) { return a + b; }
+inline bool is_nan(double v) { return std::isnan(v); }
+inline bool is_finite(double v) { return std::isfinite(v); }
+inline double trunc(double v) { return std::trunc(v); }
+inline double floor(double v) { return std::floor(v); }
 inline double select(bool cond, double t, double f) { return cond ? t : f; }
 // The R-union f1 + f2 + sqrt(f1^2 + f2^2) (Op::Union symbolically, which computes exactly so).
 inline double r_union(double a, double b) { return a + b + std::sqrt(a * a + b * b); }
 inline double r_inter(double a, double b) { return a + b - std::sqrt(a * a + b * b); }
+// The R-intersection as hfBlock's kernel writes it with the original's ALPHA = 0:
+// a + b - sqrt(|a a + b b - 2 ALPHA a b|). Symbolically Op::Inter, equal wherever a and b are
+// finite (the 0 a b term is +-0 and a a + b b >= 0); where one is not, that term is NaN.
+inline double r_inter_alpha0(double a, double b) { return a + b - std::sqrt(std::fabs(a * a + b * b - 2 * 0.0 * a * b)); }
+inline bool not_nan(double v) { return !std::isnan(v); }
 // f1 + f2 + hypot(f1, f2) (Op::UnionHypot): the R-union without overflow for huge f.
 inline double r_union_hypot(double a, double b) { return a + b + std::hypot(a, b); }
 // |fmod(n, 2)| == 1 for n an integer or inf or NaN (a sum of floors): every other course.
@@ -81,6 +94,7 @@ struct NativeCtx {
     if (!ok) s.error = message;
     return ok;
   }
+  static bool result_check(bool /*ok*/) { return true; }
   template <class T, class E>
   static double pick(bool cond, T&& then, E&& otherwise) {
     return cond ? then() : otherwise();

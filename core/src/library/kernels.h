@@ -14,7 +14,6 @@ inline bool is_point(const Arg& a) { return a.data != nullptr && a.size == 3; }
 inline bool has(const Arg& a, long n) { return n <= 0 || (a.data != nullptr && a.size >= n); }
 
 // ---- the primitives written once over the value type are in frep_primitives.h
-double block(Arg* a, Status& s);  // frep_primitives.cpp
 
 // ---- convolution surfaces, Cauchy kernel (frep_convolution.cpp)
 double conv_arc(Arg* a, Status& s);

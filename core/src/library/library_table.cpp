@@ -52,7 +52,7 @@ using namespace kern;
   {name, params, signature, summary, &guarded_map<gen::native<gen::def>>},
 #define HFX_ROW_NATIVE(name, params, signature, summary, kernel, interval) \
   {name, params, signature, summary, &guarded<kernel>, nullptr, interval},
-const Function kFunctions[] = {HFX_FREP_FUNCTIONS(HFX_ROW_GENERIC, HFX_ROW_GENERIC_MAP, HFX_ROW_NATIVE)};
+const Function kFunctions[] = {HFX_FREP_FUNCTIONS(HFX_ROW_GENERIC, HFX_ROW_GENERIC_MAP, HFX_ROW_GENERIC, HFX_ROW_NATIVE)};
 #undef HFX_ROW_GENERIC
 #undef HFX_ROW_GENERIC_MAP
 #undef HFX_ROW_NATIVE

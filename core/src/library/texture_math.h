@@ -8,10 +8,6 @@
 
 namespace hfx::lib::gen {
 
-inline bool is_nan(double v) { return std::isnan(v); }
-inline bool is_finite(double v) { return std::isfinite(v); }
-inline double trunc(double v) { return std::trunc(v); }
-inline double floor(double v) { return std::floor(v); }
 
 // glibc's std::fmin / std::fmax (minsd/maxsd plus a NaN fix): a where a < b (a > b) or b is
 // NaN, else b, so equal values (also 0 and -0) give b. Not Op::Min/Max, which differ there.
