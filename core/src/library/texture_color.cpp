@@ -1,4 +1,4 @@
-// Attribute assignment and colour-model conversions: hfA_SetColor, SetAttributes,
+// Attribute assignment and colour-model conversions: hfA_SetAttributes,
 // RGBToHSV, HSVToRGB, RGBToHLS, HLSToRGB. Hue is in degrees, everything else in [0, 1] for
 // colours in gamut; out-of-gamut input goes through the same formulas (no clamping).
 #include <cmath>
@@ -42,15 +42,6 @@ void emit(Arg& out, double v0, double v1, double v2) {
 }
 
 }  // namespace
-
-// hfA_SetColor(f, s, r, g, b): where f >= 0, s[1..3] = r, g, b (as many as s holds).
-double set_color(Arg* a, Status&) {
-  Arg& s = a[1];
-  if (!(a[0].value >= 0) || !s.data) return 1;
-  const double c[3] = {a[2].value, a[3].value, a[4].value};
-  for (int i = 0; i < 3 && i < s.size; ++i) s.data[i] = c[i];
-  return 1;
-}
 
 // hfA_SetAttributes(f, s, s1): where f >= 0, s = s1 (over the shorter of the two).
 double set_attributes(Arg* a, Status&) {
@@ -133,7 +124,6 @@ double hls_to_rgb(Arg* a, Status&) {
 }
 
 // The batched forms (lanes.h): the kernels above inlined into a loop over the lanes.
-HFX_LANES_KERNEL(set_color, Guard::Texture)
 HFX_LANES_KERNEL(set_attributes, Guard::Texture)
 HFX_LANES_KERNEL(rgb_to_hsv, Guard::Texture)
 HFX_LANES_KERNEL(hsv_to_rgb, Guard::Texture)
