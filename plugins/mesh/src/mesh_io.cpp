@@ -133,8 +133,10 @@ namespace {
 // type): the header is checked here first. It must start with "ply", end with "end_header"
 // within 64 KB, and have only the keywords and property types of the PLY format; the format
 // line names a known format and version 1.0 (OpenMesh loops for ever on a version it cannot
-// read), and every property has a name and follows an element line with a name and a
-// count (OpenMesh reads past the end of its element list on a property before any element).
+// read), and every property is 'property TYPE NAME' or 'property list COUNT-TYPE ITEM-TYPE
+// NAME', nothing after the name, following an element line with a name and a count
+// (OpenMesh reads past the end of its element list on a property before any element, and
+// runs out of memory on a property line with words after its name).
 void check_ply_header(const std::string& path, std::istream& in) {
   // Every element takes at least a byte of the file: a header declaring more elements than
   // the file has bytes is malformed (OpenMesh would reserve memory for all of them first).
@@ -201,16 +203,26 @@ void check_ply_header(const std::string& path, std::istream& in) {
     }
     if (key != "property") bad(n, "unknown keyword '" + key + "'");
     if (!element) bad(n, "a property before any 'element' line");
-    std::string type, a, b;
+    const char* const form = " (a property is 'property TYPE NAME' or 'property list COUNT-TYPE ITEM-TYPE NAME')";
+    std::string type, count_type, item_type;
     words >> type;
-    if (type == "list") {
-      words >> a >> b;
-      if (!known(a) || !known(b)) bad(n, "a list property needs two known types");
+    const bool list = type == "list";
+    if (list) {
+      words >> count_type >> item_type;
+      if (!known(count_type) || !known(item_type)) bad(n, "a list property needs two known types" + std::string(form));
+      if (count_type.find("float") != std::string::npos || count_type == "double")
+        bad(n, "the count type of a list property must be an integer type, not '" + count_type + "'");
     } else if (!known(type)) {
-      bad(n, "unknown property type '" + type + "'");
+      bad(n, "unknown property type '" + type + "'" + form);
     }
     std::string name;  // OpenMesh loops for ever on a property without one
     if (!(words >> name)) bad(n, "a property needs a name after its type");
+    // OpenMesh reads such a line as some other property and then runs out of memory.
+    std::string extra, rest;
+    if (words >> extra) {
+      std::getline(words, rest);
+      bad(n, "words after the property's name '" + name + "': '" + extra + rest + "'" + form);
+    }
   }
   bad(0, head.size() == 65536 ? "no 'end_header' in its first 64 KB" : "it ends before 'end_header'");
 }

@@ -84,12 +84,40 @@ TEST(MeshFuzz, PlyHeadersThatCrashedOrHungOpenMeshAreClearErrors) {
             "end_header\n0\n0\n",
             "line 6: a property needs a name after its type"},
            {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float\nend_header\n0\n",
-            "line 4: a property needs a name after its type"}}) {
+            "line 4: a property needs a name after its type"},
+           // Words after the name, a list with extra words, unknown types, a float count.
+           {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x y\nend_header\n0\n",
+            "line 4: words after the property's name 'x': 'y' (a property is 'property TYPE NAME' or "
+            "'property list COUNT-TYPE ITEM-TYPE NAME')"},
+           {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nelement face 1\n"
+            "property list uchar int vertex_indices extra words\nend_header\n0\n0\n",
+            "line 6: words after the property's name 'vertex_indices': 'extra words'"},
+           {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float3 x\nend_header\n0\n",
+            "line 4: unknown property type 'float3' (a property is 'property TYPE NAME'"},
+           {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nelement face 1\n"
+            "property list uchar vec3 vertex_indices\nend_header\n0\n0\n",
+            "line 6: a list property needs two known types"},
+           {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nelement face 1\n"
+            "property list float int vertex_indices\nend_header\n0\n0\n",
+            "line 6: the count type of a list property must be an integer type, not 'float'"}}) {
     std::ofstream(path, std::ios::binary) << header;
     const std::string e = read_error(path);
     EXPECT_NE(e.find(why), std::string::npos) << e;
   }
   std::remove(path.c_str());
+}
+
+// Fuzz finding of CI's bounded run (oom_ply_property_line_with_trailing_words.ply): a binary
+// PLY whose property line is "property float roperty list uchar uint element face
+// vertex_indices"; OpenMesh's reader ran out of memory (2.8 GB) on it.
+TEST(MeshFuzz, PlyPropertyLineWithWordsAfterItsNameIsAClearError) {
+  const std::string found = std::string(HFX_SOURCE_DIR) + "/fuzz/regressions/mesh/oom_ply_property_line_with_trailing_words.ply";
+  const std::string e = read_error(found);
+  EXPECT_NE(e.find("cannot read '" + found + "' as a ply mesh: its header is cut or malformed (line 4: words after "
+                   "the property's name 'roperty': 'list uchar uint element face vertex_indices'"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("repair or re-export the mesh"), std::string::npos) << e;
 }
 
 // Fuzz finding (crash_obj_face_without_usable_vertices.obj): an OBJ whose faces' vertex
