@@ -1,17 +1,15 @@
 #!/usr/bin/env bash
 # The tests under sanitizers, each in a build folder of its own (GCC, RelWithDebInfo):
 #
-#   scripts/sanitize.sh asan   # build-asan: ASan + UBSan (every finding fatal) over every
-#                              # test that needs only the core (hfx_core_tests: core.*)
+#   scripts/sanitize.sh asan   # build-asan: ASan + UBSan (every finding fatal) over the core's
+#                              # tests (core.*), the C API, colour and POV-Ray tests (host.*),
+#                              # the OpenVDB bakes (vdb.*) and the mesh tests (mesh.*)
 #   scripts/sanitize.sh tsan   # build-tsan: TSan over the threaded samplers' tests
 #                              # (hfx_thread_tests: threads.*); not part of CI, see below
 #
-# Only the core's tests: the host libraries (OpenVDB, OpenMesh, OpenColorIO) are most of a
-# sanitized build's time, and the fuzz targets already run the C API, the POV-Ray translator
-# and the mesh readers under ASan + UBSan (scripts/fuzz.sh). TSan needs a oneTBB built with
-# TSan: with Debian's libtbb it reports TBB's own task hand-offs as races (the
-# synchronisation happens inside libtbb.so, which TSan does not see), so its output is not
-# a verdict on hfx; docs/robustness.md says more.
+# TSan needs a oneTBB built with TSan: with Debian's libtbb it reports TBB's own task
+# hand-offs as races (the synchronisation happens inside libtbb.so, which TSan does not
+# see), so its output is not a verdict on hfx; docs/robustness.md says more.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -23,15 +21,16 @@ command -v ccache >/dev/null && launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DC
 status=0
 for kind in "${kinds[@]}"; do
   case "$kind" in
-    asan) sanitize=address,undefined target=hfx_core_tests tests='^core\.' ;;
-    tsan) sanitize=thread target=hfx_thread_tests tests='^threads\.' ;;
+    asan) sanitize=address,undefined targets=(hfx_core_tests hfx_host_tests hfx_vdb_tests hfx_mesh_tests)
+          tests='^(core|host|vdb|mesh)\.' ;;
+    tsan) sanitize=thread targets=(hfx_thread_tests) tests='^threads\.' ;;
     *) echo "sanitize.sh: unknown kind '$kind' (asan or tsan)" >&2; exit 2 ;;
   esac
   dir=build-$kind
   start=$SECONDS
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHFX_WERROR=ON -DHFX_BUILD_BENCH=OFF \
     -DHFX_SANITIZE="$sanitize" "${launcher[@]}" >/dev/null
-  cmake --build "$dir" -j2 --target "$target"
+  cmake --build "$dir" -j2 --target "${targets[@]}"
   built=$((SECONDS - start))
   start=$SECONDS
   # ASan: leaks are not failures (the JIT's code arena and the library's caches live as long

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The full test suite: installs dependencies, builds with warnings as errors, runs ctest;
-# then the core tests under ASan + UBSan and a bounded run of every fuzz target,
+# then the unit tests under ASan + UBSan and a bounded run of every fuzz target,
 # each in a build folder of its own (docs/robustness.md, "Fuzzing and sanitizers").
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -30,6 +30,16 @@ if(HFX_SANITIZE)
   target_compile_options(hfx_core_tests PRIVATE ${HFX_WARNINGS})
   target_compile_definitions(hfx_core_tests PRIVATE HFX_SHARED_DIR="${HFX_SHARED_DIR}" HFX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(hfx_core_tests TEST_PREFIX "core." DISCOVERY_TIMEOUT 120)
+  # The rest of tests/ (ctest names host.*): the C API (libhfx.so, as its users call it), the
+  # colour module, the POV-Ray translator and the fuzz targets' checks on their findings.
+  set(HFX_HOST_TEST_SOURCES ${HFX_TEST_SOURCES})
+  list(FILTER HFX_HOST_TEST_SOURCES INCLUDE REGEX "/(capi_host|capi|color|color_model|povray|fuzz_regressions)_test\\.cpp$")
+  add_executable(hfx_host_tests ${HFX_HOST_TEST_SOURCES} ${HFX_FUZZ_CHECKS})
+  target_include_directories(hfx_host_tests PRIVATE ${CMAKE_SOURCE_DIR}/fuzz ${CMAKE_SOURCE_DIR}/core/src)
+  target_link_libraries(hfx_host_tests PRIVATE hfx hfx_core hfx_color hfx_povray GTest::gtest GTest::gtest_main)
+  target_compile_options(hfx_host_tests PRIVATE ${HFX_WARNINGS})
+  target_compile_definitions(hfx_host_tests PRIVATE HFX_SHARED_DIR="${HFX_SHARED_DIR}" HFX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(hfx_host_tests TEST_PREFIX "host." DISCOVERY_TIMEOUT 120)
 endif()
 # The TSan build runs the threaded samplers' tests from a smaller binary still.
 if(HFX_SANITIZE STREQUAL "thread")

@@ -13,6 +13,11 @@ add_library(hfx_mesh SHARED ${HFX_MESH_SOURCES})
 target_include_directories(hfx_mesh PUBLIC include PRIVATE src ${CMAKE_SOURCE_DIR}/plugins/vdb_export/src)
 target_link_libraries(hfx_mesh PUBLIC hfx_core hfx_color PRIVATE hfx_vdb OpenVDB::openvdb OpenMeshCore)
 target_compile_options(hfx_mesh PRIVATE ${HFX_WARNINGS})
+# Under ASan GCC 12 inlines OpenMesh's property vectors differently and warns that they copy
+# a default-constructed VectorT (OpenMesh leaves its vectors' elements uninitialized by design).
+if(HFX_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(hfx_mesh PRIVATE -Wno-maybe-uninitialized)
+endif()
 
 if(HFX_BUILD_TESTS)
   add_subdirectory(tests)
