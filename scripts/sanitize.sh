@@ -4,12 +4,13 @@
 #   scripts/sanitize.sh asan   # build-asan: ASan + UBSan (every finding fatal) over the core's
 #                              # tests (core.*), the C API, colour and POV-Ray tests (host.*),
 #                              # the OpenVDB bakes (vdb.*) and the mesh tests (mesh.*)
-#   scripts/sanitize.sh tsan   # build-tsan: TSan over the threaded samplers' tests
-#                              # (hfx_thread_tests: threads.*); not part of CI, see below
+#   scripts/sanitize.sh tsan   # build-tsan: TSan over the threaded samplers' tests (threads.*)
+#                              # and the OpenVDB bakes (vdb.*), linked with a oneTBB built
+#                              # with TSan (scripts/tsan_tbb.sh)
 #
-# TSan needs a oneTBB built with TSan: with Debian's libtbb it reports TBB's own task
+# TSan needs the instrumented oneTBB: with Debian's libtbb it reports TBB's own task
 # hand-offs as races (the synchronisation happens inside libtbb.so, which TSan does not
-# see), so its output is not a verdict on hfx; docs/robustness.md says more.
+# see). docs/robustness.md ("Sanitizers") says what runs where and how long it takes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -23,13 +24,22 @@ for kind in "${kinds[@]}"; do
   case "$kind" in
     asan) sanitize=address,undefined targets=(hfx_core_tests hfx_host_tests hfx_vdb_tests hfx_mesh_tests)
           tests='^(core|host|vdb|mesh)\.' ;;
-    tsan) sanitize=thread targets=(hfx_thread_tests) tests='^threads\.' ;;
+    tsan) sanitize=thread targets=(hfx_thread_tests hfx_vdb_tests) tests='^(threads|vdb)\.' ;;
     *) echo "sanitize.sh: unknown kind '$kind' (asan or tsan)" >&2; exit 2 ;;
   esac
   dir=build-$kind
   start=$SECONDS
+  extra=()
+  if [ "$kind" = tsan ]; then
+    scripts/tsan_tbb.sh "$dir/onetbb"
+    # hfx finds oneTBB by its CMake config, OpenVDB's FindTBB module by TBB_ROOT; -U drops
+    # what an earlier configure found (Debian's libtbb).
+    tbb="$PWD/$dir/onetbb/install"
+    extra=(-DTBB_DIR="$tbb/lib/cmake/TBB" -DTBB_ROOT="$tbb" -DTBB_INCLUDEDIR="$tbb/include"
+           -DTBB_LIBRARYDIR="$tbb/lib" -U 'Tbb_*')
+  fi
   cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHFX_WERROR=ON -DHFX_BUILD_BENCH=OFF \
-    -DHFX_SANITIZE="$sanitize" "${launcher[@]}" >/dev/null
+    -DHFX_SANITIZE="$sanitize" "${launcher[@]}" "${extra[@]}" >/dev/null
   cmake --build "$dir" -j2 --target "${targets[@]}"
   built=$((SECONDS - start))
   start=$SECONDS

@@ -48,6 +48,16 @@ if(HFX_SANITIZE STREQUAL "thread")
   target_compile_options(hfx_thread_tests PRIVATE ${HFX_WARNINGS})
   target_compile_definitions(hfx_thread_tests PRIVATE HFX_SHARED_DIR="${HFX_SHARED_DIR}" HFX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   gtest_discover_tests(hfx_thread_tests TEST_PREFIX "threads." DISCOVERY_TIMEOUT 60)
+  # That TSan sees both a race in a task body and oneTBB's hand-offs (tsan/tsan_canary.cpp).
+  add_executable(hfx_tsan_canary tsan/tsan_canary.cpp)
+  target_link_libraries(hfx_tsan_canary PRIVATE hfx_core)
+  target_compile_options(hfx_tsan_canary PRIVATE ${HFX_WARNINGS})
+  add_dependencies(hfx_thread_tests hfx_tsan_canary)
+  add_test(NAME threads.tsan_reports_a_race_in_a_task_body COMMAND hfx_tsan_canary race)
+  set_tests_properties(threads.tsan_reports_a_race_in_a_task_body PROPERTIES
+                       PASS_REGULAR_EXPRESSION "WARNING: ThreadSanitizer: data race")
+  add_test(NAME threads.tsan_sees_onetbbs_hand_offs COMMAND hfx_tsan_canary handoff)
+  set_tests_properties(threads.tsan_sees_onetbbs_hand_offs PROPERTIES FAIL_REGULAR_EXPRESSION "ThreadSanitizer")
 endif()
 
 # Command-line tests (shell scripts: tests/cli/*.sh), each a ctest case.

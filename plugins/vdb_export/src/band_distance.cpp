@@ -18,7 +18,9 @@ constexpr float kBig = 1e30f;  // |-F| is clamped to this
 // A whole leaf whose padded block lies in the grid: no one-sided cases, straight-line code
 // the compiler vectorises along x (selects, no branches); an AVX2 copy takes a row of 8 at once
 // where the CPU has it (chosen at load time, same results: no fused multiply-adds).
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+// Not under TSan: it instruments the clones' resolver, which the dynamic loader runs while it
+// relocates the library, before TSan is set up (a crash before main).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_THREAD__)
 #define HFX_BAND_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define HFX_BAND_CLONES
