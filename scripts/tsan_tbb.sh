@@ -43,7 +43,7 @@ apt=(-o Dir::Etc::SourceList=/dev/null -o Dir::Etc::SourceParts="$dir/apt/parts"
 [ "$(id -u)" -ne 0 ] || apt+=(-o APT::Sandbox::User=root)
 echo "tsan_tbb.sh: fetching Debian's onetbb $version source"
 apt-get "${apt[@]}" -qq update
-(cd "$dir/src" && apt-get "${apt[@]}" -qq source "onetbb=$version" >/dev/null 2>&1) || {
+(cd "$dir/src" && apt-get "${apt[@]}" -qq source "onetbb=$version" >/dev/null) || {
   echo "tsan_tbb.sh: apt-get source onetbb=$version failed" >&2
   exit 1
 }
