@@ -13,12 +13,13 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
                               "${HFX_BATCH_FLAGS};-march=x86-64-v4;-mprefer-vector-width=512")
 endif()
 add_library(hfx_core SHARED ${HFX_CORE_SOURCES})
-# The batch JIT (src/eval/batch_jit.cpp) needs xbyak's header (Debian: libxbyak-dev);
+# The batch JIT (src/eval/batch_jit*.cpp) needs xbyak's header (Debian: libxbyak-dev);
 # without it the batch evaluator only interprets.
 include(CheckIncludeFileCXX)
 check_include_file_cxx(xbyak/xbyak.h HFX_HAVE_XBYAK_HEADER)
 if(HFX_HAVE_XBYAK_HEADER)
-  set_source_files_properties(src/eval/batch_jit.cpp PROPERTIES COMPILE_DEFINITIONS HFX_HAVE_XBYAK=1)
+  file(GLOB HFX_JIT_SOURCES CONFIGURE_DEPENDS src/eval/batch_jit*.cpp)
+  set_source_files_properties(${HFX_JIT_SOURCES} PROPERTIES COMPILE_DEFINITIONS HFX_HAVE_XBYAK=1)
 else()
   message(WARNING "xbyak/xbyak.h not found (apt-get install libxbyak-dev): the batch evaluator will not compile tapes")
 endif()

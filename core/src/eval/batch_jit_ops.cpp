@@ -1,0 +1,186 @@
+// The JIT's instruction selection: one block of AVX-512 instructions per tape op, the lane
+// loops' expressions op for op (batch_run.h), domain checks first.
+#include "batch_jit_generator.h"
+
+#ifdef HFX_JIT
+namespace hfx::jit::detail {
+
+// Sin and Cos only in float: the double batch calls libm (the reference's bits).
+bool compiled_op(Op op, bool is_float) {
+  switch (op) {
+    case Op::Sin: case Op::Cos: case Op::Exp: case Op::UnionHypot:  // (in double: libm)
+    case Op::PowRaw:  // with a constant exponent (compile() checks)
+    case Op::Atan:
+      return is_float;
+    case Op::Mov: case Op::Neg: case Op::Abs: case Op::Sqrt: case Op::SqrtRaw: case Op::Square:
+    case Op::Sign: case Op::Ceil: case Op::Floor: case Op::Int: case Op::Frac: case Op::Truth:
+    case Op::Not: case Op::Add: case Op::Sub: case Op::Mul: case Op::Div: case Op::DivRaw:
+    case Op::Max: case Op::Min: case Op::Union: case Op::Inter: case Op::Diff: case Op::Lt:
+    case Op::Gt: case Op::Le: case Op::Ge: case Op::Eq: case Op::Ne: case Op::And: case Op::Or:
+    case Op::Select: case Op::Assert: case Op::AssertNotNaN: case Op::AssertFinite:
+      return true;
+    default:
+      return false;
+  }
+}
+
+// k1 holds the failing lanes (already ANDed with k7): narrow them to the armed ones that
+// have no error yet, and record pc there.
+template <class T>
+void Generator<T>::record(const Instr& in, int pc, const Zmm* guard) {
+  if (guard) vcmp(k1 | k1, *guard, cst(zero_), kNeqUQ);
+  Xbyak::Label none;
+  if constexpr (kFloat) kortestw(k1, k1);
+  else kortestb(k1, k1);
+  jz(none, T_NEAR);
+  if constexpr (kFloat) {
+    vmovdqu32(zmm0, ptr[r9]);
+    vpcmpeqd(k1 | k1, zmm0, ptr_b[rip + ok_]);
+    mov(r11d, pc);
+    vpbroadcastd(zmm0, r11d);
+    vmovdqu32(ptr[r9] | k1, zmm0);
+  } else {
+    vmovdqu32(ymm0, ptr[r9]);
+    vpcmpeqd(k1 | k1, ymm0, ptr_b[rip + ok_]);
+    mov(r11d, pc);
+    vpbroadcastd(ymm0, r11d);
+    vmovdqu32(ptr[r9] | k1, ymm0);
+  }
+  or_(eax, 1);
+  L(none);
+  (void)in;
+}
+
+// The op at position pos of the emission order (order_[pos] is its pc, which error codes
+// record); the allocator counts in positions.
+template <class T>
+void Generator<T>::emit(int pos) {
+  const int pc = order_[pos];
+  const Instr& in = t_.code[pc];
+  const int arity = op_info(in.op).arity;
+  const Zmm A = arity >= 1 ? use(in.a, pos) : zmm0;
+  const Zmm B = arity >= 2 ? use(in.b, pos) : zmm0;
+  const Zmm C = arity >= 3 ? use(in.c, pos) : zmm0;
+  const bool armed = (op_info(in.op).flags & kOpErr) && in.guard != kGuardNever;
+  Zmm G = zmm0;
+  if (armed && in.guard >= 0) G = use(in.guard, pos);
+  const Zmm* guard = armed && in.guard >= 0 ? &G : nullptr;
+  const Zmm t0 = zmm0, t1 = zmm1;
+
+  // The domain checks first (they use zmm0 and k1 only).
+  switch (in.op) {
+    case Op::Sqrt:
+      if (armed) vcmp(k1 | k7, A, cst(zero_), kLtOQ), record(in, pc, guard);
+      break;
+    case Op::Div:
+      if (armed) vbits_and(t0, B, cst(abs_)), vcmp(k1 | k7, t0, cst(eps_), kLtOQ), record(in, pc, guard);
+      break;
+    case Op::Assert:
+      if (armed) vcmp(k1 | k7, A, cst(zero_), kEqOQ), record(in, pc, guard);
+      break;
+    case Op::AssertNotNaN:
+      if (armed) vcmp(k1 | k7, A, A, kUnordQ), record(in, pc, guard);
+      break;
+    case Op::AssertFinite:
+      if (armed) vbits_and(t0, A, cst(abs_)), vcmp(k1 | k7, t0, cst(dbl_max_), kNleUQ), record(in, pc, guard);
+      break;
+    default:
+      break;
+  }
+  drop_dead(in, pos);
+  if (is_check(in.op)) return;
+  const Zmm D = define(in.dst, pos);
+
+  // The lane loops' expressions, op for op (batch_run.h).
+  switch (in.op) {
+    case Op::Mov: if (D.getIdx() != A.getIdx()) vset_reg(D, A); break;
+    case Op::Neg: vbits_xor(D, A, cst(sign_)); break;
+    case Op::Abs: vbits_and(D, A, cst(abs_)); break;
+    case Op::Sqrt: vbits_and(t0, A, cst(abs_)); vsqrt(D, t0); break;
+    case Op::SqrtRaw: vsqrt(D, A); break;
+    case Op::Square: vmul(D, A, A); break;
+    case Op::Sign:
+      vcmp(k1, A, cst(zero_), kGtOQ);
+      vcmp(k2, A, cst(zero_), kLtOQ);
+      one_where(D, k1);
+      vset(D | k2, minus_one_);
+      break;
+    case Op::Ceil: vround(D, A, 0x0A); break;
+    case Op::Floor: vround(D, A, 0x09); break;
+    case Op::Int: vround(D, A, 0x0B); break;
+    case Op::Frac: vround(t0, A, 0x0B); vsub(D, A, t0); break;
+    case Op::Truth: vbits_and(t0, A, cst(abs_)); vcmp(k1, t0, cst(eps_), kGeOQ); one_where(D, k1); break;
+    case Op::Not: vbits_and(t0, A, cst(abs_)); vcmp(k1, t0, cst(eps_), kNgeUQ); one_where(D, k1); break;
+    case Op::Add: vadd(D, A, B); break;
+    case Op::Sub: vsub(D, A, B); break;
+    case Op::Mul: vmul(D, A, B); break;
+    case Op::Div: case Op::DivRaw: vdiv(D, A, B); break;
+    case Op::Max: vmax(D, A, B); break;  // (A > B ? A : B) exactly, NaN and -0 included
+    case Op::Min: vmin(D, A, B); break;
+    case Op::Union: case Op::Inter: case Op::Diff:
+      vmul(t0, A, A);
+      vmul(t1, B, B);
+      vadd(t0, t0, t1);
+      vsqrt(t0, t0);
+      if (in.op == Op::Diff) vsub(t1, A, B);
+      else vadd(t1, A, B);
+      if (in.op == Op::Union) vadd(D, t1, t0);
+      else vsub(D, t1, t0);
+      break;
+    case Op::UnionHypot:  // a + b + float(sqrt(double(a)^2 + double(b)^2)), in float only
+      if constexpr (kFloat) {
+        vcvtps2pd(zmm0, Xbyak::Ymm(A.getIdx()));
+        vextractf32x8(ymm1, A, 1);
+        vcvtps2pd(zmm1, ymm1);
+        vcvtps2pd(zmm2, Xbyak::Ymm(B.getIdx()));
+        vextractf32x8(ymm3, B, 1);
+        vcvtps2pd(zmm3, ymm3);
+        for (int h = 0; h < 2; ++h) {
+          const Zmm x(h), y(h + 2);
+          vmulpd(x, x, x);
+          vmulpd(y, y, y);
+          vaddpd(x, x, y);
+          vsqrtpd(x, x);
+        }
+        vcvtpd2ps(ymm0, zmm0);
+        vcvtpd2ps(ymm1, zmm1);
+        vinsertf32x8(zmm0, zmm0, ymm1, 1);
+        vaddps(zmm1, A, B);
+        vaddps(D, zmm1, zmm0);
+      }
+      break;
+    case Op::Lt: vcmp(k1, A, B, kLtOQ); one_where(D, k1); break;
+    case Op::Gt: vcmp(k1, A, B, kGtOQ); one_where(D, k1); break;
+    case Op::Le: vcmp(k1, A, B, kLeOQ); one_where(D, k1); break;
+    case Op::Ge: vcmp(k1, A, B, kGeOQ); one_where(D, k1); break;
+    case Op::Eq: case Op::Ne:
+      vsub(t0, A, B);
+      vbits_and(t0, t0, cst(abs_));
+      vcmp(k1, t0, cst(eps_), in.op == Op::Eq ? kLtOQ : kNltUQ);
+      one_where(D, k1);
+      break;
+    case Op::And: case Op::Or:
+      vbits_and(t0, A, cst(abs_));
+      vbits_and(t1, B, cst(abs_));
+      vcmp(k1, t0, cst(eps_), kGeOQ);
+      if (in.op == Op::And) {
+        vcmp(k1 | k1, t1, cst(eps_), kGeOQ);
+      } else {
+        vcmp(k2, t1, cst(eps_), kGeOQ);
+        korw(k1, k1, k2);
+      }
+      one_where(D, k1);
+      break;
+    case Op::Select: vcmp(k1, A, cst(zero_), kNeqUQ); vblend(D | k1, C, B); break;
+    default: throw Xbyak::Error(Xbyak::ERR_INTERNAL);  // compiled_op() admitted it
+  }
+  if (next_use(in.dst, pos) == INT_MAX) forget(D.getIdx());  // a result no one reads
+}
+
+template void Generator<float>::record(const Instr& in, int pc, const Zmm* guard);
+template void Generator<double>::record(const Instr& in, int pc, const Zmm* guard);
+template void Generator<float>::emit(int pos);
+template void Generator<double>::emit(int pos);
+
+}  // namespace hfx::jit::detail
+#endif
