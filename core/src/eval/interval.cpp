@@ -110,6 +110,344 @@ bool rounds(Op op) {
   }
 }
 
+
+// The arithmetic most tapes consist of, without the general path's bookkeeping (these
+// ops raise no errors). They are correctly rounded and monotone in each operand, so
+// endpoints computed in double contain every point value computed in double: no
+// outward rounding is needed (libm's functions below do need it). Writes the result and
+// its choice; false: an op of the general path.
+inline bool fast_op(const Instr& in, Interval* R, uint8_t* N, uint8_t& choice_out) {
+  switch (in.op) {
+    case Op::Add: {
+      const Interval a = R[in.a], b = R[in.b];
+      R[in.dst] = finite_or_whole({a.lo + b.lo, a.hi + b.hi});
+      N[in.dst] = N[in.a] | N[in.b] | add_nan(a, b);
+      choice_out = 0;
+      return true;
+    }
+    case Op::Sub: {
+      const Interval a = R[in.a], b = R[in.b];
+      R[in.dst] = finite_or_whole({a.lo - b.hi, a.hi - b.lo});
+      N[in.dst] = N[in.a] | N[in.b] | sub_nan(a, b);
+      choice_out = 0;
+      return true;
+    }
+    case Op::Mul: {
+      const Interval a = R[in.a], b = R[in.b];
+      if (in.a == in.b) {
+        R[in.dst] = finite_or_whole(square(a));
+        N[in.dst] = N[in.a];
+      } else {
+        R[in.dst] = finite_or_whole(mul(a, b));
+        N[in.dst] = N[in.a] | N[in.b] | mul_nan(a, b);
+      }
+      choice_out = 0;
+      return true;
+    }
+    case Op::Square:
+      R[in.dst] = finite_or_whole(square(R[in.a]));
+      N[in.dst] = N[in.a];
+      choice_out = 0;
+      return true;
+    case Op::Neg:
+      R[in.dst] = {-R[in.a].hi, -R[in.a].lo};
+      N[in.dst] = N[in.a];
+      choice_out = 0;
+      return true;
+    case Op::SqrtRaw: {
+      Interval a = R[in.a];
+      R[in.dst] = {std::sqrt(std::max(a.lo, 0.0)), std::sqrt(std::max(a.hi, 0.0))};
+      N[in.dst] = N[in.a] | (a.lo < 0);  // sqrt of a negative value is NaN
+      choice_out = 0;
+      return true;
+    }
+    case Op::Max: {
+      // a > b ? a : b: b where either is NaN, and b on a tie (max(+0, -0) is -0).
+      Interval a = R[in.a], b = R[in.b];
+      const uint8_t na = N[in.a], nb = N[in.b];
+      uint8_t choice = !(na | nb) && a.lo >= b.hi && (a.lo != 0 || b.hi != 0) ? 1 : b.lo >= a.hi ? 2 : 0;
+      R[in.dst] = {na ? b.lo : std::max(a.lo, b.lo), std::max(a.hi, b.hi)};
+      N[in.dst] = nb;
+      choice_out = choice;
+      return true;
+    }
+    case Op::Min: {
+      // a < b ? a : b: as max.
+      Interval a = R[in.a], b = R[in.b];
+      const uint8_t na = N[in.a], nb = N[in.b];
+      uint8_t choice = !(na | nb) && a.hi <= b.lo && (a.hi != 0 || b.lo != 0) ? 1 : b.hi <= a.lo ? 2 : 0;
+      R[in.dst] = {std::min(a.lo, b.lo), na ? b.hi : std::min(a.hi, b.hi)};
+      N[in.dst] = nb;
+      choice_out = choice;
+      return true;
+    }
+    case Op::Mov: case Op::Abs: case Op::Sqrt: case Op::Exp: case Op::Log: case Op::Logd:
+    case Op::Sin: case Op::Cos: case Op::Tan: case Op::Asin: case Op::Acos: case Op::Atan:
+    case Op::Sinh: case Op::Cosh: case Op::Tanh: case Op::Sign: case Op::Ceil: case Op::Floor:
+    case Op::Int: case Op::Frac: case Op::Truth: case Op::Not: case Op::Div: case Op::Pow:
+    case Op::DivRaw: case Op::PowRaw: case Op::Atan2: case Op::Mod: case Op::Union:
+    case Op::Inter: case Op::Diff: case Op::UnionHypot: case Op::Lt: case Op::Gt: case Op::Le:
+    case Op::Ge: case Op::Eq: case Op::Ne: case Op::And: case Op::Or: case Op::Select:
+    case Op::Assert: case Op::AssertNotNaN: case Op::AssertFinite: case Op::Call: case Op::Load:
+    case Op::LoopCheck: case Op::JumpIfNot: case Op::Jump:
+      return false;  // the general path
+  }
+  return false;
+}
+
+// The range of an op of the general path, whether it may be NaN (by default: where an
+// operand may be; the ops that differ set it), may fail, and its choice.
+struct OpRange {
+  Interval out = kAll;
+  bool nan = false;
+  bool fail = false;
+  uint8_t choice = 0;
+};
+
+// The ranges of the ops whose rule takes more than a line (general_op below).
+inline void log_range(Op op, Interval a, OpRange& r) {
+  r.fail = a.lo <= 0;
+  if (a.hi <= 0) {
+    r.out = point(0);
+  } else {
+    double lo = a.lo > 0 ? (op == Op::Log ? std::log(a.lo) : std::log10(a.lo)) : -kInf;
+    r.out = {lo, op == Op::Log ? std::log(a.hi) : std::log10(a.hi)};
+    if (r.fail) r.out = hull(r.out, point(0));
+  }
+}
+inline void tan_range(Interval a, bool na, OpRange& r) {
+  // Monotone between poles; a pole inside (or |cos| < EPS) may fail.
+  double k = std::floor((a.lo + M_PI / 2) / M_PI);
+  if (a.hi < -M_PI / 2 + M_PI * (k + 1) - 1e-5 && a.lo > -M_PI / 2 + M_PI * k + 1e-5) {
+    r.out = {std::tan(a.lo), std::tan(a.hi)};
+  } else {
+    r.fail = true;
+  }
+  r.nan = na || may_be_inf(a);  // |cos(inf)| < EPS is false: tan(inf) is NaN
+}
+inline void asin_acos_range(Op op, Interval a, OpRange& r) {
+  r.fail = a.lo < -1 || a.hi > 1;
+  Interval d{std::clamp(a.lo, -1.0, 1.0), std::clamp(a.hi, -1.0, 1.0)};
+  r.out = op == Op::Asin ? Interval{std::asin(d.lo), std::asin(d.hi)} : Interval{std::acos(d.hi), std::acos(d.lo)};
+  if (r.fail) r.out = hull(r.out, point(0));
+}
+inline void frac_range(Interval a, bool na, OpRange& r) {
+  if (std::trunc(a.lo) == std::trunc(a.hi) && (a.lo >= 0 || a.hi <= 0)) r.out = {a.lo - std::trunc(a.lo), a.hi - std::trunc(a.hi)};
+  else r.out = {a.lo < 0 ? -1.0 : 0.0, a.hi > 0 ? 1.0 : 0.0};
+  r.nan = na || may_be_inf(a);  // inf - trunc(inf)
+}
+// a / b where b keeps its sign over the box (else the whole line).
+inline void quotient_range(Interval a, Interval b, OpRange& r) {
+  if (b.lo > 0 || b.hi < 0) {
+    double q[4] = {a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi};
+    r.out = {*std::min_element(q, q + 4), *std::max_element(q, q + 4)};
+  }
+}
+inline void pow_raw_range(Interval a, Interval b, OpRange& r) {
+  if (is_point(b) && b.lo == std::floor(b.lo) && std::fabs(b.lo) <= 64) {
+    bool unused = false;
+    r.out = (b.lo >= 0 || a.lo > 0 || a.hi < 0) ? power(a, b, unused) : kAll;
+    if (b.lo == 0) r.out = point(1);
+  } else if (a.lo > 0) {
+    double p[4] = {std::pow(a.lo, b.lo), std::pow(a.lo, b.hi), std::pow(a.hi, b.lo), std::pow(a.hi, b.hi)};
+    r.out = {*std::min_element(p, p + 4), *std::max_element(p, p + 4)};
+  } else if (a.lo >= 0 && b.lo > 0) {
+    r.out = {0, std::max(std::pow(a.hi, b.lo), std::pow(a.hi, b.hi))};
+  }
+  // std::pow of a finite negative base and a finite exponent that is not an integer.
+  r.nan = r.nan || (a.lo < 0 && a.hi > -kInf && !(is_point(b) && (b.lo == std::floor(b.lo) || std::isinf(b.lo))));
+}
+inline void atan2_range(Interval a, Interval b, OpRange& r) {
+  // The angle of a box that avoids the origin and the cut (negative x axis) is
+  // extreme at its corners.
+  if (a.lo > 0 || a.hi < 0 || b.lo > 0) {
+    double p[4] = {std::atan2(a.lo, b.lo), std::atan2(a.lo, b.hi), std::atan2(a.hi, b.lo), std::atan2(a.hi, b.hi)};
+    r.out = {*std::min_element(p, p + 4), *std::max_element(p, p + 4)};
+  } else {
+    r.out = {-M_PI, M_PI};
+  }
+}
+inline void mod_range(Interval a, Interval b, OpRange& r) {
+  Interval d = monotone(b, kernels::round_half_up);
+  r.fail = d.lo <= 0 && d.hi >= 0;
+  double m = std::max(std::fabs(d.lo), std::fabs(d.hi));
+  Interval n = monotone(a, kernels::round_half_up);
+  r.out = {n.lo >= 0 ? 0.0 : -m, n.hi <= 0 ? 0.0 : m};
+  if (r.fail) r.out = hull(r.out, point(0));
+  r.nan = r.nan || may_be_inf(a);  // fmod(inf, d)
+}
+inline void eq_ne_range(Op op, Interval a, Interval b, OpRange& r) {
+  // |a - b| < EPS: 0 where a - b is NaN (so Ne is 1 there).
+  Interval d = finite_or_whole({a.lo - b.hi, a.hi - b.lo});
+  Interval eq = (d.lo > -kEps && d.hi < kEps) ? point(1) : (abs(d).lo >= kEps ? point(0) : kBool);
+  if (r.nan || sub_nan(a, b)) eq = hull(eq, point(0));
+  r.out = op == Op::Eq ? eq : Interval{1 - eq.hi, 1 - eq.lo};
+  r.nan = false;
+}
+inline void load_range(const Tape& t, const Instr& in, const Interval* R, const uint8_t* N, Interval a, bool na, OpRange& r) {
+  // An index out of range (or NaN) is an error, and element 1 where it is masked.
+  Interval k = monotone(a, kernels::round_half_up);
+  r.fail = k.lo < 1 || k.hi > in.c || na;
+  int lo = static_cast<int>(std::clamp(k.lo, 1.0, double(in.c))), hi = static_cast<int>(std::clamp(k.hi, 1.0, double(in.c)));
+  r.out = R[t.extra[in.b + lo - 1]];
+  r.nan = false;
+  for (int i = lo; i <= hi; ++i) {
+    const int32_t reg = t.extra[in.b + i - 1];
+    r.out = hull(r.out, R[reg]);
+    r.nan = r.nan || N[reg];
+  }
+  if (r.fail) r.out = hull(r.out, R[t.extra[in.b]]), r.nan = r.nan || N[t.extra[in.b]];
+}
+
+// The general path's rule of each op, before the masking, rounding and guard rules that
+// IntervalEvaluator::eval applies to all of them.
+inline OpRange general_op(const Tape& t, const Instr& in, Interval* R, uint8_t* N, Interval a, Interval b, Interval c, bool na,
+                          bool nb, bool nc) {
+  OpRange r;
+  r.nan = na || nb;
+  Interval& out = r.out;
+  bool& nan = r.nan;
+  bool& fail = r.fail;
+  uint8_t& choice = r.choice;
+  switch (in.op) {
+    case Op::Mov: out = a; break;
+    case Op::Neg: out = {-a.hi, -a.lo}; break;
+    case Op::Abs: out = abs(a); break;
+    case Op::Sqrt:
+      fail = a.lo < 0;
+      [[fallthrough]];
+    case Op::SqrtRaw: {
+      Interval m = in.op == Op::Sqrt ? abs(a) : Interval{std::max(a.lo, 0.0), std::max(a.hi, 0.0)};
+      out = monotone(m, [](double v) { return std::sqrt(v); });
+      if (in.op == Op::SqrtRaw) nan = na || a.lo < 0;
+      break;
+    }
+    case Op::Square: out = square(a); break;
+    case Op::Exp: out = monotone(a, [](double v) { return std::exp(v); }); break;
+    case Op::Log: case Op::Logd: log_range(in.op, a, r); break;
+    case Op::Sin: out = sin_range(a), nan = na || may_be_inf(a); break;  // sin(inf) is NaN
+    case Op::Cos: out = cos_range(a), nan = na || may_be_inf(a); break;
+    case Op::Tan: tan_range(a, na, r); break;
+    case Op::Asin: case Op::Acos: asin_acos_range(in.op, a, r); break;
+    case Op::Atan: out = monotone(a, [](double v) { return std::atan(v); }); break;
+    case Op::Sinh: out = monotone(a, [](double v) { return std::sinh(v); }); break;
+    case Op::Tanh: out = monotone(a, [](double v) { return std::tanh(v); }); break;
+    case Op::Cosh: {
+      Interval m = abs(a);
+      out = {std::cosh(m.lo), std::cosh(m.hi)};
+      break;
+    }
+    case Op::Sign:
+      out = {a.lo > 0 ? 1.0 : (a.lo < 0 ? -1.0 : 0.0), a.hi > 0 ? 1.0 : (a.hi < 0 ? -1.0 : 0.0)};
+      if (na) out = hull(out, point(0)), nan = false;  // sign(NaN) is 0
+      break;
+    case Op::Ceil: out = monotone(a, [](double v) { return std::ceil(v); }); break;
+    case Op::Floor: out = monotone(a, [](double v) { return std::floor(v); }); break;
+    case Op::Int: out = monotone(a, [](double v) { return std::trunc(v); }); break;
+    case Op::Frac: frac_range(a, na, r); break;
+    case Op::Truth: out = truth_of(truth(a), na), nan = false; break;
+    case Op::Not: {
+      Interval tr = truth_of(truth(a), na);
+      out = {1 - tr.hi, 1 - tr.lo};
+      nan = false;
+      break;
+    }
+    case Op::Add: out = {a.lo + b.lo, a.hi + b.hi}, nan = nan || add_nan(a, b); break;
+    case Op::Sub: out = {a.lo - b.hi, a.hi - b.lo}, nan = nan || sub_nan(a, b); break;
+    case Op::Mul:
+      if (in.a == in.b) {
+        out = square(a);
+      } else {
+        out = mul(a, b);
+        nan = nan || mul_nan(a, b);
+      }
+      break;
+    case Op::Div:
+      fail = abs(b).lo < kEps;
+      quotient_range(a, b, r);
+      nan = nan || (may_be_inf(a) && may_be_inf(b));  // inf / inf (0 / 0 is the error above)
+      break;
+    case Op::Pow:
+      out = power(a, b, fail);
+      nan = nan || (may_be_inf(b) && holds(a, 1));  // exp(inf * log 1)
+      fail = fail || (nb && a.lo < 0);  // a NaN exponent is not an integer
+      break;
+    case Op::DivRaw:
+      quotient_range(a, b, r);
+      nan = nan || (may_be_inf(a) && may_be_inf(b)) || (holds(a, 0) && holds(b, 0));
+      break;
+    case Op::PowRaw: pow_raw_range(a, b, r); break;
+    case Op::Max:
+      if (!nan && a.lo >= b.hi && (a.lo != 0 || b.hi != 0)) choice = 1;
+      else if (b.lo >= a.hi) choice = 2;
+      out = {na ? b.lo : std::max(a.lo, b.lo), std::max(a.hi, b.hi)};
+      nan = nb;
+      break;
+    case Op::Min:
+      if (!nan && a.hi <= b.lo && (a.hi != 0 || b.lo != 0)) choice = 1;
+      else if (b.hi <= a.lo) choice = 2;
+      out = {std::min(a.lo, b.lo), na ? b.hi : std::min(a.hi, b.hi)};
+      nan = nb;
+      break;
+    case Op::Atan2: atan2_range(a, b, r); break;
+    case Op::Mod: mod_range(a, b, r); break;
+    // The R-functions (r_function() below the switch) are NaN where their first sum
+    // (difference) may overflow to the sign the root then cancels: inf - inf.
+    case Op::Union:
+    case Op::UnionHypot: nan = nan || !(a.lo + b.lo > -kInf); break;  // below
+    case Op::Inter: nan = nan || !(a.hi + b.hi < kInf); break;
+    case Op::Diff: nan = nan || !(a.hi - b.lo < kInf); break;
+    // Comparisons are 0 where an operand is NaN.
+    case Op::Lt: out = a.hi < b.lo ? point(1) : (a.lo >= b.hi ? point(0) : kBool); break;
+    case Op::Gt: out = a.lo > b.hi ? point(1) : (a.hi <= b.lo ? point(0) : kBool); break;
+    case Op::Le: out = a.hi <= b.lo ? point(1) : (a.lo > b.hi ? point(0) : kBool); break;
+    case Op::Ge: out = a.lo >= b.hi ? point(1) : (a.hi < b.lo ? point(0) : kBool); break;
+    case Op::Eq: case Op::Ne: eq_ne_range(in.op, a, b, r); break;
+    case Op::And: {
+      Interval ta = truth_of(truth(a), na), tb = truth_of(truth(b), nb);
+      out = {std::min(ta.lo, tb.lo), std::min(ta.hi, tb.hi)};
+      nan = false;
+      break;
+    }
+    case Op::Or: {
+      Interval ta = truth_of(truth(a), na), tb = truth_of(truth(b), nb);
+      out = {std::max(ta.lo, tb.lo), std::max(ta.hi, tb.hi)};
+      nan = false;
+      break;
+    }
+    case Op::Select:
+      // a != 0 ? b : c: a NaN condition takes b.
+      if (a.lo > 0 || a.hi < 0) choice = 2, out = b, nan = nb;
+      else if (a.lo == 0 && a.hi == 0 && !na) choice = 3, out = c, nan = nc;
+      else out = hull(b, c), nan = nb || nc;
+      break;
+    case Op::Assert:
+      // Fires where a == 0 (not where a is NaN); kept where a may be NaN all the same.
+      fail = (a.lo <= 0 && a.hi >= 0) || na;
+      nan = false;
+      break;
+    // The fused checks (Emitter::assert_true): NaN is what they look for.
+    case Op::AssertNotNaN:
+      fail = na;
+      nan = false;
+      break;
+    case Op::AssertFinite:
+      fail = na || !finite(a);
+      nan = false;
+      break;
+    case Op::Load: load_range(t, in, R, N, a, na, r); break;
+    case Op::Call: fail = eval_interval_call(t, in, R, N); break;
+    case Op::JumpIfNot: case Op::Jump: case Op::LoopCheck: break;
+  }
+  if (in.op == Op::Union || in.op == Op::UnionHypot || in.op == Op::Inter || in.op == Op::Diff) out = r_function(in.op, a, b);
+  // Comparisons: 0 where an operand is NaN.
+  if (in.op == Op::Lt || in.op == Op::Gt || in.op == Op::Le || in.op == Op::Ge) {
+    if (nan) out = hull(out, point(0));
+    nan = false;
+  }
+  return r;
+}
+
 }  // namespace
 
 IntervalEvaluator::IntervalEvaluator(std::shared_ptr<const Tape> tape) { retarget(std::move(tape)); }
@@ -164,320 +502,17 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
   const size_t n = t.code.size();
   for (size_t pc = 0; pc < n; ++pc) {
     const Instr& in = t.code[pc];
-    // The arithmetic most tapes consist of, without the general path's bookkeeping (these
-    // ops raise no errors). They are correctly rounded and monotone in each operand, so
-    // endpoints computed in double contain every point value computed in double: no
-    // outward rounding is needed (libm's functions below do need it).
-    switch (in.op) {
-      case Op::Add: {
-        const Interval a = R[in.a], b = R[in.b];
-        R[in.dst] = finite_or_whole({a.lo + b.lo, a.hi + b.hi});
-        N[in.dst] = N[in.a] | N[in.b] | add_nan(a, b);
-        choice_out[pc] = 0, fail_out[pc] = 0;
-        continue;
-      }
-      case Op::Sub: {
-        const Interval a = R[in.a], b = R[in.b];
-        R[in.dst] = finite_or_whole({a.lo - b.hi, a.hi - b.lo});
-        N[in.dst] = N[in.a] | N[in.b] | sub_nan(a, b);
-        choice_out[pc] = 0, fail_out[pc] = 0;
-        continue;
-      }
-      case Op::Mul: {
-        const Interval a = R[in.a], b = R[in.b];
-        if (in.a == in.b) {
-          R[in.dst] = finite_or_whole(square(a));
-          N[in.dst] = N[in.a];
-        } else {
-          R[in.dst] = finite_or_whole(mul(a, b));
-          N[in.dst] = N[in.a] | N[in.b] | mul_nan(a, b);
-        }
-        choice_out[pc] = 0, fail_out[pc] = 0;
-        continue;
-      }
-      case Op::Square:
-        R[in.dst] = finite_or_whole(square(R[in.a]));
-        N[in.dst] = N[in.a];
-        choice_out[pc] = 0, fail_out[pc] = 0;
-        continue;
-      case Op::Neg:
-        R[in.dst] = {-R[in.a].hi, -R[in.a].lo};
-        N[in.dst] = N[in.a];
-        choice_out[pc] = 0, fail_out[pc] = 0;
-        continue;
-      case Op::SqrtRaw: {
-        Interval a = R[in.a];
-        R[in.dst] = {std::sqrt(std::max(a.lo, 0.0)), std::sqrt(std::max(a.hi, 0.0))};
-        N[in.dst] = N[in.a] | (a.lo < 0);  // sqrt of a negative value is NaN
-        choice_out[pc] = 0, fail_out[pc] = 0;
-        continue;
-      }
-      case Op::Max: {
-        // a > b ? a : b: b where either is NaN, and b on a tie (max(+0, -0) is -0).
-        Interval a = R[in.a], b = R[in.b];
-        const uint8_t na = N[in.a], nb = N[in.b];
-        uint8_t choice = !(na | nb) && a.lo >= b.hi && (a.lo != 0 || b.hi != 0) ? 1 : b.lo >= a.hi ? 2 : 0;
-        R[in.dst] = {na ? b.lo : std::max(a.lo, b.lo), std::max(a.hi, b.hi)};
-        N[in.dst] = nb;
-        choice_out[pc] = choice, fail_out[pc] = 0;
-        decided_ += choice != 0;
-        continue;
-      }
-      case Op::Min: {
-        // a < b ? a : b: as max.
-        Interval a = R[in.a], b = R[in.b];
-        const uint8_t na = N[in.a], nb = N[in.b];
-        uint8_t choice = !(na | nb) && a.hi <= b.lo && (a.hi != 0 || b.lo != 0) ? 1 : b.hi <= a.lo ? 2 : 0;
-        R[in.dst] = {std::min(a.lo, b.lo), na ? b.hi : std::min(a.hi, b.hi)};
-        N[in.dst] = nb;
-        choice_out[pc] = choice, fail_out[pc] = 0;
-        decided_ += choice != 0;
-        continue;
-      }
-      default:
-        break;
+    if (fast_op(in, R, N, choice_out[pc])) {
+      fail_out[pc] = 0;
+      decided_ += choice_out[pc] != 0;
+      continue;
     }
     // Only the register operands (a Call's a, b, c are a function, an offset and a count).
     const int arity = op_info(in.op).arity;
     const bool ra = arity >= 1 && in.a >= 0, rb = arity >= 2 && in.b >= 0, rc = arity >= 3 && in.c >= 0;
     Interval a = ra ? R[in.a] : Interval{}, b = rb ? R[in.b] : Interval{}, c = rc ? R[in.c] : Interval{};
-    // Whether each operand may be NaN, and whether the result may be (by default: where an
-    // operand may be; the cases below that differ set it).
-    const bool na = ra && N[in.a], nb = rb && N[in.b], nc = rc && N[in.c];
-    bool nan = na || nb;
-    bool fail = false;
-    uint8_t choice = 0;
-    Interval out = kAll;
-    switch (in.op) {
-      case Op::Mov: out = a; break;
-      case Op::Neg: out = {-a.hi, -a.lo}; break;
-      case Op::Abs: out = abs(a); break;
-      case Op::Sqrt:
-        fail = a.lo < 0;
-        [[fallthrough]];
-      case Op::SqrtRaw: {
-        Interval m = in.op == Op::Sqrt ? abs(a) : Interval{std::max(a.lo, 0.0), std::max(a.hi, 0.0)};
-        out = monotone(m, [](double v) { return std::sqrt(v); });
-        if (in.op == Op::SqrtRaw) nan = na || a.lo < 0;
-        break;
-      }
-      case Op::Square: out = square(a); break;
-      case Op::Exp: out = monotone(a, [](double v) { return std::exp(v); }); break;
-      case Op::Log:
-      case Op::Logd:
-        fail = a.lo <= 0;
-        if (a.hi <= 0) {
-          out = point(0);
-        } else {
-          double lo = a.lo > 0 ? (in.op == Op::Log ? std::log(a.lo) : std::log10(a.lo)) : -kInf;
-          out = {lo, in.op == Op::Log ? std::log(a.hi) : std::log10(a.hi)};
-          if (fail) out = hull(out, point(0));
-        }
-        break;
-      case Op::Sin: out = sin_range(a), nan = na || may_be_inf(a); break;  // sin(inf) is NaN
-      case Op::Cos: out = cos_range(a), nan = na || may_be_inf(a); break;
-      case Op::Tan: {
-        // Monotone between poles; a pole inside (or |cos| < EPS) may fail.
-        double k = std::floor((a.lo + M_PI / 2) / M_PI);
-        if (a.hi < -M_PI / 2 + M_PI * (k + 1) - 1e-5 && a.lo > -M_PI / 2 + M_PI * k + 1e-5) {
-          out = {std::tan(a.lo), std::tan(a.hi)};
-        } else {
-          fail = true;
-        }
-        nan = na || may_be_inf(a);  // |cos(inf)| < EPS is false: tan(inf) is NaN
-        break;
-      }
-      case Op::Asin:
-      case Op::Acos: {
-        fail = a.lo < -1 || a.hi > 1;
-        Interval d{std::clamp(a.lo, -1.0, 1.0), std::clamp(a.hi, -1.0, 1.0)};
-        out = in.op == Op::Asin ? Interval{std::asin(d.lo), std::asin(d.hi)} : Interval{std::acos(d.hi), std::acos(d.lo)};
-        if (fail) out = hull(out, point(0));
-        break;
-      }
-      case Op::Atan: out = monotone(a, [](double v) { return std::atan(v); }); break;
-      case Op::Sinh: out = monotone(a, [](double v) { return std::sinh(v); }); break;
-      case Op::Tanh: out = monotone(a, [](double v) { return std::tanh(v); }); break;
-      case Op::Cosh: {
-        Interval m = abs(a);
-        out = {std::cosh(m.lo), std::cosh(m.hi)};
-        break;
-      }
-      case Op::Sign:
-        out = {a.lo > 0 ? 1.0 : (a.lo < 0 ? -1.0 : 0.0), a.hi > 0 ? 1.0 : (a.hi < 0 ? -1.0 : 0.0)};
-        if (na) out = hull(out, point(0)), nan = false;  // sign(NaN) is 0
-        break;
-      case Op::Ceil: out = monotone(a, [](double v) { return std::ceil(v); }); break;
-      case Op::Floor: out = monotone(a, [](double v) { return std::floor(v); }); break;
-      case Op::Int: out = monotone(a, [](double v) { return std::trunc(v); }); break;
-      case Op::Frac:
-        if (std::trunc(a.lo) == std::trunc(a.hi) && (a.lo >= 0 || a.hi <= 0)) out = {a.lo - std::trunc(a.lo), a.hi - std::trunc(a.hi)};
-        else out = {a.lo < 0 ? -1.0 : 0.0, a.hi > 0 ? 1.0 : 0.0};
-        nan = na || may_be_inf(a);  // inf - trunc(inf)
-        break;
-      case Op::Truth: out = truth_of(truth(a), na), nan = false; break;
-      case Op::Not: {
-        Interval tr = truth_of(truth(a), na);
-        out = {1 - tr.hi, 1 - tr.lo};
-        nan = false;
-        break;
-      }
-      case Op::Add: out = {a.lo + b.lo, a.hi + b.hi}, nan = nan || add_nan(a, b); break;
-      case Op::Sub: out = {a.lo - b.hi, a.hi - b.lo}, nan = nan || sub_nan(a, b); break;
-      case Op::Mul:
-        if (in.a == in.b) {
-          out = square(a);
-        } else {
-          out = mul(a, b);
-          nan = nan || mul_nan(a, b);
-        }
-        break;
-      case Op::Div: {
-        Interval m = abs(b);
-        fail = m.lo < kEps;
-        if (b.lo > 0 || b.hi < 0) {
-          double q[4] = {a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi};
-          out = {*std::min_element(q, q + 4), *std::max_element(q, q + 4)};
-        }
-        nan = nan || (may_be_inf(a) && may_be_inf(b));  // inf / inf (0 / 0 is the error above)
-        break;
-      }
-      case Op::Pow:
-        out = power(a, b, fail);
-        nan = nan || (may_be_inf(b) && holds(a, 1));  // exp(inf * log 1)
-        fail = fail || (nb && a.lo < 0);  // a NaN exponent is not an integer
-        break;
-      case Op::DivRaw:
-        if (b.lo > 0 || b.hi < 0) {
-          double q[4] = {a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi};
-          out = {*std::min_element(q, q + 4), *std::max_element(q, q + 4)};
-        }
-        nan = nan || (may_be_inf(a) && may_be_inf(b)) || (holds(a, 0) && holds(b, 0));
-        break;
-      case Op::PowRaw:
-        if (is_point(b) && b.lo == std::floor(b.lo) && std::fabs(b.lo) <= 64) {
-          bool unused = false;
-          out = (b.lo >= 0 || a.lo > 0 || a.hi < 0) ? power(a, b, unused) : kAll;
-          if (b.lo == 0) out = point(1);
-        } else if (a.lo > 0) {
-          double p[4] = {std::pow(a.lo, b.lo), std::pow(a.lo, b.hi), std::pow(a.hi, b.lo), std::pow(a.hi, b.hi)};
-          out = {*std::min_element(p, p + 4), *std::max_element(p, p + 4)};
-        } else if (a.lo >= 0 && b.lo > 0) {
-          out = {0, std::max(std::pow(a.hi, b.lo), std::pow(a.hi, b.hi))};
-        }
-        // std::pow of a finite negative base and a finite exponent that is not an integer.
-        nan = nan || (a.lo < 0 && a.hi > -kInf && !(is_point(b) && (b.lo == std::floor(b.lo) || std::isinf(b.lo))));
-        break;
-      case Op::Max:
-        if (!nan && a.lo >= b.hi && (a.lo != 0 || b.hi != 0)) choice = 1;
-        else if (b.lo >= a.hi) choice = 2;
-        out = {na ? b.lo : std::max(a.lo, b.lo), std::max(a.hi, b.hi)};
-        nan = nb;
-        break;
-      case Op::Min:
-        if (!nan && a.hi <= b.lo && (a.hi != 0 || b.lo != 0)) choice = 1;
-        else if (b.hi <= a.lo) choice = 2;
-        out = {std::min(a.lo, b.lo), na ? b.hi : std::min(a.hi, b.hi)};
-        nan = nb;
-        break;
-      case Op::Atan2: {
-        // The angle of a box that avoids the origin and the cut (negative x axis) is
-        // extreme at its corners.
-        if (a.lo > 0 || a.hi < 0 || b.lo > 0) {
-          double p[4] = {std::atan2(a.lo, b.lo), std::atan2(a.lo, b.hi), std::atan2(a.hi, b.lo), std::atan2(a.hi, b.hi)};
-          out = {*std::min_element(p, p + 4), *std::max_element(p, p + 4)};
-        } else {
-          out = {-M_PI, M_PI};
-        }
-        break;
-      }
-      case Op::Mod: {
-        Interval d = monotone(b, kernels::round_half_up);
-        fail = d.lo <= 0 && d.hi >= 0;
-        double m = std::max(std::fabs(d.lo), std::fabs(d.hi));
-        Interval n = monotone(a, kernels::round_half_up);
-        out = {n.lo >= 0 ? 0.0 : -m, n.hi <= 0 ? 0.0 : m};
-        if (fail) out = hull(out, point(0));
-        nan = nan || may_be_inf(a);  // fmod(inf, d)
-        break;
-      }
-      // The R-functions (r_function() below the switch) are NaN where their first sum
-      // (difference) may overflow to the sign the root then cancels: inf - inf.
-      case Op::Union:
-      case Op::UnionHypot: nan = nan || !(a.lo + b.lo > -kInf); break;  // below
-      case Op::Inter: nan = nan || !(a.hi + b.hi < kInf); break;
-      case Op::Diff: nan = nan || !(a.hi - b.lo < kInf); break;
-      // Comparisons are 0 where an operand is NaN.
-      case Op::Lt: out = a.hi < b.lo ? point(1) : (a.lo >= b.hi ? point(0) : kBool); break;
-      case Op::Gt: out = a.lo > b.hi ? point(1) : (a.hi <= b.lo ? point(0) : kBool); break;
-      case Op::Le: out = a.hi <= b.lo ? point(1) : (a.lo > b.hi ? point(0) : kBool); break;
-      case Op::Ge: out = a.lo >= b.hi ? point(1) : (a.hi < b.lo ? point(0) : kBool); break;
-      case Op::Eq:
-      case Op::Ne: {
-        // |a - b| < EPS: 0 where a - b is NaN (so Ne is 1 there).
-        Interval d = finite_or_whole({a.lo - b.hi, a.hi - b.lo});
-        Interval eq = (d.lo > -kEps && d.hi < kEps) ? point(1) : (abs(d).lo >= kEps ? point(0) : kBool);
-        if (nan || sub_nan(a, b)) eq = hull(eq, point(0));
-        out = in.op == Op::Eq ? eq : Interval{1 - eq.hi, 1 - eq.lo};
-        nan = false;
-        break;
-      }
-      case Op::And: {
-        Interval ta = truth_of(truth(a), na), tb = truth_of(truth(b), nb);
-        out = {std::min(ta.lo, tb.lo), std::min(ta.hi, tb.hi)};
-        nan = false;
-        break;
-      }
-      case Op::Or: {
-        Interval ta = truth_of(truth(a), na), tb = truth_of(truth(b), nb);
-        out = {std::max(ta.lo, tb.lo), std::max(ta.hi, tb.hi)};
-        nan = false;
-        break;
-      }
-      case Op::Select:
-        // a != 0 ? b : c: a NaN condition takes b.
-        if (a.lo > 0 || a.hi < 0) choice = 2, out = b, nan = nb;
-        else if (a.lo == 0 && a.hi == 0 && !na) choice = 3, out = c, nan = nc;
-        else out = hull(b, c), nan = nb || nc;
-        break;
-      case Op::Assert:
-        // Fires where a == 0 (not where a is NaN); kept where a may be NaN all the same.
-        fail = (a.lo <= 0 && a.hi >= 0) || na;
-        nan = false;
-        break;
-      // The fused checks (Emitter::assert_true): NaN is what they look for.
-      case Op::AssertNotNaN:
-        fail = na;
-        nan = false;
-        break;
-      case Op::AssertFinite:
-        fail = na || !finite(a);
-        nan = false;
-        break;
-      case Op::Load: {
-        // An index out of range (or NaN) is an error, and element 1 where it is masked.
-        Interval k = monotone(a, kernels::round_half_up);
-        fail = k.lo < 1 || k.hi > in.c || na;
-        int lo = static_cast<int>(std::clamp(k.lo, 1.0, double(in.c))), hi = static_cast<int>(std::clamp(k.hi, 1.0, double(in.c)));
-        out = R[t.extra[in.b + lo - 1]];
-        nan = false;
-        for (int i = lo; i <= hi; ++i) {
-          const int32_t r = t.extra[in.b + i - 1];
-          out = hull(out, R[r]);
-          nan = nan || N[r];
-        }
-        if (fail) out = hull(out, R[t.extra[in.b]]), nan = nan || N[t.extra[in.b]];
-        break;
-      }
-      case Op::Call: fail = eval_interval_call(t, in, R, N); break;
-      case Op::JumpIfNot: case Op::Jump: case Op::LoopCheck: break;
-    }
-    if (in.op == Op::Union || in.op == Op::UnionHypot || in.op == Op::Inter || in.op == Op::Diff) out = r_function(in.op, a, b);
-    // Comparisons: 0 where an operand is NaN.
-    if (in.op == Op::Lt || in.op == Op::Gt || in.op == Op::Le || in.op == Op::Ge) {
-      if (nan) out = hull(out, point(0));
-      nan = false;
-    }
+    const bool na = ra && N[in.a], nb = rb && N[in.b], nc = rc && N[in.c];  // may be NaN
+    auto [out, nan, fail, choice] = general_op(t, in, R, N, a, b, c, na, nb, nc);
     // Where a check may be masked (its guard 0 somewhere in the box), the failing points get
     // the kernel's 0.
     if (fail && returns_zero_on_error(in.op) &&
