@@ -58,54 +58,8 @@ void Generator<T>::generate() {
     }
     L(loop);
     if (checks || trig || direct_in_ || e == size) lane_mask();
-    if (trig) {
-      // sin and cos of one operand share its range reduction; lone ones go in twos
-      std::vector<uint8_t> done_op(e - b, 0);
-      std::vector<Lone> lone;  // at most one waiting for a partner
-      auto flush = [&]() {
-        if (!lone.empty()) lone_sincos(lone);
-        lone.clear();
-      };
-      for (int p = b; p < e; ++p) {
-        if (done_op[p - b]) continue;
-        const Instr& math = t_.code[order_[p]];
-        if (math.op == Op::Exp || math.op == Op::PowRaw || math.op == Op::Atan) {
-          flush();
-          load(zmm14, math.a);
-          if (math.op == Op::Exp) exp_f(zmm14, math.dst);
-          else if (math.op == Op::Atan) atan_f(zmm14, math.a, math.dst);
-          else pow_f(zmm14, math.dst, static_cast<float>(t_.constants()[math.b]));
-          done_op[p - b] = 1;
-          continue;
-        }
-        const int a = t_.code[order_[p]].a;
-        std::vector<std::pair<int, uint64_t>> outs;  // dst, quarter
-        for (int q = p; q < e; ++q) {
-          const Instr& in = t_.code[order_[q]];
-          if (done_op[q - b] || in.a != a || (in.op != Op::Sin && in.op != Op::Cos)) continue;
-          done_op[q - b] = 1;
-          outs.push_back({in.dst, in.op == Op::Cos ? 1 : 0});
-        }
-        if (outs.size() == 1) {
-          // with the waiting one, unless it computes this one's operand
-          if (!lone.empty() && lone[0].dst == a) flush();
-          lone.push_back({a, outs[0].first, outs[0].second});
-          if (lone.size() == 2) flush();
-          continue;
-        }
-        flush();
-        load(zmm14, a);
-        sincos(zmm14, outs);
-      }
-      flush();
-    } else {
-      for (int z = 0; z < 32; ++z) holds_[z] = -1, dirty_[z] = false, pinned_[z] = -1;
-      std::fill(where_.begin(), where_.end(), -1);
-      for (int pos = b; pos < e; ++pos) emit(pos);
-      for (int z = scratch_; z < 32; ++z)  // values read after the run, still in registers
-        if (holds_[z] >= 0 && dirty_[z]) store(holds_[z], z);
-      if (e == size) check_outputs();
-    }
+    if (trig) emit_math_run(b, e);
+    else emit_run(b, e);
     add(r8, 64);
     add(r13, 64);
     add(r9, kWidth * 4);
@@ -127,6 +81,68 @@ void Generator<T>::generate() {
     epilogue();
   }
 
+  emit_constants();
+}
+
+// The loop body for the ops at positions [b, e) of a run without vector math: values in zmm
+// registers, stored where they are read after the run.
+template <class T>
+void Generator<T>::emit_run(int b, int e) {
+    for (int z = 0; z < 32; ++z) holds_[z] = -1, dirty_[z] = false, pinned_[z] = -1;
+    std::fill(where_.begin(), where_.end(), -1);
+    for (int pos = b; pos < e; ++pos) emit(pos);
+    for (int z = scratch_; z < 32; ++z)  // values read after the run, still in registers
+      if (holds_[z] >= 0 && dirty_[z]) store(holds_[z], z);
+    if (e == static_cast<int>(t_.code.size())) check_outputs();
+}
+
+// The loop body for the vector math at positions [b, e): sin and cos of one operand share
+// its range reduction; lone ones go in twos.
+template <class T>
+void Generator<T>::emit_math_run(int b, int e) {
+      std::vector<uint8_t> done_op(e - b, 0);
+    std::vector<Lone> lone;  // at most one waiting for a partner
+    auto flush = [&]() {
+      if (!lone.empty()) lone_sincos(lone);
+      lone.clear();
+    };
+    for (int p = b; p < e; ++p) {
+      if (done_op[p - b]) continue;
+      const Instr& math = t_.code[order_[p]];
+      if (math.op == Op::Exp || math.op == Op::PowRaw || math.op == Op::Atan) {
+        flush();
+        load(zmm14, math.a);
+        if (math.op == Op::Exp) exp_f(zmm14, math.dst);
+        else if (math.op == Op::Atan) atan_f(zmm14, math.a, math.dst);
+        else pow_f(zmm14, math.dst, static_cast<float>(t_.constants()[math.b]));
+        done_op[p - b] = 1;
+        continue;
+      }
+      const int a = t_.code[order_[p]].a;
+      std::vector<std::pair<int, uint64_t>> outs;  // dst, quarter
+      for (int q = p; q < e; ++q) {
+        const Instr& in = t_.code[order_[q]];
+        if (done_op[q - b] || in.a != a || (in.op != Op::Sin && in.op != Op::Cos)) continue;
+        done_op[q - b] = 1;
+        outs.push_back({in.dst, in.op == Op::Cos ? 1 : 0});
+      }
+      if (outs.size() == 1) {
+        // with the waiting one, unless it computes this one's operand
+        if (!lone.empty() && lone[0].dst == a) flush();
+        lone.push_back({a, outs[0].first, outs[0].second});
+        if (lone.size() == 2) flush();
+        continue;
+      }
+      flush();
+      load(zmm14, a);
+      sincos(zmm14, outs);
+    }
+    flush();
+}
+
+// The constants the code reads rip-relative, after it.
+template <class T>
+void Generator<T>::emit_constants() {
   align(64);
   auto bits = [&](double v) {
     if constexpr (kFloat) {
@@ -225,6 +241,12 @@ void Generator<T>::lane_mask() {
 
 template void Generator<float>::generate();
 template void Generator<double>::generate();
+template void Generator<float>::emit_run(int, int);
+template void Generator<double>::emit_run(int, int);
+template void Generator<float>::emit_math_run(int, int);
+template void Generator<double>::emit_math_run(int, int);
+template void Generator<float>::emit_constants();
+template void Generator<double>::emit_constants();
 template void Generator<float>::check_outputs();
 template void Generator<double>::check_outputs();
 template void Generator<float>::emit_output_check_loop();

@@ -80,6 +80,9 @@ class Generator : public Xbyak::CodeGenerator {
   void generate();
 
  private:
+  void emit_run(int b, int e);
+  void emit_math_run(int b, int e);
+  void emit_constants();
   void plan_uses();
 
   // The ops with loops of their own (vector math: long chains of dependent steps).
@@ -167,6 +170,9 @@ class Generator : public Xbyak::CodeGenerator {
   void record(const Instr& in, int pc, const Zmm* guard);
 
   void emit(int pos);
+  void emit_check(const Instr& in, int pc, const Zmm& A, const Zmm& B, const Zmm* guard);
+  void emit_value(const Instr& in, const Zmm& D, const Zmm& A, const Zmm& B, const Zmm& C);
+  void emit_union_hypot(const Zmm& D, const Zmm& A, const Zmm& B);
   // Constants of the sin/cos code, one table entry each.
   const Xbyak::Label& pooled(uint64_t bits, int size) {
     for (size_t i = 0; i < pool_.size(); ++i)

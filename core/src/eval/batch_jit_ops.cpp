@@ -65,33 +65,43 @@ void Generator<T>::emit(int pos) {
   Zmm G = zmm0;
   if (armed && in.guard >= 0) G = use(in.guard, pos);
   const Zmm* guard = armed && in.guard >= 0 ? &G : nullptr;
-  const Zmm t0 = zmm0, t1 = zmm1;
+  if (armed) emit_check(in, pc, A, B, guard);  // the domain checks first
+  drop_dead(in, pos);
+  if (is_check(in.op)) return;
+  const Zmm D = define(in.dst, pos);
+  emit_value(in, D, A, B, C);
+  if (next_use(in.dst, pos) == INT_MAX) forget(D.getIdx());  // a result no one reads
+}
 
-  // The domain checks first (they use zmm0 and k1 only).
+// The domain check of an armed op: k1 = its failing lanes < n, recorded (zmm0 and k1 only).
+template <class T>
+void Generator<T>::emit_check(const Instr& in, int pc, const Zmm& A, const Zmm& B, const Zmm* guard) {
+  const Zmm t0 = zmm0;
   switch (in.op) {
     case Op::Sqrt:
-      if (armed) vcmp(k1 | k7, A, cst(zero_), kLtOQ), record(in, pc, guard);
+      vcmp(k1 | k7, A, cst(zero_), kLtOQ), record(in, pc, guard);
       break;
     case Op::Div:
-      if (armed) vbits_and(t0, B, cst(abs_)), vcmp(k1 | k7, t0, cst(eps_), kLtOQ), record(in, pc, guard);
+      vbits_and(t0, B, cst(abs_)), vcmp(k1 | k7, t0, cst(eps_), kLtOQ), record(in, pc, guard);
       break;
     case Op::Assert:
-      if (armed) vcmp(k1 | k7, A, cst(zero_), kEqOQ), record(in, pc, guard);
+      vcmp(k1 | k7, A, cst(zero_), kEqOQ), record(in, pc, guard);
       break;
     case Op::AssertNotNaN:
-      if (armed) vcmp(k1 | k7, A, A, kUnordQ), record(in, pc, guard);
+      vcmp(k1 | k7, A, A, kUnordQ), record(in, pc, guard);
       break;
     case Op::AssertFinite:
-      if (armed) vbits_and(t0, A, cst(abs_)), vcmp(k1 | k7, t0, cst(dbl_max_), kNleUQ), record(in, pc, guard);
+      vbits_and(t0, A, cst(abs_)), vcmp(k1 | k7, t0, cst(dbl_max_), kNleUQ), record(in, pc, guard);
       break;
     default:
       break;
   }
-  drop_dead(in, pos);
-  if (is_check(in.op)) return;
-  const Zmm D = define(in.dst, pos);
+}
 
-  // The lane loops' expressions, op for op (batch_run.h).
+// D = the op's value from A, B, C: the lane loops' expressions, op for op (batch_run.h).
+template <class T>
+void Generator<T>::emit_value(const Instr& in, const Zmm& D, const Zmm& A, const Zmm& B, const Zmm& C) {
+  const Zmm t0 = zmm0, t1 = zmm1;
   switch (in.op) {
     case Op::Mov: if (D.getIdx() != A.getIdx()) vset_reg(D, A); break;
     case Op::Neg: vbits_xor(D, A, cst(sign_)); break;
@@ -128,26 +138,7 @@ void Generator<T>::emit(int pos) {
       else vsub(D, t1, t0);
       break;
     case Op::UnionHypot:  // a + b + float(sqrt(double(a)^2 + double(b)^2)), in float only
-      if constexpr (kFloat) {
-        vcvtps2pd(zmm0, Xbyak::Ymm(A.getIdx()));
-        vextractf32x8(ymm1, A, 1);
-        vcvtps2pd(zmm1, ymm1);
-        vcvtps2pd(zmm2, Xbyak::Ymm(B.getIdx()));
-        vextractf32x8(ymm3, B, 1);
-        vcvtps2pd(zmm3, ymm3);
-        for (int h = 0; h < 2; ++h) {
-          const Zmm x(h), y(h + 2);
-          vmulpd(x, x, x);
-          vmulpd(y, y, y);
-          vaddpd(x, x, y);
-          vsqrtpd(x, x);
-        }
-        vcvtpd2ps(ymm0, zmm0);
-        vcvtpd2ps(ymm1, zmm1);
-        vinsertf32x8(zmm0, zmm0, ymm1, 1);
-        vaddps(zmm1, A, B);
-        vaddps(D, zmm1, zmm0);
-      }
+      if constexpr (kFloat) emit_union_hypot(D, A, B);
       break;
     case Op::Lt: vcmp(k1, A, B, kLtOQ); one_where(D, k1); break;
     case Op::Gt: vcmp(k1, A, B, kGtOQ); one_where(D, k1); break;
@@ -174,13 +165,41 @@ void Generator<T>::emit(int pos) {
     case Op::Select: vcmp(k1, A, cst(zero_), kNeqUQ); vblend(D | k1, C, B); break;
     default: throw Xbyak::Error(Xbyak::ERR_INTERNAL);  // compiled_op() admitted it
   }
-  if (next_use(in.dst, pos) == INT_MAX) forget(D.getIdx());  // a result no one reads
+}
+
+// a + b + float(sqrt(double(a)^2 + double(b)^2)): UnionHypot in float (zmm0-3).
+template <class T>
+void Generator<T>::emit_union_hypot(const Zmm& D, const Zmm& A, const Zmm& B) {
+    vcvtps2pd(zmm0, Xbyak::Ymm(A.getIdx()));
+    vextractf32x8(ymm1, A, 1);
+    vcvtps2pd(zmm1, ymm1);
+    vcvtps2pd(zmm2, Xbyak::Ymm(B.getIdx()));
+    vextractf32x8(ymm3, B, 1);
+    vcvtps2pd(zmm3, ymm3);
+    for (int h = 0; h < 2; ++h) {
+      const Zmm x(h), y(h + 2);
+      vmulpd(x, x, x);
+      vmulpd(y, y, y);
+      vaddpd(x, x, y);
+      vsqrtpd(x, x);
+    }
+    vcvtpd2ps(ymm0, zmm0);
+    vcvtpd2ps(ymm1, zmm1);
+    vinsertf32x8(zmm0, zmm0, ymm1, 1);
+    vaddps(zmm1, A, B);
+    vaddps(D, zmm1, zmm0);
 }
 
 template void Generator<float>::record(const Instr& in, int pc, const Zmm* guard);
 template void Generator<double>::record(const Instr& in, int pc, const Zmm* guard);
 template void Generator<float>::emit(int pos);
 template void Generator<double>::emit(int pos);
+template void Generator<float>::emit_check(const Instr&, int, const Zmm&, const Zmm&, const Zmm*);
+template void Generator<double>::emit_check(const Instr&, int, const Zmm&, const Zmm&, const Zmm*);
+template void Generator<float>::emit_value(const Instr&, const Zmm&, const Zmm&, const Zmm&, const Zmm&);
+template void Generator<double>::emit_value(const Instr&, const Zmm&, const Zmm&, const Zmm&, const Zmm&);
+template void Generator<float>::emit_union_hypot(const Zmm&, const Zmm&, const Zmm&);
+template void Generator<double>::emit_union_hypot(const Zmm&, const Zmm&, const Zmm&);
 
 }  // namespace hfx::jit::detail
 #endif
