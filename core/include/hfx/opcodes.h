@@ -12,67 +12,76 @@ enum : unsigned {
   kOpBuiltin = 1u << 1,  // callable from HyperFun by the name in the table
   kOpControl = 1u << 2,  // changes control flow or has a side effect other than dst
   kOpCheck = 1u << 3,    // an assertion: reads a, raises strings[b], c: owner, no dst
+  // What the evaluators need to know of an op besides its kernel:
+  kOpBool = 1u << 4,         // the result is 0 or 1 (the emitter folds truth() of it away)
+  kOpZeroOnError = 1u << 5,  // the kernel returns 0 where it raises its error
+  kOpExact = 1u << 6,        // interval ends are exact (no libm rounding to widen by an ulp)
+  kOpFourWide = 1u << 7,     // IntervalEvaluator::eval4 has its four-box form
+  kOpJit = 1u << 8,          // the batch JIT compiles it (float and double)
+  kOpJitFloat = 1u << 9,     // the batch JIT compiles it in float only (vec_math.h's forms)
+  kOpJitLoop = 1u << 10,     // compiled as vector math in loops of its own over the batch
+  kOpJitBail = 1u << 11,     // its compiled form may send a batch back to the lane loops
 };
 
 //  X(Enum, name, arity, flags)     `name` is also the HyperFun built-in name where kOpBuiltin
-#define HFX_OPCODES(X)                                                              \
-  X(Mov, "mov", 1, 0)              /* dst = a                                    */ \
-  X(Neg, "neg", 1, 0)                                                               \
-  X(Abs, "abs", 1, kOpBuiltin)                                                      \
-  X(Sqrt, "sqrt", 1, kOpBuiltin | kOpErr)   /* a < 0: error                      */ \
-  X(Exp, "exp", 1, kOpBuiltin)                                                      \
-  X(Log, "log", 1, kOpBuiltin | kOpErr)     /* a <= 0: error                     */ \
-  X(Logd, "logd", 1, kOpBuiltin | kOpErr)   /* log10                             */ \
-  X(Sin, "sin", 1, kOpBuiltin)                                                      \
-  X(Cos, "cos", 1, kOpBuiltin)                                                      \
-  X(Tan, "tan", 1, kOpBuiltin | kOpErr)     /* |cos a| < EPS: error              */ \
-  X(Asin, "asin", 1, kOpBuiltin | kOpErr)   /* |a| > 1: error                    */ \
-  X(Acos, "acos", 1, kOpBuiltin | kOpErr)                                           \
-  X(Atan, "atan", 1, kOpBuiltin)                                                    \
-  X(Sinh, "sinh", 1, kOpBuiltin)                                                    \
-  X(Cosh, "cosh", 1, kOpBuiltin)                                                    \
-  X(Tanh, "tanh", 1, kOpBuiltin)                                                    \
-  X(Sign, "sign", 1, kOpBuiltin)            /* -1, 0, 1 (the original: always 1) */ \
-  X(Ceil, "ceil", 1, kOpBuiltin)                                                    \
-  X(Floor, "floor", 1, kOpBuiltin)                                                  \
-  X(Int, "int", 1, kOpBuiltin)              /* truncation toward 0               */ \
-  X(Frac, "frac", 1, kOpBuiltin)            /* a - int(a)                        */ \
-  X(Square, "square", 1, 0)                                                         \
-  X(SqrtRaw, "sqrt_raw", 1, 0)              /* sqrt without a domain check (.vm) */ \
-  X(Truth, "truth", 1, 0)                   /* |a| >= EPS ? 1 : 0                */ \
-  X(Not, "not", 1, 0)                       /* |a| >= EPS ? 0 : 1                */ \
-  X(Add, "add", 2, 0)                                                               \
-  X(Sub, "sub", 2, 0)                                                               \
-  X(Mul, "mul", 2, 0)                                                               \
-  X(Div, "div", 2, kOpErr)                  /* |b| < EPS: error                  */ \
-  X(Pow, "pow", 2, kOpErr)                  /* HyperFun ^ (see docs/language.md) */ \
-  X(DivRaw, "div_raw", 2, 0)                /* IEEE a / b (library expansions)   */ \
-  X(PowRaw, "pow_raw", 2, 0)                /* std::pow (library expansions)     */ \
-  X(Max, "max", 2, kOpBuiltin)                                                      \
-  X(Min, "min", 2, kOpBuiltin)                                                      \
-  X(Atan2, "atan2", 2, kOpBuiltin)                                                  \
-  X(Mod, "mod", 2, kOpBuiltin | kOpErr)     /* fmod(round a, round b)            */ \
-  X(Union, "union", 2, 0)                   /* a + b + sqrt(a^2 + b^2)           */ \
-  X(Inter, "inter", 2, 0)                   /* a + b - sqrt(a^2 + b^2)           */ \
-  X(Diff, "diff", 2, 0)                     /* a - b - sqrt(a^2 + b^2)           */ \
-  X(UnionHypot, "union_hypot", 2, 0)        /* a + b + std::hypot(a, b) (hfA_Union) */ \
-  X(Lt, "lt", 2, 0)                         /* comparisons give 1 or 0           */ \
-  X(Gt, "gt", 2, 0)                                                                 \
-  X(Le, "le", 2, 0)                                                                 \
-  X(Ge, "ge", 2, 0)                                                                 \
-  X(Eq, "eq", 2, 0)                         /* |a - b| < EPS                     */ \
-  X(Ne, "ne", 2, 0)                                                                 \
-  X(And, "and", 2, 0)                       /* truth(a) && truth(b)              */ \
-  X(Or, "or", 2, 0)                                                                 \
-  X(Select, "select", 3, 0)                 /* a != 0 ? b : c  (a is 0 or 1)     */ \
-  X(Assert, "assert", 1, kOpErr | kOpCheck) /* a == 0: error strings[b]; c: owner  */ \
-  X(AssertNotNaN, "assert_not_nan", 1, kOpErr | kOpCheck) /* a is NaN: the same  */ \
-  X(AssertFinite, "assert_finite", 1, kOpErr | kOpCheck)  /* !(|a| <= DBL_MAX)   */ \
-  X(Call, "call", 0, kOpErr)                /* library fn a, operands extra[b..] */ \
-  X(Load, "load", 1, kOpErr)                /* dst = reg extra[b + round(a) - 1] */ \
-  X(LoopCheck, "loop_check", 0, kOpErr)     /* ++trips; error if > loop limit    */ \
-  X(JumpIfNot, "jump_if_not", 1, kOpControl) /* a == 0: pc = b                   */ \
-  X(Jump, "jump", 0, kOpControl)             /* pc = b                           */
+#define HFX_OPCODES(X)                                                                                            \
+  X(Mov, "mov", 1, kOpExact | kOpFourWide | kOpJit)                    /* dst = a */                              \
+  X(Neg, "neg", 1, kOpExact | kOpFourWide | kOpJit)                                                               \
+  X(Abs, "abs", 1, kOpBuiltin | kOpExact | kOpFourWide | kOpJit)                                                  \
+  X(Sqrt, "sqrt", 1, kOpBuiltin | kOpErr | kOpJit)                     /* a < 0: error */                         \
+  X(Exp, "exp", 1, kOpBuiltin | kOpJitFloat | kOpJitLoop)                                                         \
+  X(Log, "log", 1, kOpBuiltin | kOpErr | kOpZeroOnError)               /* a <= 0: error */                        \
+  X(Logd, "logd", 1, kOpBuiltin | kOpErr | kOpZeroOnError)             /* log10 */                                \
+  X(Sin, "sin", 1, kOpBuiltin | kOpJitFloat | kOpJitLoop | kOpJitBail)                                            \
+  X(Cos, "cos", 1, kOpBuiltin | kOpJitFloat | kOpJitLoop | kOpJitBail)                                            \
+  X(Tan, "tan", 1, kOpBuiltin | kOpErr | kOpZeroOnError)               /* |cos a| < EPS: error */                 \
+  X(Asin, "asin", 1, kOpBuiltin | kOpErr | kOpZeroOnError)             /* |a| > 1: error */                       \
+  X(Acos, "acos", 1, kOpBuiltin | kOpErr | kOpZeroOnError)                                                        \
+  X(Atan, "atan", 1, kOpBuiltin | kOpJitFloat | kOpJitLoop)                                                       \
+  X(Sinh, "sinh", 1, kOpBuiltin)                                                                                  \
+  X(Cosh, "cosh", 1, kOpBuiltin)                                                                                  \
+  X(Tanh, "tanh", 1, kOpBuiltin)                                                                                  \
+  X(Sign, "sign", 1, kOpBuiltin | kOpExact | kOpJit)                   /* -1, 0, 1 (the original: always 1) */    \
+  X(Ceil, "ceil", 1, kOpBuiltin | kOpExact | kOpJit)                                                              \
+  X(Floor, "floor", 1, kOpBuiltin | kOpExact | kOpJit)                                                            \
+  X(Int, "int", 1, kOpBuiltin | kOpExact | kOpJit)                     /* truncation toward 0 */                  \
+  X(Frac, "frac", 1, kOpBuiltin | kOpJit)                              /* a - int(a) */                           \
+  X(Square, "square", 1, kOpFourWide | kOpJit)                                                                    \
+  X(SqrtRaw, "sqrt_raw", 1, kOpFourWide | kOpJit)                      /* sqrt without a domain check (.vm) */    \
+  X(Truth, "truth", 1, kOpBool | kOpExact | kOpJit)                    /* |a| >= EPS ? 1 : 0 */                   \
+  X(Not, "not", 1, kOpBool | kOpExact | kOpJit)                        /* |a| >= EPS ? 0 : 1 */                   \
+  X(Add, "add", 2, kOpFourWide | kOpJit)                                                                          \
+  X(Sub, "sub", 2, kOpFourWide | kOpJit)                                                                          \
+  X(Mul, "mul", 2, kOpFourWide | kOpJit)                                                                          \
+  X(Div, "div", 2, kOpErr | kOpZeroOnError | kOpJit)                   /* |b| < EPS: error */                     \
+  X(Pow, "pow", 2, kOpErr | kOpZeroOnError)                            /* HyperFun ^ (see docs/language.md) */    \
+  X(DivRaw, "div_raw", 2, kOpJit)                                      /* IEEE a / b (library expansions) */      \
+  X(PowRaw, "pow_raw", 2, kOpJitFloat | kOpJitLoop | kOpJitBail)       /* std::pow (library expansions) */        \
+  X(Max, "max", 2, kOpBuiltin | kOpExact | kOpFourWide | kOpJit)                                                  \
+  X(Min, "min", 2, kOpBuiltin | kOpExact | kOpFourWide | kOpJit)                                                  \
+  X(Atan2, "atan2", 2, kOpBuiltin)                                                                                \
+  X(Mod, "mod", 2, kOpBuiltin | kOpErr | kOpZeroOnError | kOpExact)    /* fmod(round a, round b) */               \
+  X(Union, "union", 2, kOpJit)                                         /* a + b + sqrt(a^2 + b^2) */              \
+  X(Inter, "inter", 2, kOpJit)                                         /* a + b - sqrt(a^2 + b^2) */              \
+  X(Diff, "diff", 2, kOpJit)                                           /* a - b - sqrt(a^2 + b^2) */              \
+  X(UnionHypot, "union_hypot", 2, kOpJitFloat)                         /* a + b + std::hypot(a, b) (hfA_Union) */ \
+  X(Lt, "lt", 2, kOpBool | kOpExact | kOpJit)                          /* comparisons give 1 or 0 */              \
+  X(Gt, "gt", 2, kOpBool | kOpExact | kOpJit)                                                                     \
+  X(Le, "le", 2, kOpBool | kOpExact | kOpJit)                                                                     \
+  X(Ge, "ge", 2, kOpBool | kOpExact | kOpJit)                                                                     \
+  X(Eq, "eq", 2, kOpBool | kOpExact | kOpJit)                          /* |a - b| < EPS */                        \
+  X(Ne, "ne", 2, kOpBool | kOpExact | kOpJit)                                                                     \
+  X(And, "and", 2, kOpBool | kOpExact | kOpJit)                        /* truth(a) && truth(b) */                 \
+  X(Or, "or", 2, kOpBool | kOpExact | kOpJit)                                                                     \
+  X(Select, "select", 3, kOpExact | kOpJit)                            /* a != 0 ? b : c  (a is 0 or 1) */        \
+  X(Assert, "assert", 1, kOpErr | kOpCheck | kOpJit)                   /* a == 0: error strings[b]; c: owner */   \
+  X(AssertNotNaN, "assert_not_nan", 1, kOpErr | kOpCheck | kOpJit)     /* a is NaN: the same */                   \
+  X(AssertFinite, "assert_finite", 1, kOpErr | kOpCheck | kOpJit)      /* !(|a| <= DBL_MAX) */                    \
+  X(Call, "call", 0, kOpErr)                                           /* library fn a, operands extra[b..] */    \
+  X(Load, "load", 1, kOpErr | kOpExact)                                /* dst = reg extra[b + round(a) - 1] */    \
+  X(LoopCheck, "loop_check", 0, kOpErr)                                /* ++trips; error if > loop limit */       \
+  X(JumpIfNot, "jump_if_not", 1, kOpControl)                           /* a == 0: pc = b */                       \
+  X(Jump, "jump", 0, kOpControl)                                       /* pc = b */
 
 enum class Op : uint8_t {
 #define HFX_OP_ENUM(e, n, ar, fl) e,
@@ -95,12 +104,15 @@ inline constexpr OpInfo kOpInfo[] = {
 
 inline constexpr int kOpCount = sizeof(kOpInfo) / sizeof(kOpInfo[0]);
 
-inline const OpInfo& op_info(Op op) { return kOpInfo[static_cast<int>(op)]; }
+constexpr const OpInfo& op_info(Op op) { return kOpInfo[static_cast<int>(op)]; }
 
 // Assert and its fused forms (the emitter turns `assert(le(abs(v), inf) and ...)` into one
 // AssertNotNaN / AssertFinite per value: no stores, and the checks of library expansions are
 // half of a small tape).
-inline bool is_check(Op op) { return (op_info(op).flags & kOpCheck) != 0; }
+constexpr bool is_check(Op op) { return (op_info(op).flags & kOpCheck) != 0; }
+
+// Reads only its register operands a, b, c, writes dst and raises no error.
+constexpr bool is_plain(Op op) { return (op_info(op).flags & (kOpErr | kOpControl | kOpCheck)) == 0; }
 
 // The math built-in called `name` (lowercase), or nullptr.
 const OpInfo* find_builtin(std::string_view lowercase_name);

@@ -292,7 +292,7 @@ std::unique_ptr<Kernel> compile(const Tape& t) {
     if (!compiled_op(in.op, std::is_same_v<T, float>)) return nullptr;
     if (in.op == Op::PowRaw && !baked_exponent(t, in)) return nullptr;
     // (exp never goes back to the lane loops; pow does for bases <= 0, Inf and NaN)
-    trig |= in.op == Op::Sin || in.op == Op::Cos || in.op == Op::PowRaw;
+    trig |= (op_info(in.op).flags & kOpJitBail) != 0;
   }
   // A batch with a sin/cos argument beyond 2^20 goes back to the lane loops, which then read
   // the registers the compiled code may have written: not with registers read before the

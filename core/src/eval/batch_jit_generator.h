@@ -86,9 +86,7 @@ class Generator : public Xbyak::CodeGenerator {
   void plan_uses();
 
   // The ops with loops of their own (vector math: long chains of dependent steps).
-  static bool is_trig(Op op) {
-    return op == Op::Sin || op == Op::Cos || op == Op::Exp || op == Op::PowRaw || op == Op::Atan;
-  }
+  static bool is_trig(Op op) { return (op_info(op).flags & kOpJitLoop) != 0; }
 
   void schedule();
   void check_outputs();

@@ -5,23 +5,11 @@
 #ifdef HFX_JIT
 namespace hfx::jit::detail {
 
-// Sin and Cos only in float: the double batch calls libm (the reference's bits).
+// Sin, cos, exp, atan, pow and UnionHypot only in float: the double batch calls libm (the
+// reference's bits).
 bool compiled_op(Op op, bool is_float) {
-  switch (op) {
-    case Op::Sin: case Op::Cos: case Op::Exp: case Op::UnionHypot:  // (in double: libm)
-    case Op::PowRaw:  // with a constant exponent (compile() checks)
-    case Op::Atan:
-      return is_float;
-    case Op::Mov: case Op::Neg: case Op::Abs: case Op::Sqrt: case Op::SqrtRaw: case Op::Square:
-    case Op::Sign: case Op::Ceil: case Op::Floor: case Op::Int: case Op::Frac: case Op::Truth:
-    case Op::Not: case Op::Add: case Op::Sub: case Op::Mul: case Op::Div: case Op::DivRaw:
-    case Op::Max: case Op::Min: case Op::Union: case Op::Inter: case Op::Diff: case Op::Lt:
-    case Op::Gt: case Op::Le: case Op::Ge: case Op::Eq: case Op::Ne: case Op::And: case Op::Or:
-    case Op::Select: case Op::Assert: case Op::AssertNotNaN: case Op::AssertFinite:
-      return true;
-    default:
-      return false;
-  }
+  const unsigned f = op_info(op).flags;
+  return (f & kOpJit) || (is_float && (f & kOpJitFloat));
 }
 
 // k1 holds the failing lanes (already ANDed with k7): narrow them to the armed ones that

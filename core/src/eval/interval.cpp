@@ -89,26 +89,6 @@ Interval r_function(Op op, Interval a, Interval b) {
   return op == Op::Inter || op == Op::Diff ? sub(lin, root) : add(lin, root);
 }
 
-// The ops whose kernel returns 0 where it raises its error (kernels::apply).
-bool returns_zero_on_error(Op op) {
-  switch (op) {
-    case Op::Log: case Op::Logd: case Op::Tan: case Op::Asin: case Op::Acos: case Op::Div: case Op::Pow: case Op::Mod:
-      return true;
-    default:
-      return false;
-  }
-}
-
-bool rounds(Op op) {
-  switch (op) {
-    case Op::Mov: case Op::Neg: case Op::Abs: case Op::Sign: case Op::Ceil: case Op::Floor: case Op::Int:
-    case Op::Truth: case Op::Not: case Op::Max: case Op::Min: case Op::Lt: case Op::Gt: case Op::Le: case Op::Ge:
-    case Op::Eq: case Op::Ne: case Op::And: case Op::Or: case Op::Select: case Op::Load: case Op::Mod:
-      return false;
-    default:
-      return true;
-  }
-}
 
 
 // The arithmetic most tapes consist of, without the general path's bookkeeping (these
@@ -515,13 +495,13 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
     auto [out, nan, fail, choice] = general_op(t, in, R, N, a, b, c, na, nb, nc);
     // Where a check may be masked (its guard 0 somewhere in the box), the failing points get
     // the kernel's 0.
-    if (fail && returns_zero_on_error(in.op) &&
+    if (fail && (op_info(in.op).flags & kOpZeroOnError) &&
         (in.guard == kGuardNever || (in.guard >= 0 && holds(R[in.guard], 0))))
       out = hull(out, point(0));
     out = finite_or_whole(out);
     // Library functions round differently at different arguments (libm is not exactly
     // monotone): one ulp outwards keeps every point value inside.
-    if (rounds(in.op)) out = widen(out);  // at least one ulp (nextafter is slow)
+    if (!(op_info(in.op).flags & kOpExact)) out = widen(out);  // at least one ulp (nextafter is slow)
     // A guard that is 0 over the whole box disarms the check (a NaN guard arms it).
     if (fail && in.guard >= 0 && R[in.guard].lo == 0 && R[in.guard].hi == 0 && !N[in.guard]) fail = false;
     if (in.guard == kGuardNever) fail = false;

@@ -18,15 +18,8 @@ using namespace interval_nan;
 
 bool IntervalEvaluator::four_wide(const Tape& t) {
   if (!t.straight_line() || !t.single_assignment) return false;
-  for (const Instr& in : t.code) {
-    switch (in.op) {
-      case Op::Add: case Op::Sub: case Op::Mul: case Op::Square: case Op::Neg: case Op::SqrtRaw:
-      case Op::Max: case Op::Min: case Op::Mov: case Op::Abs:
-        break;
-      default:
-        return false;
-    }
-  }
+  for (const Instr& in : t.code)
+    if (!(op_info(in.op).flags & kOpFourWide)) return false;
   return true;
 }
 

@@ -33,11 +33,10 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune() const {
   }
   std::vector<int32_t>& renamed = renamed_;
   renamed.clear();
-  auto simple = [](Op op) { return op_info(op).flags == 0 || op_info(op).flags == kOpBuiltin; };
   for (size_t pc = 0; pc < t.code.size(); ++pc) {
     Instr in = t.code[pc];
     if (rename) {
-      if (simple(in.op)) {  // the common case, without the general operand walk
+      if (is_plain(in.op)) {  // the common case, without the general operand walk
         int arity = op_info(in.op).arity;
         if (arity >= 1) in.a = alias[in.a];
         if (arity >= 2) in.b = alias[in.b];
@@ -72,7 +71,7 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune() const {
   size_t kept = 0;
   for (size_t i = m; i-- > 0;) {
     Instr& in = code[i];
-    if (simple(in.op)) {
+    if (is_plain(in.op)) {
       if (!live[in.dst]) continue;
       keep[i] = 1, ++kept;
       live[in.dst] = 0;
@@ -94,7 +93,7 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune() const {
     if (keep[i]) out->code[k++] = code[i];
   // Leave the scratch clean: what is still marked live is read by a kept instruction.
   for (Instr& in : out->code) {
-    if (simple(in.op)) {
+    if (is_plain(in.op)) {
       int arity = op_info(in.op).arity;
       if (arity >= 1) live[in.a] = 0;
       if (arity >= 2) live[in.b] = 0;
@@ -114,8 +113,7 @@ constexpr uint8_t kComplex = 0xff;
 constexpr auto kSimpleArity = [] {
   std::array<uint8_t, kOpCount> t{};
   for (int i = 0; i < kOpCount; ++i) {
-    unsigned f = kOpInfo[i].flags;
-    t[i] = (f == 0 || f == kOpBuiltin) ? static_cast<uint8_t>(kOpInfo[i].arity) : kComplex;
+    t[i] = is_plain(kOpInfo[i].op) ? static_cast<uint8_t>(kOpInfo[i].arity) : kComplex;
   }
   return t;
 }();

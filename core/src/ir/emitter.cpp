@@ -65,16 +65,6 @@ int Emitter::emit(Instr in) {
   return static_cast<int>(tape_.code.size()) - 1;
 }
 
-static bool is_bool_producer(Op op) {
-  switch (op) {
-    case Op::Truth: case Op::Not: case Op::Lt: case Op::Gt: case Op::Le: case Op::Ge:
-    case Op::Eq: case Op::Ne: case Op::And: case Op::Or:
-      return true;
-    default:
-      return false;
-  }
-}
-
 int Emitter::op(Op o, int a, int b, int c, int guard, int loc) {
   const OpInfo& info = op_info(o);
   bool can_fail = info.flags & kOpErr;
@@ -155,7 +145,7 @@ int Emitter::op(Op o, int a, int b, int c, int guard, int loc) {
   int dst = fresh();
   emit({o, dst, a, b, c, can_fail ? guard : -1, loc});
   if (!can_fail && (info.flags & kOpErr)) tape_.code.back().guard = kGuardNever;
-  if (is_bool_producer(o) || (o == Op::Select && is_bool(b) && is_bool(c))) is_bool_[dst] = 1;
+  if ((op_info(o).flags & kOpBool) || (o == Op::Select && is_bool(b) && is_bool(c))) is_bool_[dst] = 1;
   remember(key, dst);
   return dst;
 }
