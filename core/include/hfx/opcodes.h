@@ -23,68 +23,71 @@ enum : unsigned {
   kOpJitBail = 1u << 11,     // its compiled form may send a batch back to the lane loops
 };
 
-//  X(Enum, name, arity, flags)     `name` is also the HyperFun built-in name where kOpBuiltin
-#define HFX_OPCODES(X)                                                                                            \
-  X(Mov, "mov", 1, kOpExact | kOpFourWide | kOpJit)                    /* dst = a */                              \
-  X(Neg, "neg", 1, kOpExact | kOpFourWide | kOpJit)                                                               \
-  X(Abs, "abs", 1, kOpBuiltin | kOpExact | kOpFourWide | kOpJit)                                                  \
-  X(Sqrt, "sqrt", 1, kOpBuiltin | kOpErr | kOpJit)                     /* a < 0: error */                         \
-  X(Exp, "exp", 1, kOpBuiltin | kOpJitFloat | kOpJitLoop)                                                         \
-  X(Log, "log", 1, kOpBuiltin | kOpErr | kOpZeroOnError)               /* a <= 0: error */                        \
-  X(Logd, "logd", 1, kOpBuiltin | kOpErr | kOpZeroOnError)             /* log10 */                                \
-  X(Sin, "sin", 1, kOpBuiltin | kOpJitFloat | kOpJitLoop | kOpJitBail)                                            \
-  X(Cos, "cos", 1, kOpBuiltin | kOpJitFloat | kOpJitLoop | kOpJitBail)                                            \
-  X(Tan, "tan", 1, kOpBuiltin | kOpErr | kOpZeroOnError)               /* |cos a| < EPS: error */                 \
-  X(Asin, "asin", 1, kOpBuiltin | kOpErr | kOpZeroOnError)             /* |a| > 1: error */                       \
-  X(Acos, "acos", 1, kOpBuiltin | kOpErr | kOpZeroOnError)                                                        \
-  X(Atan, "atan", 1, kOpBuiltin | kOpJitFloat | kOpJitLoop)                                                       \
-  X(Sinh, "sinh", 1, kOpBuiltin)                                                                                  \
-  X(Cosh, "cosh", 1, kOpBuiltin)                                                                                  \
-  X(Tanh, "tanh", 1, kOpBuiltin)                                                                                  \
-  X(Sign, "sign", 1, kOpBuiltin | kOpExact | kOpJit)                   /* -1, 0, 1 (the original: always 1) */    \
-  X(Ceil, "ceil", 1, kOpBuiltin | kOpExact | kOpJit)                                                              \
-  X(Floor, "floor", 1, kOpBuiltin | kOpExact | kOpJit)                                                            \
-  X(Int, "int", 1, kOpBuiltin | kOpExact | kOpJit)                     /* truncation toward 0 */                  \
-  X(Frac, "frac", 1, kOpBuiltin | kOpJit)                              /* a - int(a) */                           \
-  X(Square, "square", 1, kOpFourWide | kOpJit)                                                                    \
-  X(SqrtRaw, "sqrt_raw", 1, kOpFourWide | kOpJit)                      /* sqrt without a domain check (.vm) */    \
-  X(Truth, "truth", 1, kOpBool | kOpExact | kOpJit)                    /* |a| >= EPS ? 1 : 0 */                   \
-  X(Not, "not", 1, kOpBool | kOpExact | kOpJit)                        /* |a| >= EPS ? 0 : 1 */                   \
-  X(Add, "add", 2, kOpFourWide | kOpJit)                                                                          \
-  X(Sub, "sub", 2, kOpFourWide | kOpJit)                                                                          \
-  X(Mul, "mul", 2, kOpFourWide | kOpJit)                                                                          \
-  X(Div, "div", 2, kOpErr | kOpZeroOnError | kOpJit)                   /* |b| < EPS: error */                     \
-  X(Pow, "pow", 2, kOpErr | kOpZeroOnError)                            /* HyperFun ^ (see docs/language.md) */    \
-  X(DivRaw, "div_raw", 2, kOpJit)                                      /* IEEE a / b (library expansions) */      \
-  X(PowRaw, "pow_raw", 2, kOpJitFloat | kOpJitLoop | kOpJitBail)       /* std::pow (library expansions) */        \
-  X(Max, "max", 2, kOpBuiltin | kOpExact | kOpFourWide | kOpJit)                                                  \
-  X(Min, "min", 2, kOpBuiltin | kOpExact | kOpFourWide | kOpJit)                                                  \
-  X(Atan2, "atan2", 2, kOpBuiltin)                                                                                \
-  X(Mod, "mod", 2, kOpBuiltin | kOpErr | kOpZeroOnError | kOpExact)    /* fmod(round a, round b) */               \
-  X(Union, "union", 2, kOpJit)                                         /* a + b + sqrt(a^2 + b^2) */              \
-  X(Inter, "inter", 2, kOpJit)                                         /* a + b - sqrt(a^2 + b^2) */              \
-  X(Diff, "diff", 2, kOpJit)                                           /* a - b - sqrt(a^2 + b^2) */              \
-  X(UnionHypot, "union_hypot", 2, kOpJitFloat)                         /* a + b + std::hypot(a, b) (hfA_Union) */ \
-  X(Lt, "lt", 2, kOpBool | kOpExact | kOpJit)                          /* comparisons give 1 or 0 */              \
-  X(Gt, "gt", 2, kOpBool | kOpExact | kOpJit)                                                                     \
-  X(Le, "le", 2, kOpBool | kOpExact | kOpJit)                                                                     \
-  X(Ge, "ge", 2, kOpBool | kOpExact | kOpJit)                                                                     \
-  X(Eq, "eq", 2, kOpBool | kOpExact | kOpJit)                          /* |a - b| < EPS */                        \
-  X(Ne, "ne", 2, kOpBool | kOpExact | kOpJit)                                                                     \
-  X(And, "and", 2, kOpBool | kOpExact | kOpJit)                        /* truth(a) && truth(b) */                 \
-  X(Or, "or", 2, kOpBool | kOpExact | kOpJit)                                                                     \
-  X(Select, "select", 3, kOpExact | kOpJit)                            /* a != 0 ? b : c  (a is 0 or 1) */        \
-  X(Assert, "assert", 1, kOpErr | kOpCheck | kOpJit)                   /* a == 0: error strings[b]; c: owner */   \
-  X(AssertNotNaN, "assert_not_nan", 1, kOpErr | kOpCheck | kOpJit)     /* a is NaN: the same */                   \
-  X(AssertFinite, "assert_finite", 1, kOpErr | kOpCheck | kOpJit)      /* !(|a| <= DBL_MAX) */                    \
-  X(Call, "call", 0, kOpErr)                                           /* library fn a, operands extra[b..] */    \
-  X(Load, "load", 1, kOpErr | kOpExact)                                /* dst = reg extra[b + round(a) - 1] */    \
-  X(LoopCheck, "loop_check", 0, kOpErr)                                /* ++trips; error if > loop limit */       \
-  X(JumpIfNot, "jump_if_not", 1, kOpControl)                           /* a == 0: pc = b */                       \
-  X(Jump, "jump", 0, kOpControl)                                       /* pc = b */
+//  X(Enum, name, arity, flags, kind)   `name` is also the HyperFun built-in name where kOpBuiltin.
+//  kind: Value (an arithmetic op: its value and domain error are ir/op_kernels.h's kernels),
+//  Check (an assertion, kOpCheck) or Special (Call, Load, loops and jumps: each evaluator's
+//  own code).
+#define HFX_OPCODES(X)                                                                                                   \
+  X(Mov, "mov", 1, kOpExact | kOpFourWide | kOpJit, Value)                    /* dst = a */                              \
+  X(Neg, "neg", 1, kOpExact | kOpFourWide | kOpJit, Value)                                                               \
+  X(Abs, "abs", 1, kOpBuiltin | kOpExact | kOpFourWide | kOpJit, Value)                                                  \
+  X(Sqrt, "sqrt", 1, kOpBuiltin | kOpErr | kOpJit, Value)                     /* a < 0: error */                         \
+  X(Exp, "exp", 1, kOpBuiltin | kOpJitFloat | kOpJitLoop, Value)                                                         \
+  X(Log, "log", 1, kOpBuiltin | kOpErr | kOpZeroOnError, Value)               /* a <= 0: error */                        \
+  X(Logd, "logd", 1, kOpBuiltin | kOpErr | kOpZeroOnError, Value)             /* log10 */                                \
+  X(Sin, "sin", 1, kOpBuiltin | kOpJitFloat | kOpJitLoop | kOpJitBail, Value)                                            \
+  X(Cos, "cos", 1, kOpBuiltin | kOpJitFloat | kOpJitLoop | kOpJitBail, Value)                                            \
+  X(Tan, "tan", 1, kOpBuiltin | kOpErr | kOpZeroOnError, Value)               /* |cos a| < EPS: error */                 \
+  X(Asin, "asin", 1, kOpBuiltin | kOpErr | kOpZeroOnError, Value)             /* |a| > 1: error */                       \
+  X(Acos, "acos", 1, kOpBuiltin | kOpErr | kOpZeroOnError, Value)                                                        \
+  X(Atan, "atan", 1, kOpBuiltin | kOpJitFloat | kOpJitLoop, Value)                                                       \
+  X(Sinh, "sinh", 1, kOpBuiltin, Value)                                                                                  \
+  X(Cosh, "cosh", 1, kOpBuiltin, Value)                                                                                  \
+  X(Tanh, "tanh", 1, kOpBuiltin, Value)                                                                                  \
+  X(Sign, "sign", 1, kOpBuiltin | kOpExact | kOpJit, Value)                   /* -1, 0, 1 (the original: always 1) */    \
+  X(Ceil, "ceil", 1, kOpBuiltin | kOpExact | kOpJit, Value)                                                              \
+  X(Floor, "floor", 1, kOpBuiltin | kOpExact | kOpJit, Value)                                                            \
+  X(Int, "int", 1, kOpBuiltin | kOpExact | kOpJit, Value)                     /* truncation toward 0 */                  \
+  X(Frac, "frac", 1, kOpBuiltin | kOpJit, Value)                              /* a - int(a) */                           \
+  X(Square, "square", 1, kOpFourWide | kOpJit, Value)                                                                    \
+  X(SqrtRaw, "sqrt_raw", 1, kOpFourWide | kOpJit, Value)                      /* sqrt without a domain check (.vm) */    \
+  X(Truth, "truth", 1, kOpBool | kOpExact | kOpJit, Value)                    /* |a| >= EPS ? 1 : 0 */                   \
+  X(Not, "not", 1, kOpBool | kOpExact | kOpJit, Value)                        /* |a| >= EPS ? 0 : 1 */                   \
+  X(Add, "add", 2, kOpFourWide | kOpJit, Value)                                                                          \
+  X(Sub, "sub", 2, kOpFourWide | kOpJit, Value)                                                                          \
+  X(Mul, "mul", 2, kOpFourWide | kOpJit, Value)                                                                          \
+  X(Div, "div", 2, kOpErr | kOpZeroOnError | kOpJit, Value)                   /* |b| < EPS: error */                     \
+  X(Pow, "pow", 2, kOpErr | kOpZeroOnError, Value)                            /* HyperFun ^ (see docs/language.md) */    \
+  X(DivRaw, "div_raw", 2, kOpJit, Value)                                      /* IEEE a / b (library expansions) */      \
+  X(PowRaw, "pow_raw", 2, kOpJitFloat | kOpJitLoop | kOpJitBail, Value)       /* std::pow (library expansions) */        \
+  X(Max, "max", 2, kOpBuiltin | kOpExact | kOpFourWide | kOpJit, Value)                                                  \
+  X(Min, "min", 2, kOpBuiltin | kOpExact | kOpFourWide | kOpJit, Value)                                                  \
+  X(Atan2, "atan2", 2, kOpBuiltin, Value)                                                                                \
+  X(Mod, "mod", 2, kOpBuiltin | kOpErr | kOpZeroOnError | kOpExact, Value)    /* fmod(round a, round b) */               \
+  X(Union, "union", 2, kOpJit, Value)                                         /* a + b + sqrt(a^2 + b^2) */              \
+  X(Inter, "inter", 2, kOpJit, Value)                                         /* a + b - sqrt(a^2 + b^2) */              \
+  X(Diff, "diff", 2, kOpJit, Value)                                           /* a - b - sqrt(a^2 + b^2) */              \
+  X(UnionHypot, "union_hypot", 2, kOpJitFloat, Value)                         /* a + b + std::hypot(a, b) (hfA_Union) */ \
+  X(Lt, "lt", 2, kOpBool | kOpExact | kOpJit, Value)                          /* comparisons give 1 or 0 */              \
+  X(Gt, "gt", 2, kOpBool | kOpExact | kOpJit, Value)                                                                     \
+  X(Le, "le", 2, kOpBool | kOpExact | kOpJit, Value)                                                                     \
+  X(Ge, "ge", 2, kOpBool | kOpExact | kOpJit, Value)                                                                     \
+  X(Eq, "eq", 2, kOpBool | kOpExact | kOpJit, Value)                          /* |a - b| < EPS */                        \
+  X(Ne, "ne", 2, kOpBool | kOpExact | kOpJit, Value)                                                                     \
+  X(And, "and", 2, kOpBool | kOpExact | kOpJit, Value)                        /* truth(a) && truth(b) */                 \
+  X(Or, "or", 2, kOpBool | kOpExact | kOpJit, Value)                                                                     \
+  X(Select, "select", 3, kOpExact | kOpJit, Value)                            /* a != 0 ? b : c  (a is 0 or 1) */        \
+  X(Assert, "assert", 1, kOpErr | kOpCheck | kOpJit, Check)                   /* a == 0: error strings[b]; c: owner */   \
+  X(AssertNotNaN, "assert_not_nan", 1, kOpErr | kOpCheck | kOpJit, Check)     /* a is NaN: the same */                   \
+  X(AssertFinite, "assert_finite", 1, kOpErr | kOpCheck | kOpJit, Check)      /* !(|a| <= DBL_MAX) */                    \
+  X(Call, "call", 0, kOpErr, Special)                                         /* library fn a, operands extra[b..] */    \
+  X(Load, "load", 1, kOpErr | kOpExact, Special)                              /* dst = reg extra[b + round(a) - 1] */    \
+  X(LoopCheck, "loop_check", 0, kOpErr, Special)                              /* ++trips; error if > loop limit */       \
+  X(JumpIfNot, "jump_if_not", 1, kOpControl, Special)                         /* a == 0: pc = b */                       \
+  X(Jump, "jump", 0, kOpControl, Special)                                     /* pc = b */
 
 enum class Op : uint8_t {
-#define HFX_OP_ENUM(e, n, ar, fl) e,
+#define HFX_OP_ENUM(e, n, ar, fl, kind) e,
   HFX_OPCODES(HFX_OP_ENUM)
 #undef HFX_OP_ENUM
 };
@@ -97,7 +100,7 @@ struct OpInfo {
 };
 
 inline constexpr OpInfo kOpInfo[] = {
-#define HFX_OP_INFO(e, n, ar, fl) {Op::e, n, ar, fl},
+#define HFX_OP_INFO(e, n, ar, fl, kind) {Op::e, n, ar, fl},
     HFX_OPCODES(HFX_OP_INFO)
 #undef HFX_OP_INFO
 };
@@ -105,6 +108,15 @@ inline constexpr OpInfo kOpInfo[] = {
 inline constexpr int kOpCount = sizeof(kOpInfo) / sizeof(kOpInfo[0]);
 
 constexpr const OpInfo& op_info(Op op) { return kOpInfo[static_cast<int>(op)]; }
+
+// `case Op::X:` for every op of kind Value: the switches that treat all arithmetic ops alike
+// take a new one without an edit (its kernel's switch in ir/op_kernels.h names it), and
+// -Wswitch names the switches that treat some of them otherwise.
+#define HFX_OP_CASE_OF_KIND_Value(e) case Op::e:
+#define HFX_OP_CASE_OF_KIND_Check(e)
+#define HFX_OP_CASE_OF_KIND_Special(e)
+#define HFX_OP_VALUE_CASE(e, n, ar, fl, kind) HFX_OP_CASE_OF_KIND_##kind(e)
+#define HFX_VALUE_OP_CASES HFX_OPCODES(HFX_OP_VALUE_CASE)
 
 // Assert and its fused forms (the emitter turns `assert(le(abs(v), inf) and ...)` into one
 // AssertNotNaN / AssertFinite per value: no stores, and the checks of library expansions are

@@ -81,8 +81,15 @@ void Generator<T>::emit_check(const Instr& in, int pc, const Zmm& A, const Zmm& 
     case Op::AssertFinite:
       vbits_and(t0, A, cst(abs_)), vcmp(k1 | k7, t0, cst(dbl_max_), kNleUQ), record(in, pc, guard);
       break;
-    default:
-      break;
+    case Op::Mov: case Op::Neg: case Op::Abs: case Op::Exp: case Op::Log: case Op::Logd: case Op::Sin: case Op::Cos:
+    case Op::Tan: case Op::Asin: case Op::Acos: case Op::Atan: case Op::Sinh: case Op::Cosh: case Op::Tanh:
+    case Op::Sign: case Op::Ceil: case Op::Floor: case Op::Int: case Op::Frac: case Op::Square: case Op::SqrtRaw:
+    case Op::Truth: case Op::Not: case Op::Add: case Op::Sub: case Op::Mul: case Op::Pow: case Op::DivRaw:
+    case Op::PowRaw: case Op::Max: case Op::Min: case Op::Atan2: case Op::Mod: case Op::Union: case Op::Inter:
+    case Op::Diff: case Op::UnionHypot: case Op::Lt: case Op::Gt: case Op::Le: case Op::Ge: case Op::Eq: case Op::Ne:
+    case Op::And: case Op::Or: case Op::Select: case Op::Call: case Op::Load: case Op::LoopCheck: case Op::JumpIfNot:
+    case Op::Jump:
+      break;  // no domain check
   }
 }
 
@@ -151,7 +158,12 @@ void Generator<T>::emit_value(const Instr& in, const Zmm& D, const Zmm& A, const
       one_where(D, k1);
       break;
     case Op::Select: vcmp(k1, A, cst(zero_), kNeqUQ); vblend(D | k1, C, B); break;
-    default: throw Xbyak::Error(Xbyak::ERR_INTERNAL);  // compiled_op() admitted it
+    // not compiled here: vector math (emit_math_run), checks (emit_check), the rest not at all
+    case Op::Exp: case Op::Log: case Op::Logd: case Op::Sin: case Op::Cos: case Op::Tan: case Op::Asin:
+    case Op::Acos: case Op::Atan: case Op::Sinh: case Op::Cosh: case Op::Tanh: case Op::Pow: case Op::PowRaw:
+    case Op::Atan2: case Op::Mod: case Op::Assert: case Op::AssertNotNaN: case Op::AssertFinite: case Op::Call:
+    case Op::Load: case Op::LoopCheck: case Op::JumpIfNot: case Op::Jump:
+      throw Xbyak::Error(Xbyak::ERR_INTERNAL);  // compiled_op() admitted it
   }
 }
 

@@ -15,6 +15,7 @@
 
 #include "batch_lanes.h"
 #include "ir/kernels.h"
+#include "ir/op_kernels.h"
 #include "vec_math.h"
 
 #ifndef HFX_BATCH_NS
@@ -95,7 +96,6 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
   for (int i = 0; i < nv; ++i) mask[i] = i < n;
   if (t.has_jumps)
     for (int i = 0; i < n; ++i) s.trips[i] = 0;
-  const T eps = static_cast<T>(kEps);
   const T dbl_max = static_cast<T>(std::numeric_limits<double>::max());  // inf in float
   const int nconst = static_cast<int>(t.constants().size());
   int depth = 0;  // loops being executed: s.loop_pc[0..depth)
@@ -119,122 +119,62 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
     const T* a = in.a >= 0 ? R + in.a * kLanes : R;
     const T* b = in.b >= 0 ? R + in.b * kLanes : R;
     const T* c = in.c >= 0 ? R + in.c * kLanes : R;
-    switch (in.op) {
-      case Op::Mov:
-        if (depth > 0) {
+    // An arithmetic op over the lanes: its kernel (ir/op_kernels.h) after its domain check,
+    // except where the lane loops have a form of their own: the float vector math of
+    // vec_math.h (branch-free, taking the constant registers' broadcast lanes as any other;
+    // the double lanes call libm, the reference), and the ops run point by point through the
+    // scalar kernels (run_scalar_op_lanes).
+    auto value_lanes = [&](auto op) __attribute__((always_inline)) {
+      constexpr Op O = decltype(op)::value;
+      if constexpr (O == Op::Mov) {
+        if (depth > 0) {  // in a loop: only the lanes still in it
           for (int i = 0; i < n; ++i) d[i] = mask[i] ? a[i] : d[i];
-        } else {
-          HFX_LANES(va)
+          return;
         }
-        break;
-      case Op::Neg: HFX_LANES(-va) break;
-      case Op::Abs: HFX_LANES(std::fabs(va)) break;
-      case Op::Sqrt:
-        fail_where(in, pc, kernels::kSqrtOfNegative, [&](int i) { return a[i] < 0; });
-        HFX_LANES(std::sqrt(std::fabs(va)))
-        break;
-      case Op::SqrtRaw: HFX_LANES(std::sqrt(va)) break;
-      case Op::Square: HFX_LANES(va * va) break;
-      // The transcendental ops: in float the branch-free vec_math.h (which takes the
-      // constant registers' broadcast lanes as any other), in double libm (the reference).
-      case Op::Exp:
-        if constexpr (kVecMath) HFX_VEC_LANES(vm::exp_f)
-        else HFX_LANES(std::exp(va))
-        break;
-      case Op::Sin:
-        if constexpr (kVecMath) {
-          if (!vm::sincos_lanes(a, d, n, nv, 0)) HFX_LANES(std::sin(va))  // |x| > 2^20: libm
-        } else {
-          HFX_LANES(std::sin(va))
-        }
-        break;
-      case Op::Cos:
-        if constexpr (kVecMath) {
-          if (!vm::sincos_lanes(a, d, n, nv, 1)) HFX_LANES(std::cos(va))
-        } else {
-          HFX_LANES(std::cos(va))
-        }
-        break;
-      case Op::Atan:
-        if constexpr (kVecMath) HFX_VEC_LANES(vm::atan_f)
-        else HFX_LANES(std::atan(va))
-        break;
-      case Op::Sinh:
-        if constexpr (kVecMath) HFX_VEC_LANES(vm::sinh_f)
-        else HFX_LANES(std::sinh(va))
-        break;
-      case Op::Cosh:
-        if constexpr (kVecMath) HFX_VEC_LANES(vm::cosh_f)
-        else HFX_LANES(std::cosh(va))
-        break;
-      case Op::Tanh:
-        if constexpr (kVecMath) HFX_VEC_LANES(vm::tanh_f)
-        else HFX_LANES(std::tanh(va))
-        break;
-      case Op::Sign: HFX_LANES(va > 0 ? T(1) : (va < 0 ? T(-1) : T(0))) break;
-      case Op::Ceil: HFX_LANES(std::ceil(va)) break;
-      case Op::Floor: HFX_LANES(std::floor(va)) break;
-      case Op::Int: HFX_LANES(std::trunc(va)) break;
-      case Op::Frac: HFX_LANES(va - std::trunc(va)) break;
-      case Op::Truth: HFX_LANES(std::fabs(va) >= eps ? T(1) : T(0)) break;
-      case Op::Not: HFX_LANES(std::fabs(va) >= eps ? T(0) : T(1)) break;
-      case Op::Add: HFX_LANES(va + vb) break;
-      case Op::Sub: HFX_LANES(va - vb) break;
-      case Op::Mul: HFX_LANES(va * vb) break;
-      case Op::Div:
-        fail_where(in, pc, kernels::kDivisionByZero, [&](int i) { return std::fabs(b[i]) < eps; });
-        HFX_LANES(va / vb)
-        break;
-      case Op::DivRaw: HFX_LANES(va / vb) break;
-      case Op::PowRaw:
-        if constexpr (kVecMath) vm::pow_lanes(a, b, d, n, nv, [](float x, float y) { return std::pow(x, y); });
-        else HFX_LANES(std::pow(va, vb))
-        break;
-      case Op::Max: HFX_LANES(va > vb ? va : vb) break;
-      case Op::Min: HFX_LANES(va < vb ? va : vb) break;
-      case Op::Atan2:
-        if constexpr (kVecMath) vm::atan2_lanes(a, b, d, n, nv, [](float y, float x) { return std::atan2(y, x); });
-        else HFX_LANES(std::atan2(va, vb))
-        break;
-      case Op::Union: HFX_LANES(va + vb + std::sqrt(va * va + vb * vb)) break;
-      // The hypot in float through double, which cannot overflow (as glibc's hypotf).
-      case Op::UnionHypot:
-        if constexpr (kVecMath) HFX_LANES(va + vb + T(std::sqrt(double(va) * double(va) + double(vb) * double(vb))))
-        else HFX_LANES(va + vb + std::hypot(va, vb))
-        break;
-      case Op::Inter: HFX_LANES(va + vb - std::sqrt(va * va + vb * vb)) break;
-      case Op::Diff: HFX_LANES(va - vb - std::sqrt(va * va + vb * vb)) break;
-      case Op::Lt: HFX_LANES(va < vb ? T(1) : T(0)) break;
-      case Op::Gt: HFX_LANES(va > vb ? T(1) : T(0)) break;
-      case Op::Le: HFX_LANES(va <= vb ? T(1) : T(0)) break;
-      case Op::Ge: HFX_LANES(va >= vb ? T(1) : T(0)) break;
-      case Op::Eq: HFX_LANES(std::fabs(va - vb) < eps ? T(1) : T(0)) break;
-      case Op::Ne: HFX_LANES(std::fabs(va - vb) < eps ? T(0) : T(1)) break;
-      case Op::And: HFX_LANES((std::fabs(va) >= eps && std::fabs(vb) >= eps) ? T(1) : T(0)) break;
-      case Op::Or: HFX_LANES((std::fabs(va) >= eps || std::fabs(vb) >= eps) ? T(1) : T(0)) break;
-      case Op::Select: HFX_LANES(va != 0 ? vb : vc) break;
-      case Op::Log:
-      case Op::Logd:
-        if constexpr (kVecMath) {
-          // kernels::apply's rule: an error and 0 for a <= 0; NaN and +Inf through libm
-          fail_where(in, pc, "logarithm of a non-positive value", [&](int i) { return a[i] <= 0; });
-          if (in.op == Op::Log)
-            vm::log_lanes(a, d, n, nv, false, [](float x) { return x <= 0 ? 0.0f : float(std::log(double(x))); });
-          else
-            vm::log_lanes(a, d, n, nv, true, [](float x) { return x <= 0 ? 0.0f : float(std::log10(double(x))); });
-        } else {
-          run_scalar_op_lanes(t, in, pc, n, s);
-        }
-        break;
-      case Op::Pow:
-        if constexpr (kVecMath) {
-          if (vm::hyperfun_pow_lanes(a, b, d, n, nv, kEps)) break;
-        }
+      }
+      if constexpr (kVecMath && O == Op::Exp) {
+        HFX_VEC_LANES(vm::exp_f)
+      } else if constexpr (kVecMath && O == Op::Atan) {
+        HFX_VEC_LANES(vm::atan_f)
+      } else if constexpr (kVecMath && O == Op::Sinh) {
+        HFX_VEC_LANES(vm::sinh_f)
+      } else if constexpr (kVecMath && O == Op::Cosh) {
+        HFX_VEC_LANES(vm::cosh_f)
+      } else if constexpr (kVecMath && O == Op::Tanh) {
+        HFX_VEC_LANES(vm::tanh_f)
+      } else if constexpr (kVecMath && (O == Op::Sin || O == Op::Cos)) {
+        if (!vm::sincos_lanes(a, d, n, nv, O == Op::Cos)) HFX_LANES((kernels::value<O, T>(va, vb, vc)))  // |x| > 2^20: libm
+      } else if constexpr (kVecMath && O == Op::PowRaw) {
+        vm::pow_lanes(a, b, d, n, nv, [](float x, float y) { return std::pow(x, y); });
+      } else if constexpr (kVecMath && O == Op::Atan2) {
+        vm::atan2_lanes(a, b, d, n, nv, [](float y, float x) { return std::atan2(y, x); });
+      } else if constexpr (kVecMath && (O == Op::Log || O == Op::Logd)) {
+        // kernels::apply's rule: an error and 0 for a <= 0; NaN and +Inf through libm
+        fail_where(in, pc, kernels::domain_error<O, T>(0, 0), [&](int i) { return kernels::domain_error<O, T>(a[i], b[i]) != nullptr; });
+        if constexpr (O == Op::Log)
+          vm::log_lanes(a, d, n, nv, false, [](float x) { return x <= 0 ? 0.0f : float(std::log(double(x))); });
+        else
+          vm::log_lanes(a, d, n, nv, true, [](float x) { return x <= 0 ? 0.0f : float(std::log10(double(x))); });
+      } else if constexpr (kVecMath && O == Op::Pow) {
+        if (!vm::hyperfun_pow_lanes(a, b, d, n, nv, kEps)) run_scalar_op_lanes(t, in, pc, n, s);
+      } else if constexpr (O == Op::Log || O == Op::Logd || O == Op::Pow || O == Op::Tan || O == Op::Asin ||
+                           O == Op::Acos || O == Op::Mod) {
         run_scalar_op_lanes(t, in, pc, n, s);
-        break;
-      case Op::Tan: case Op::Asin: case Op::Acos: case Op::Mod:
-        run_scalar_op_lanes(t, in, pc, n, s);
-        break;
+      } else {
+        if constexpr ((op_info(O).flags & kOpErr) != 0)  // the message of a failing operand
+          fail_where(in, pc, kernels::domain_error<O, T>(-1, 0), [&](int i) { return kernels::domain_error<O, T>(a[i], b[i]) != nullptr; });
+        HFX_LANES((kernels::value<O, T>(va, vb, vc)))
+      }
+    };
+#define HFX_VALUE_LANES_Value(e)                      \
+  case Op::e:                                         \
+    value_lanes(std::integral_constant<Op, Op::e>{}); \
+    break;
+#define HFX_VALUE_LANES_Check(e)
+#define HFX_VALUE_LANES_Special(e)
+#define HFX_VALUE_LANES(e, n, ar, fl, kind) HFX_VALUE_LANES_##kind(e)
+    switch (in.op) {
+      HFX_OPCODES(HFX_VALUE_LANES)
       case Op::Assert:
         fail_where(in, pc, t.strings[in.b].c_str(), [&](int i) { return a[i] == 0; });
         break;
@@ -294,6 +234,10 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
 
 #undef HFX_LANES
 #undef HFX_VEC_LANES
+#undef HFX_VALUE_LANES
+#undef HFX_VALUE_LANES_Value
+#undef HFX_VALUE_LANES_Check
+#undef HFX_VALUE_LANES_Special
 
 // The batch's results: a point whose F or s[] is not finite gets kBatchNaN (in float only
 // where its double value is not finite either), an error point F = 0 and s = 0.

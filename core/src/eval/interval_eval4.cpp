@@ -179,7 +179,13 @@ struct FourWidePass {
         case Op::Abs: abs(in, d, a, nd, na); break;
         case Op::Max: minmax<true>(in, d, a, nd, na, ch); continue;
         case Op::Min: minmax<false>(in, d, a, nd, na, ch); continue;
-        default:
+        case Op::Sqrt: case Op::Exp: case Op::Log: case Op::Logd: case Op::Sin: case Op::Cos: case Op::Tan:
+        case Op::Asin: case Op::Acos: case Op::Atan: case Op::Sinh: case Op::Cosh: case Op::Tanh: case Op::Sign:
+        case Op::Ceil: case Op::Floor: case Op::Int: case Op::Frac: case Op::Truth: case Op::Not: case Op::Div:
+        case Op::Pow: case Op::DivRaw: case Op::PowRaw: case Op::Atan2: case Op::Mod: case Op::Union: case Op::Inter:
+        case Op::Diff: case Op::UnionHypot: case Op::Lt: case Op::Gt: case Op::Le: case Op::Ge: case Op::Eq:
+        case Op::Ne: case Op::And: case Op::Or: case Op::Select: case Op::Assert: case Op::AssertNotNaN:
+        case Op::AssertFinite: case Op::Call: case Op::Load: case Op::LoopCheck: case Op::JumpIfNot: case Op::Jump:
           // four_wide() admits no other op.
           for (int k = 0; k < 4; ++k) d.lo[k] = -kInf, d.hi[k] = kInf;
           if constexpr (kNaN) nd = Nans{{1, 1, 1, 1}};

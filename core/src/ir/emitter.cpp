@@ -132,8 +132,14 @@ int Emitter::op(Op o, int a, int b, int c, int guard, int loc) {
       if (ka) return va != 0 ? true_ : op(Op::Truth, b);
       if (kb) return vb != 0 ? true_ : op(Op::Truth, a);
       break;
-    default:
-      break;
+    case Op::Neg: case Op::Abs: case Op::Sqrt: case Op::Exp: case Op::Log: case Op::Logd: case Op::Sin: case Op::Cos:
+    case Op::Tan: case Op::Asin: case Op::Acos: case Op::Atan: case Op::Sinh: case Op::Cosh: case Op::Tanh:
+    case Op::Sign: case Op::Ceil: case Op::Floor: case Op::Int: case Op::Frac: case Op::Square: case Op::SqrtRaw:
+    case Op::Not: case Op::DivRaw: case Op::PowRaw: case Op::Max: case Op::Min: case Op::Atan2: case Op::Mod:
+    case Op::Union: case Op::Inter: case Op::Diff: case Op::UnionHypot: case Op::Lt: case Op::Gt: case Op::Le:
+    case Op::Ge: case Op::Eq: case Op::Ne: case Op::Assert: case Op::AssertNotNaN: case Op::AssertFinite:
+    case Op::Call: case Op::Load: case Op::LoopCheck: case Op::JumpIfNot: case Op::Jump:
+      break;  // no simplification
   }
   // Commutative ops share one key for both operand orders.
   if ((o == Op::Add || o == Op::Mul || o == Op::Max || o == Op::Min || o == Op::Union || o == Op::Inter ||

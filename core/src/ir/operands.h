@@ -46,7 +46,7 @@ void for_each_reg(Tape& t, Instr& in, Read read, Write write) {
     case Op::JumpIfNot: read(in.a); return;
     case Op::Jump: return;
     case Op::LoopCheck: return;  // the evaluator counts the point's trips itself
-    default: {
+    HFX_VALUE_OP_CASES {
       int arity = op_info(in.op).arity;
       if (arity >= 1) read(in.a);
       if (arity >= 2) read(in.b);

@@ -57,7 +57,7 @@ std::string disassemble(const Tape& t) {
       case Op::JumpIfNot: line += "jump_if_not r" + std::to_string(in.a) + " -> " + std::to_string(in.b); break;
       case Op::Jump: line += "jump -> " + std::to_string(in.b); break;
       case Op::LoopCheck: line += "loop_check"; break;
-      default:
+      HFX_VALUE_OP_CASES
         line += "r" + std::to_string(in.dst) + " = " + info.name;
         if (info.arity >= 1) line += " r" + std::to_string(in.a);
         if (info.arity >= 2) line += " r" + std::to_string(in.b);

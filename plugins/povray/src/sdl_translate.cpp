@@ -267,7 +267,8 @@ class Translator {
       case Op::Call:
         out = call(in);
         return;
-      default:
+      // (straight-line tapes only: loops are unrolled before)
+      case Op::LoopCheck: case Op::JumpIfNot: case Op::Jump:
         throw PovError(std::string("internal: op '") + op_info(in.op).name + "' reached the SDL translator");
     }
     if (in.dst >= 0 && out >= 0) reg_[in.dst] = out;

@@ -1,0 +1,162 @@
+// What every arithmetic op (kind Value in opcodes.h) computes, written once as templates over
+// the value type: value<O>(a, b, c) and domain_error<O>(a, b). The scalar evaluator and
+// constant folding instantiate them for double (kernels.h's apply), the batch lane loops for
+// float and double lanes (batch_run.h), so a folded value, a scalar value and a lane's value
+// are one expression. The forms an evaluator needs besides (interval ranges, the float
+// lanes' and the JIT's vector math, the SDL text) are that evaluator's entries, in switches
+// that list every op.
+//
+// HFX_KERNEL: always inlined. The lane loops are compiled once per SIMD level, and an
+// out-of-line copy would be one weak symbol for all of them (tests/simd_symbols.sh).
+#pragma once
+#include <cmath>
+#include <type_traits>
+
+#include "hfx/opcodes.h"
+
+#define HFX_KERNEL inline __attribute__((always_inline))
+
+namespace hfx::kernels {
+
+// HyperFun rounds indices and mod() operands half up.
+HFX_KERNEL double round_half_up(double v) { return std::floor(v + 0.5); }
+
+// The messages of the ops' domain errors, one array each for every evaluator (scalar.cpp),
+// so that the batch paths' message pointers compare equal.
+extern const char kSqrtOfNegative[];
+extern const char kLoopLimitMessage[];  // LoopCheck: Tape::loop_limit trips of all loops at a point
+extern const char kDivisionByZero[];
+
+// HyperFun's b^e (see docs/language.md) where power_error() is not raised: integer exponents
+// by repeated multiplication.
+HFX_KERNEL double power_value(double b, double e) {
+  if (std::fabs(b) < kEps) return 0.0;
+  if (e - std::floor(e) < kEps) {
+    double k = round_half_up(std::fabs(e));
+    double r = 1.0;
+    if (k <= 64) {
+      for (int i = 0; i < static_cast<int>(k); ++i) r *= b;
+    } else {
+      r = std::pow(b, k);
+    }
+    return e < 0 ? 1.0 / r : r;
+  }
+  if (b < 0) return 0.0;
+  return std::exp(e * std::log(b));
+}
+
+HFX_KERNEL const char* power_error(double b, double e) {
+  if (std::fabs(b) < kEps) return e <= kEps ? "zero raised to a non-positive power" : nullptr;
+  if (e - std::floor(e) < kEps) return nullptr;
+  return b < 0 ? "negative value raised to a non-integer power" : nullptr;
+}
+
+// The value of op O at operands a, b, c (those past its arity are ignored). Ops that may
+// raise an error: the value where they do not (kOpZeroOnError ops give 0 where they do).
+template <Op O, class V>
+HFX_KERNEL V value(V a, V b, V c) {
+  const V eps = static_cast<V>(kEps);
+  switch (O) {
+    case Op::Mov: return a;
+    case Op::Neg: return -a;
+    case Op::Abs: return std::fabs(a);
+    case Op::Sqrt: return std::sqrt(std::fabs(a));
+    case Op::Exp: return std::exp(a);
+    case Op::Log: return std::log(a);
+    case Op::Logd: return std::log10(a);
+    case Op::Sin: return std::sin(a);
+    case Op::Cos: return std::cos(a);
+    case Op::Tan: return std::tan(a);
+    case Op::Asin: return std::asin(a);
+    case Op::Acos: return std::acos(a);
+    case Op::Atan: return std::atan(a);
+    case Op::Sinh: return std::sinh(a);
+    case Op::Cosh: return std::cosh(a);
+    case Op::Tanh: return std::tanh(a);
+    case Op::Sign: return a > 0 ? V(1) : (a < 0 ? V(-1) : V(0));
+    case Op::Ceil: return std::ceil(a);
+    case Op::Floor: return std::floor(a);
+    case Op::Int: return std::trunc(a);
+    case Op::Frac: return a - std::trunc(a);
+    case Op::Square: return a * a;
+    case Op::SqrtRaw: return std::sqrt(a);
+    case Op::Truth: return std::fabs(a) >= eps ? V(1) : V(0);
+    case Op::Not: return std::fabs(a) >= eps ? V(0) : V(1);
+    case Op::Add: return a + b;
+    case Op::Sub: return a - b;
+    case Op::Mul: return a * b;
+    case Op::Div: return a / b;
+    case Op::Pow: return static_cast<V>(power_value(a, b));
+    case Op::DivRaw: return a / b;
+    case Op::PowRaw: return std::pow(a, b);
+    case Op::Max: return a > b ? a : b;
+    case Op::Min: return a < b ? a : b;
+    case Op::Atan2: return std::atan2(a, b);
+    case Op::Mod: return static_cast<V>(std::fmod(round_half_up(a), round_half_up(b)));
+    case Op::Union: return a + b + std::sqrt(a * a + b * b);
+    case Op::Inter: return a + b - std::sqrt(a * a + b * b);
+    case Op::Diff: return a - b - std::sqrt(a * a + b * b);
+    case Op::UnionHypot:  // in float through double, which cannot overflow (as glibc's hypotf)
+      if constexpr (std::is_same_v<V, float>)
+        return a + b + V(std::sqrt(double(a) * double(a) + double(b) * double(b)));
+      else
+        return a + b + std::hypot(a, b);
+    case Op::Lt: return a < b ? V(1) : V(0);
+    case Op::Gt: return a > b ? V(1) : V(0);
+    case Op::Le: return a <= b ? V(1) : V(0);
+    case Op::Ge: return a >= b ? V(1) : V(0);
+    case Op::Eq: return std::fabs(a - b) < eps ? V(1) : V(0);
+    case Op::Ne: return std::fabs(a - b) < eps ? V(0) : V(1);
+    case Op::And: return (std::fabs(a) >= eps && std::fabs(b) >= eps) ? V(1) : V(0);
+    case Op::Or: return (std::fabs(a) >= eps || std::fabs(b) >= eps) ? V(1) : V(0);
+    case Op::Select: return a != 0 ? b : c;
+    // Not arithmetic: each evaluator runs these itself.
+    case Op::Assert: case Op::AssertNotNaN: case Op::AssertFinite: case Op::Call: case Op::Load:
+    case Op::LoopCheck: case Op::JumpIfNot: case Op::Jump:
+      return V(0);
+  }
+  return V(0);
+}
+
+// The domain error op O raises at operands a, b (a static message), or nullptr.
+template <Op O, class V>
+HFX_KERNEL const char* domain_error(V a, V b) {
+  const V eps = static_cast<V>(kEps);
+  switch (O) {
+    case Op::Sqrt: return a < 0 ? kSqrtOfNegative : nullptr;
+    case Op::Log: case Op::Logd: return a <= 0 ? "logarithm of a non-positive value" : nullptr;
+    case Op::Tan: return std::fabs(std::cos(a)) < eps ? "tangent of an odd multiple of pi/2" : nullptr;
+    case Op::Asin: return std::fabs(a) > 1 ? "asin of a value outside [-1, 1]" : nullptr;
+    case Op::Acos: return std::fabs(a) > 1 ? "acos of a value outside [-1, 1]" : nullptr;
+    case Op::Div: return std::fabs(b) < eps ? kDivisionByZero : nullptr;
+    case Op::Pow: return power_error(a, b);
+    case Op::Mod: return round_half_up(b) == 0 ? "mod by zero" : nullptr;
+    // No domain error.
+    case Op::Mov: case Op::Neg: case Op::Abs: case Op::Exp: case Op::Sin: case Op::Cos: case Op::Atan:
+    case Op::Sinh: case Op::Cosh: case Op::Tanh: case Op::Sign: case Op::Ceil: case Op::Floor: case Op::Int:
+    case Op::Frac: case Op::Square: case Op::SqrtRaw: case Op::Truth: case Op::Not: case Op::Add: case Op::Sub:
+    case Op::Mul: case Op::DivRaw: case Op::PowRaw: case Op::Max: case Op::Min: case Op::Atan2: case Op::Union:
+    case Op::Inter: case Op::Diff: case Op::UnionHypot: case Op::Lt: case Op::Gt: case Op::Le: case Op::Ge:
+    case Op::Eq: case Op::Ne: case Op::And: case Op::Or: case Op::Select:
+      return nullptr;
+    // Not arithmetic: each evaluator checks these itself.
+    case Op::Assert: case Op::AssertNotNaN: case Op::AssertFinite: case Op::Call: case Op::Load:
+    case Op::LoopCheck: case Op::JumpIfNot: case Op::Jump:
+      return nullptr;
+  }
+  return nullptr;
+}
+
+// The scalar value of op O, with its error in err; 0 where a kOpZeroOnError op raises it.
+template <Op O>
+HFX_KERNEL double apply_op(double a, double b, double c, const char*& err) {
+  if constexpr ((op_info(O).flags & kOpErr) != 0) {
+    if (const char* e = domain_error<O>(a, b)) {
+      err = e;
+      if constexpr ((op_info(O).flags & kOpZeroOnError) != 0) return 0;
+    }
+  }
+  return value<O>(a, b, c);
+}
+
+}  // namespace hfx::kernels
