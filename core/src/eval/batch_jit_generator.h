@@ -268,5 +268,55 @@ class Generator : public Xbyak::CodeGenerator {
   std::deque<Xbyak::Label> pool_labels_;
 };
 
+// The allocator's steps of every op (batch_jit_schedule.cpp plans them), inline: they run
+// several times per op of every compiled tape.
+// A free zmm, or the one whose value is read furthest ahead (stored first if computed).
+template <class T>
+inline int Generator<T>::take(int pc) {
+  for (int z = scratch_; z < 32; ++z)
+    if (holds_[z] < 0) return z;
+  int best = -1, far = -1;
+  for (int z = scratch_; z < 32; ++z) {
+    if (pinned_[z] == pc) continue;
+    const int u = next_use(holds_[z], pc);
+    if (u > far) best = z, far = u;
+  }
+  if (dirty_[best]) store(holds_[best], best);
+  forget(best);
+  return best;
+}
+
+template <class T>
+inline Zmm Generator<T>::use(int r, int pc) {
+  int z = where_[r];
+  if (z < 0) {
+    z = take(pc);
+    load(Zmm(z), r);
+    holds_[z] = r, where_[r] = z, dirty_[z] = false;
+  }
+  pinned_[z] = pc;
+  return Zmm(z);
+}
+
+// After the operands were read: drop the values read for the last time, and the old
+// value of the register the op writes; then a zmm for the result.
+template <class T>
+inline void Generator<T>::drop_dead(const Instr& in, int pc) {
+  const int arity = op_info(in.op).arity;
+  const int regs[4] = {arity >= 1 ? in.a : -1, arity >= 2 ? in.b : -1, arity >= 3 ? in.c : -1,
+                       has_guard(in) ? in.guard : -1};
+  for (int r : regs)
+    if (r >= 0 && where_[r] >= 0 && next_use(r, pc) == INT_MAX) forget(where_[r]);
+}
+
+template <class T>
+inline Zmm Generator<T>::define(int r, int pc) {
+  if (where_[r] >= 0) forget(where_[r]);
+  const int z = take(pc);
+  holds_[z] = r, where_[r] = z, dirty_[z] = true;
+  pinned_[z] = pc;
+  return Zmm(z);
+}
+
 }  // namespace hfx::jit::detail
 #endif

@@ -68,66 +68,10 @@ void Generator<T>::schedule() {
   std::stable_sort(order_.begin(), order_.end(), [&](int x, int y) { return group[x] < group[y]; });
 }
 
-// A free zmm, or the one whose value is read furthest ahead (stored first if computed).
-template <class T>
-int Generator<T>::take(int pc) {
-  for (int z = scratch_; z < 32; ++z)
-    if (holds_[z] < 0) return z;
-  int best = -1, far = -1;
-  for (int z = scratch_; z < 32; ++z) {
-    if (pinned_[z] == pc) continue;
-    const int u = next_use(holds_[z], pc);
-    if (u > far) best = z, far = u;
-  }
-  if (dirty_[best]) store(holds_[best], best);
-  forget(best);
-  return best;
-}
-
-template <class T>
-Zmm Generator<T>::use(int r, int pc) {
-  int z = where_[r];
-  if (z < 0) {
-    z = take(pc);
-    load(Zmm(z), r);
-    holds_[z] = r, where_[r] = z, dirty_[z] = false;
-  }
-  pinned_[z] = pc;
-  return Zmm(z);
-}
-
-// After the operands were read: drop the values read for the last time, and the old
-// value of the register the op writes; then a zmm for the result.
-template <class T>
-void Generator<T>::drop_dead(const Instr& in, int pc) {
-  const int arity = op_info(in.op).arity;
-  const int regs[4] = {arity >= 1 ? in.a : -1, arity >= 2 ? in.b : -1, arity >= 3 ? in.c : -1,
-                       has_guard(in) ? in.guard : -1};
-  for (int r : regs)
-    if (r >= 0 && where_[r] >= 0 && next_use(r, pc) == INT_MAX) forget(where_[r]);
-}
-
-template <class T>
-Zmm Generator<T>::define(int r, int pc) {
-  if (where_[r] >= 0) forget(where_[r]);
-  const int z = take(pc);
-  holds_[z] = r, where_[r] = z, dirty_[z] = true;
-  pinned_[z] = pc;
-  return Zmm(z);
-}
-
 template void Generator<float>::plan_uses();
 template void Generator<double>::plan_uses();
 template void Generator<float>::schedule();
 template void Generator<double>::schedule();
-template int Generator<float>::take(int pc);
-template int Generator<double>::take(int pc);
-template Zmm Generator<float>::use(int r, int pc);
-template Zmm Generator<double>::use(int r, int pc);
-template void Generator<float>::drop_dead(const Instr& in, int pc);
-template void Generator<double>::drop_dead(const Instr& in, int pc);
-template Zmm Generator<float>::define(int r, int pc);
-template Zmm Generator<double>::define(int r, int pc);
 
 bool reads_before_writes(const Tape& t) {
   const int nconst = static_cast<int>(t.constants().size());

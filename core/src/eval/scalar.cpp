@@ -145,7 +145,7 @@ bool ScalarEvaluator::run(const double* x, const double* s_in, double* f, double
         });
         continue;
       }
-      HFX_VALUE_OP_CASES {
+      HFX_VALUE_OP_CASES [[likely]] {
         const char* err = nullptr;
         double v = kernels::apply(in.op, r[in.a], in.b >= 0 ? r[in.b] : 0.0, in.c >= 0 ? r[in.c] : 0.0, err);
         if (err && armed) return fail(t, in, err, error);
