@@ -95,22 +95,21 @@ Interval r_function(Op op, Interval a, Interval b) {
 // ops raise no errors). They are correctly rounded and monotone in each operand, so
 // endpoints computed in double contain every point value computed in double: no
 // outward rounding is needed (libm's functions below do need it). Writes the result and
-// its choice; false: an op of the general path.
-inline bool fast_op(const Instr& in, Interval* R, uint8_t* N, uint8_t& choice_out) {
+// returns its choice; -1: an op of the general path.
+// (Inlined, as general_op: a call per instruction costs a fifth of the evaluation.)
+__attribute__((always_inline)) inline int fast_op(const Instr& in, Interval* R, uint8_t* N) {
   switch (in.op) {
     case Op::Add: {
       const Interval a = R[in.a], b = R[in.b];
       R[in.dst] = finite_or_whole({a.lo + b.lo, a.hi + b.hi});
       N[in.dst] = N[in.a] | N[in.b] | add_nan(a, b);
-      choice_out = 0;
-      return true;
+      return 0;
     }
     case Op::Sub: {
       const Interval a = R[in.a], b = R[in.b];
       R[in.dst] = finite_or_whole({a.lo - b.hi, a.hi - b.lo});
       N[in.dst] = N[in.a] | N[in.b] | sub_nan(a, b);
-      choice_out = 0;
-      return true;
+      return 0;
     }
     case Op::Mul: {
       const Interval a = R[in.a], b = R[in.b];
@@ -121,25 +120,21 @@ inline bool fast_op(const Instr& in, Interval* R, uint8_t* N, uint8_t& choice_ou
         R[in.dst] = finite_or_whole(mul(a, b));
         N[in.dst] = N[in.a] | N[in.b] | mul_nan(a, b);
       }
-      choice_out = 0;
-      return true;
+      return 0;
     }
     case Op::Square:
       R[in.dst] = finite_or_whole(square(R[in.a]));
       N[in.dst] = N[in.a];
-      choice_out = 0;
-      return true;
+      return 0;
     case Op::Neg:
       R[in.dst] = {-R[in.a].hi, -R[in.a].lo};
       N[in.dst] = N[in.a];
-      choice_out = 0;
-      return true;
+      return 0;
     case Op::SqrtRaw: {
       Interval a = R[in.a];
       R[in.dst] = {std::sqrt(std::max(a.lo, 0.0)), std::sqrt(std::max(a.hi, 0.0))};
       N[in.dst] = N[in.a] | (a.lo < 0);  // sqrt of a negative value is NaN
-      choice_out = 0;
-      return true;
+      return 0;
     }
     case Op::Max: {
       // a > b ? a : b: b where either is NaN, and b on a tie (max(+0, -0) is -0).
@@ -148,8 +143,7 @@ inline bool fast_op(const Instr& in, Interval* R, uint8_t* N, uint8_t& choice_ou
       uint8_t choice = !(na | nb) && a.lo >= b.hi && (a.lo != 0 || b.hi != 0) ? 1 : b.lo >= a.hi ? 2 : 0;
       R[in.dst] = {na ? b.lo : std::max(a.lo, b.lo), std::max(a.hi, b.hi)};
       N[in.dst] = nb;
-      choice_out = choice;
-      return true;
+      return choice;
     }
     case Op::Min: {
       // a < b ? a : b: as max.
@@ -158,8 +152,7 @@ inline bool fast_op(const Instr& in, Interval* R, uint8_t* N, uint8_t& choice_ou
       uint8_t choice = !(na | nb) && a.hi <= b.lo && (a.hi != 0 || b.lo != 0) ? 1 : b.hi <= a.lo ? 2 : 0;
       R[in.dst] = {std::min(a.lo, b.lo), na ? b.hi : std::min(a.hi, b.hi)};
       N[in.dst] = nb;
-      choice_out = choice;
-      return true;
+      return choice;
     }
     case Op::Mov: case Op::Abs: case Op::Sqrt: case Op::Exp: case Op::Log: case Op::Logd:
     case Op::Sin: case Op::Cos: case Op::Tan: case Op::Asin: case Op::Acos: case Op::Atan:
@@ -170,9 +163,9 @@ inline bool fast_op(const Instr& in, Interval* R, uint8_t* N, uint8_t& choice_ou
     case Op::Ge: case Op::Eq: case Op::Ne: case Op::And: case Op::Or: case Op::Select:
     case Op::Assert: case Op::AssertNotNaN: case Op::AssertFinite: case Op::Call: case Op::Load:
     case Op::LoopCheck: case Op::JumpIfNot: case Op::Jump:
-      return false;  // the general path
+      return -1;  // the general path
   }
-  return false;
+  return -1;
 }
 
 // The range of an op of the general path, whether it may be NaN (by default: where an
@@ -281,7 +274,7 @@ inline void load_range(const Tape& t, const Instr& in, const Interval* R, const 
 
 // The general path's rule of each op, before the masking, rounding and guard rules that
 // IntervalEvaluator::eval applies to all of them.
-inline OpRange general_op(const Tape& t, const Instr& in, Interval* R, uint8_t* N, Interval a, Interval b, Interval c, bool na,
+__attribute__((always_inline)) inline OpRange general_op(const Tape& t, const Instr& in, Interval* R, uint8_t* N, Interval a, Interval b, Interval c, bool na,
                           bool nb, bool nc) {
   OpRange r;
   r.nan = na || nb;
@@ -476,15 +469,15 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
   for (int i = 0; i < t.x_dim; ++i) input(t.x_regs[i], x[i]);
   for (int i = 0; i < t.s_dim; ++i) input(t.s_in_regs[i], s_in ? s_in[i] : point(0));
   bool any_fail = false;
-  decided_ = 0;
+  long decided = 0;  // decided_, counted in a register
   uint8_t* choice_out = choice_.data();
   uint8_t* fail_out = can_fail_.data();
   const size_t n = t.code.size();
   for (size_t pc = 0; pc < n; ++pc) {
     const Instr& in = t.code[pc];
-    if (fast_op(in, R, N, choice_out[pc])) {
-      fail_out[pc] = 0;
-      decided_ += choice_out[pc] != 0;
+    if (const int choice = fast_op(in, R, N); choice >= 0) {
+      choice_out[pc] = static_cast<uint8_t>(choice), fail_out[pc] = 0;
+      decided += choice != 0;
       continue;
     }
     // Only the register operands (a Call's a, b, c are a function, an offset and a count).
@@ -507,10 +500,11 @@ Interval IntervalEvaluator::eval(const Interval* x, const Interval* s_in, bool* 
     if (in.guard == kGuardNever) fail = false;
     choice_[pc] = choice;
     can_fail_[pc] = fail;
-    decided_ += choice != 0 || ((op_info(in.op).flags & kOpErr) && in.op != Op::Call && !fail && in.guard != kGuardNever);
+    decided += choice != 0 || ((op_info(in.op).flags & kOpErr) && in.op != Op::Call && !fail && in.guard != kGuardNever);
     any_fail |= fail && (op_info(in.op).flags & kOpErr);
     if (in.dst >= 0 && in.op != Op::Call) R[in.dst] = out, N[in.dst] = nan;
   }
+  decided_ = decided;
   // The point evaluators report a NaN or infinite F or attribute as an error. An F that
   // may be infinite keeps the box from being culled by its sign; an attribute's infinity
   // is found where it is evaluated, at points (attributes never decide a cull), and the
