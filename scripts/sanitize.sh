@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The tests under sanitizers, each in a build folder of its own (GCC, RelWithDebInfo):
+# The tests under sanitizers, each in a build folder of its own (GCC, -O1 -g1):
 #
 #   scripts/sanitize.sh asan   # build-asan: ASan + UBSan (every finding fatal) over the core's
 #                              # tests (core.*), the C API, colour and POV-Ray tests (host.*),
@@ -38,7 +38,10 @@ for kind in "${kinds[@]}"; do
     extra=(-DTBB_DIR="$tbb/lib/cmake/TBB" -DTBB_ROOT="$tbb" -DTBB_INCLUDEDIR="$tbb/include"
            -DTBB_LIBRARYDIR="$tbb/lib" -U 'Tbb_*')
   fi
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHFX_WERROR=ON -DHFX_BUILD_BENCH=OFF \
+  # -O1 -g1 (line tables): the reports keep their file:line stacks, and the OpenVDB
+  # translation units compile faster than with RelWithDebInfo's -O2 -g.
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
+    -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DHFX_WERROR=ON -DHFX_BUILD_BENCH=OFF \
     -DHFX_SANITIZE="$sanitize" "${launcher[@]}" "${extra[@]}" >/dev/null
   cmake --build "$dir" -j2 --target "${targets[@]}"
   built=$((SECONDS - start))
