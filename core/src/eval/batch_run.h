@@ -61,6 +61,12 @@ namespace hfx::HFX_BATCH_NS {
 template <class T>
 void finish(const Tape& t, int n, BatchLanes<T>& s, bool clean = false);
 
+// p, as an expression that depends on the op O (see the sin/cos lanes in run()).
+template <Op O, class P>
+__attribute__((always_inline)) inline P dependent_on(P p) {
+  return p;
+}
+
 // The elementwise loops run over nv = n rounded up to a multiple of kPad lanes, so that
 // they have no remainder loop at any vector width; the padding lanes compute on stale
 // values that no one reads (FP exceptions are masked) and stay out of masks and errors.
@@ -126,6 +132,11 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
     // scalar kernels (run_scalar_op_lanes).
     auto value_lanes = [&](auto op) __attribute__((always_inline)) {
       constexpr Op O = decltype(op)::value;
+      // The vector-math calls take float lanes: their operands made dependent on O, so that
+      // clang checks them only where their branch is kept (T = float), as it checks a template's.
+      const auto* fa = dependent_on<O>(a);
+      const auto* fb = dependent_on<O>(b);
+      auto* fd = dependent_on<O>(d);
       if constexpr (O == Op::Mov) {
         if (depth > 0) {  // in a loop: only the lanes still in it
           for (int i = 0; i < n; ++i) d[i] = mask[i] ? a[i] : d[i];
@@ -143,20 +154,20 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
       } else if constexpr (kVecMath && O == Op::Tanh) {
         HFX_VEC_LANES(vm::tanh_f)
       } else if constexpr (kVecMath && (O == Op::Sin || O == Op::Cos)) {
-        if (!vm::sincos_lanes(a, d, n, nv, O == Op::Cos)) HFX_LANES((kernels::value<O, T>(va, vb, vc)))  // |x| > 2^20: libm
+        if (!vm::sincos_lanes(fa, fd, n, nv, O == Op::Cos)) HFX_LANES((kernels::value<O, T>(va, vb, vc)))  // |x| > 2^20: libm
       } else if constexpr (kVecMath && O == Op::PowRaw) {
-        vm::pow_lanes(a, b, d, n, nv, [](float x, float y) { return std::pow(x, y); });
+        vm::pow_lanes(fa, fb, fd, n, nv, [](float x, float y) { return std::pow(x, y); });
       } else if constexpr (kVecMath && O == Op::Atan2) {
-        vm::atan2_lanes(a, b, d, n, nv, [](float y, float x) { return std::atan2(y, x); });
+        vm::atan2_lanes(fa, fb, fd, n, nv, [](float y, float x) { return std::atan2(y, x); });
       } else if constexpr (kVecMath && (O == Op::Log || O == Op::Logd)) {
         // kernels::apply's rule: an error and 0 for a <= 0; NaN and +Inf through libm
         fail_where(in, pc, kernels::domain_error<O, T>(0, 0), [&](int i) { return kernels::domain_error<O, T>(a[i], b[i]) != nullptr; });
         if constexpr (O == Op::Log)
-          vm::log_lanes(a, d, n, nv, false, [](float x) { return x <= 0 ? 0.0f : float(std::log(double(x))); });
+          vm::log_lanes(fa, fd, n, nv, false, [](float x) { return x <= 0 ? 0.0f : float(std::log(double(x))); });
         else
-          vm::log_lanes(a, d, n, nv, true, [](float x) { return x <= 0 ? 0.0f : float(std::log10(double(x))); });
+          vm::log_lanes(fa, fd, n, nv, true, [](float x) { return x <= 0 ? 0.0f : float(std::log10(double(x))); });
       } else if constexpr (kVecMath && O == Op::Pow) {
-        if (!vm::hyperfun_pow_lanes(a, b, d, n, nv, kEps)) run_scalar_op_lanes(t, in, pc, n, s);
+        if (!vm::hyperfun_pow_lanes(fa, fb, fd, n, nv, kEps)) run_scalar_op_lanes(t, in, pc, n, s);
       } else if constexpr (O == Op::Log || O == Op::Logd || O == Op::Pow || O == Op::Tan || O == Op::Asin ||
                            O == Op::Acos || O == Op::Mod) {
         run_scalar_op_lanes(t, in, pc, n, s);

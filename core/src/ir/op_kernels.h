@@ -108,8 +108,8 @@ HFX_KERNEL V value(V a, V b, V c) {
     case Op::Eq: return std::fabs(a - b) < eps ? V(1) : V(0);
     case Op::Ne: return std::fabs(a - b) < eps ? V(0) : V(1);
     // & and |, not && and ||: no branch per operand (the lanes vectorise either way)
-    case Op::And: return ((std::fabs(a) >= eps) & (std::fabs(b) >= eps)) ? V(1) : V(0);
-    case Op::Or: return ((std::fabs(a) >= eps) | (std::fabs(b) >= eps)) ? V(1) : V(0);
+    case Op::And: return (int(std::fabs(a) >= eps) & int(std::fabs(b) >= eps)) ? V(1) : V(0);
+    case Op::Or: return (int(std::fabs(a) >= eps) | int(std::fabs(b) >= eps)) ? V(1) : V(0);
     case Op::Select: return a != 0 ? b : c;
     // Not arithmetic: each evaluator runs these itself.
     case Op::Assert: case Op::AssertNotNaN: case Op::AssertFinite: case Op::Call: case Op::Load:
