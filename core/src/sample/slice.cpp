@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "hfx/batch.h"
 #include "hfx/eval.h"
@@ -23,9 +24,16 @@ constexpr int kLeafTile = 16;       // tiles this small are evaluated point by p
 constexpr int kParallelTile = 64;  // tiles this large split across threads
 
 struct Worker {
-  explicit Worker(const std::shared_ptr<const Tape>& tape) : interval(tape), batch(tape) {}
+  explicit Worker(const std::shared_ptr<const Tape>& tape) : interval(tape) {}
   IntervalEvaluator interval;
-  BatchEvaluator<float> batch;
+  // Built at the first leaf, not with the worker: its register file (the whole tape's
+  // constants broadcast into every lane) is most of a worker's start-up, and the root's
+  // passes, which run on one thread before the work splits, do not need it.
+  std::optional<BatchEvaluator<float>> batch;
+  BatchEvaluator<float>& leaf_batch(const std::shared_ptr<const Tape>& tape) {
+    if (!batch) batch.emplace(tape);
+    return *batch;
+  }
   std::vector<std::vector<float>> x, s, s_in;
   std::vector<const float*> xp, sip;  // leaf() scratch: pointers into x and s_in
   std::vector<float*> sp;
@@ -188,7 +196,7 @@ struct Job {
     }
     w.f.resize(n);
     w.err.resize(n);
-    w.batch.eval_pruned(t, n, w.xp.data(), w.sip.empty() ? nullptr : w.sip.data(), w.f.data(), w.sp.data(),
+    w.leaf_batch(tape).eval_pruned(t, n, w.xp.data(), w.sip.empty() ? nullptr : w.sip.data(), w.f.data(), w.sp.data(),
                         w.err.data());
     ++w.leaves;
     w.tape_total += static_cast<long>(t.size());
@@ -245,7 +253,7 @@ Slice sample_slice(const std::shared_ptr<const Tape>& tape, const SliceRequest& 
   const bool splits = out.width >= kParallelTile || out.height >= kParallelTile;
   arena.execute([&] {
     tbb::task_group warm_up;
-    if (splits && arena.max_concurrency() > 1) warm_up.run([&] { workers.local(); });
+    if (splits && arena.max_concurrency() > 1) warm_up.run([&] { workers.local().leaf_batch(tape); });
     try {
       job.tile(workers.local(), tape, 0, 0, out.width, out.height);
     } catch (...) {
