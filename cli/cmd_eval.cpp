@@ -8,6 +8,7 @@
 
 #include "args.h"
 #include "common.h"
+#include "hfx/start_workers.h"
 #include "hfx/atomic_file.h"
 #include "hfx/eval.h"
 #include "hfx/points.h"
@@ -169,6 +170,7 @@ int run_eval(const std::vector<std::string>& words) {
   EvalOptions o = parse_eval_options(args);
 
   const double timeout = timeout_seconds(args);
+  if (args.has("--points")) start_workers(o.threads);  // the other threads start while the model is read
   Model model = load_model(args.positionals()[0], args);
   int object = select_object(model, args.get("--object"));
   const ObjectInfo& info = model.program->objects()[object];

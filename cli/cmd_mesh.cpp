@@ -7,6 +7,7 @@
 
 #include "args.h"
 #include "common.h"
+#include "hfx/start_workers.h"
 #include "vdb_commands.h"
 #include "hfx/mesh/make_mesh.h"
 #include "mesh_options.h"
@@ -69,6 +70,7 @@ int run_mesh(const std::vector<std::string>& words) {
   job.space_check = !args.has("--no-space-check");
 
   auto t0 = std::chrono::steady_clock::now();
+  start_workers(job.threads);  // the other threads start while the model is read
   Model model = load_model(args.positionals()[0], args);
   int object = select_object(model, args.get("--object"));
   const ObjectInfo& info = model.program->objects()[object];

@@ -10,6 +10,7 @@
 #include "common.h"
 #include "hfx/color.h"
 #include "hfx/sampler.h"
+#include "hfx/start_workers.h"
 #include "png_writer.h"
 #include "hfx/atomic_file.h"
 
@@ -206,6 +207,7 @@ int run_slice(const std::vector<std::string>& words) {
   const SliceOptions o = parse_slice_options(args);
 
   auto parse_start = std::chrono::steady_clock::now();
+  start_workers(o.threads);  // the other threads start while the model is read
   // The output before any work: not a folder, a dangling link or the model itself.
   try {
     check_output(*out_path, {args.positionals()[0]});

@@ -14,6 +14,7 @@
 
 #include "args.h"
 #include "common.h"
+#include "hfx/start_workers.h"
 #include "vdb_commands.h"
 #include "vdb_job_options.h"
 #include "hfx/bounds.h"
@@ -115,6 +116,7 @@ int run_vdb(const std::vector<std::string>& words) {
   const ProgressMode mode = progress_mode(args);
 
   auto parse_start = std::chrono::steady_clock::now();
+  start_workers(job.threads);  // the other threads start while the model is read
   Model model = load_model(args.positionals()[0], args);
   double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - parse_start).count();
   job.program = model.program;
