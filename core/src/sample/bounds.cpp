@@ -12,6 +12,7 @@
 #include <queue>
 
 #include "hfx/bounds.h"
+#include "hfx/compile.h"
 #include "hfx/interval.h"
 #include "hfx/progress.h"
 #include "tiles.h"
@@ -155,7 +156,10 @@ Bounds find_bounds_here(const std::shared_ptr<const Tape>& tape, const BoundsReq
 
 }  // namespace
 
-Bounds find_bounds(const std::shared_ptr<const Tape>& tape, const BoundsRequest& request) {
+Bounds find_bounds(const std::shared_ptr<const Tape>& model_tape, const BoundsRequest& request) {
+  // Only F bounds the object: the attributes' code, often most of a textured model's tape,
+  // is dropped (their error checks stay: a cell where one may fire is not proved empty).
+  const std::shared_ptr<const Tape> tape = geometry_tape(model_tape);
   // The search's own arena: a host's other threads are not limited by `threads`.
   tbb::task_arena arena(request.threads > 0 ? request.threads : tbb::task_arena::automatic);
   Bounds b;
