@@ -10,7 +10,7 @@ set_source_files_properties(${HFX_FUZZ_CHECKS} PROPERTIES COMPILE_DEFINITIONS HF
 target_include_directories(hfx_tests PRIVATE ${CMAKE_SOURCE_DIR}/fuzz)
 target_link_libraries(hfx_tests PRIVATE hfx_core GTest::gtest GTest::gtest_main)
 target_link_libraries(hfx_tests PRIVATE hfx_color hfx_povray)
-target_include_directories(hfx_tests PRIVATE ${CMAKE_SOURCE_DIR}/core/src)
+target_include_directories(hfx_tests PRIVATE ${CMAKE_SOURCE_DIR}/core/src ${CMAKE_SOURCE_DIR}/plugins/povray/src)
 target_compile_options(hfx_tests PRIVATE ${HFX_WARNINGS})
 target_compile_definitions(hfx_tests PRIVATE
   HFX_SHARED_DIR="${HFX_SHARED_DIR}"
@@ -35,7 +35,8 @@ if(HFX_SANITIZE)
   set(HFX_HOST_TEST_SOURCES ${HFX_TEST_SOURCES})
   list(FILTER HFX_HOST_TEST_SOURCES INCLUDE REGEX "/(capi_host|capi|color|color_model|povray|fuzz_regressions)_test\\.cpp$")
   add_executable(hfx_host_tests ${HFX_HOST_TEST_SOURCES} ${HFX_FUZZ_CHECKS})
-  target_include_directories(hfx_host_tests PRIVATE ${CMAKE_SOURCE_DIR}/fuzz ${CMAKE_SOURCE_DIR}/core/src)
+  target_include_directories(hfx_host_tests PRIVATE ${CMAKE_SOURCE_DIR}/fuzz ${CMAKE_SOURCE_DIR}/core/src
+                             ${CMAKE_SOURCE_DIR}/plugins/povray/src)
   target_link_libraries(hfx_host_tests PRIVATE hfx hfx_core hfx_color hfx_povray GTest::gtest GTest::gtest_main)
   target_compile_options(hfx_host_tests PRIVATE ${HFX_WARNINGS})
   target_compile_definitions(hfx_host_tests PRIVATE HFX_SHARED_DIR="${HFX_SHARED_DIR}" HFX_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 
+#include "sdl_value.h"  // plugins/povray/src
 #include "test_util.h"
 
 namespace hfx {
@@ -126,6 +127,46 @@ TEST(PovSdl, ParameterNamesCarryThePrefix) {
   std::string h = pov::sdl_helpers("Q");
   EXPECT_EQ(h.find("function(a"), std::string::npos);
   EXPECT_NE(h.find("function(Q_a,Q_b)"), std::string::npos);
+}
+
+bool is_arithmetic(Op op) {
+  switch (op) {
+    HFX_VALUE_OP_CASES return true;
+    default: return false;
+  }
+}
+
+// Each arithmetic op's SDL form is its kernel (ir/op_kernels.h) over sdl::Value: what POV-Ray
+// spells otherwise (select for ?:, guards where IEEE gives NaN, 0/1 comparisons), and every
+// form reads each operand once (POV-Ray functions have no local variables) or is a call of
+// a helper whose body is the kernel.
+TEST(PovSdl, ArithmeticOpsAreTheirKernels) {
+  using pov::sdl::Value;
+  const double two = 2;
+  const Value a = Value::operand(0, 10, false, nullptr), b = Value::operand(1, 11, false, nullptr),
+              c = Value::operand(2, 12, false, nullptr), k = Value::operand(1, 13, true, &two);
+  auto text = [&](Op op, const Value& second) { return pov::sdl::kernel(op, a, second, c).node_text(); };
+  EXPECT_EQ(text(Op::Sign, b), "select($0,-1,0,1)");
+  EXPECT_EQ(text(Op::Max, b), "max($0,$1)");
+  EXPECT_EQ(text(Op::Not, b), "(abs($0)<1e-06)");
+  EXPECT_EQ(text(Op::Ne, b), "(abs($0-$1)>=1e-06)");
+  EXPECT_EQ(text(Op::And, b), "((abs($0)>=1e-06)*(abs($1)>=1e-06))");
+  EXPECT_EQ(text(Op::Select, b), "select(-abs($0),$1,$2)");
+  EXPECT_EQ(text(Op::Sqrt, b), "sqrt(abs($0))");
+  EXPECT_EQ(text(Op::SqrtRaw, b), "sqrt(max($0,0))");
+  EXPECT_EQ(text(Op::DivRaw, b), "@__divraw($0,$1)");
+  EXPECT_EQ(text(Op::DivRaw, k), "($0/$1)");
+  EXPECT_EQ(text(Op::PowRaw, k), "pow($0,$1)");
+  EXPECT_EQ(pov::sdl::kernel_helper_body(Op::Union), "a+b+sqrt(a*a+b*b)");
+  EXPECT_EQ(pov::sdl::kernel_helper_body(Op::Mod), "@__mod1(floor(a+0.5),floor(b+0.5))");
+  EXPECT_EQ(pov::sdl::kernel_helper_body(Op::UnionHypot), pov::sdl::kernel_helper_body(Op::Union));
+  for (int i = 0; i < kOpCount; ++i) {
+    const Op op = static_cast<Op>(i);
+    if (!is_arithmetic(op) || pov::sdl::kernel_helper(op)) continue;
+    const Value r = pov::sdl::kernel(op, a, b, c);
+    for (int j = 0; j < op_info(op).arity && !r.is_operand(); ++j)
+      EXPECT_EQ(r.uses(j), 1) << op_info(op).name << ": " << r.node_text();
+  }
 }
 
 }  // namespace

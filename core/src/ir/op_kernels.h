@@ -2,9 +2,10 @@
 // the value type: value<O>(a, b, c) and domain_error<O>(a, b). The scalar evaluator and
 // constant folding instantiate them for double (kernels.h's apply), the batch lane loops for
 // float and double lanes (batch_run.h), so a folded value, a scalar value and a lane's value
-// are one expression. The forms an evaluator needs besides (interval ranges, the float
-// lanes' and the JIT's vector math, the SDL text) are that evaluator's entries, in switches
-// that list every op.
+// are one expression; the POV-Ray SDL writer for a symbolic value that builds SDL text
+// (plugins/povray/src/sdl_value.h), hence the unqualified math calls and select(). The forms
+// an evaluator needs besides (interval ranges, the float lanes' and the JIT's vector math)
+// are that evaluator's entries, in switches that list every op.
 //
 // HFX_KERNEL: always inlined. The lane loops are compiled once per SIMD level, and an
 // out-of-line copy would be one weak symbol for all of them (tests/simd_symbols.sh).
@@ -51,66 +52,86 @@ HFX_KERNEL const char* power_error(double b, double e) {
   return b < 0 ? "negative value raised to a non-integer power" : nullptr;
 }
 
+// c ? t : f, both / either condition (& and |, not && and ||: no branch per operand; the lanes
+// vectorise either way) and a three-way choice: names a symbolic value type overloads, as it
+// cannot ?:.
+template <class V>
+HFX_KERNEL V select(bool c, V t, V f) { return c ? t : f; }
+HFX_KERNEL bool both(bool p, bool q) { return (int(p) & int(q)) != 0; }
+HFX_KERNEL bool either(bool p, bool q) { return (int(p) | int(q)) != 0; }
+// neg, zero or pos by the sign of a (zero where a is NaN).
+template <class V>
+HFX_KERNEL V by_sign(V a, V neg, V zero, V pos) { return a > 0 ? pos : (a < 0 ? neg : zero); }
+
 // The value of op O at operands a, b, c (those past its arity are ignored). Ops that may
 // raise an error: the value where they do not (kOpZeroOnError ops give 0 where they do).
 template <Op O, class V>
 HFX_KERNEL V value(V a, V b, V c) {
+  // Unqualified: a symbolic V brings its own math calls (argument-dependent lookup).
+  using std::fabs, std::sqrt, std::exp, std::log, std::log10, std::sin, std::cos, std::tan, std::asin, std::acos,
+      std::atan, std::sinh, std::cosh, std::tanh, std::ceil, std::floor, std::trunc, std::pow, std::atan2, std::fmod,
+      std::hypot;
   const V eps = static_cast<V>(kEps);
   switch (O) {
     case Op::Mov: return a;
     case Op::Neg: return -a;
-    case Op::Abs: return std::fabs(a);
-    case Op::Sqrt: return std::sqrt(std::fabs(a));
-    case Op::Exp: return std::exp(a);
-    case Op::Log: return std::log(a);
-    case Op::Logd: return std::log10(a);
-    case Op::Sin: return std::sin(a);
-    case Op::Cos: return std::cos(a);
-    case Op::Tan: return std::tan(a);
-    case Op::Asin: return std::asin(a);
-    case Op::Acos: return std::acos(a);
-    case Op::Atan: return std::atan(a);
-    case Op::Sinh: return std::sinh(a);
-    case Op::Cosh: return std::cosh(a);
-    case Op::Tanh: return std::tanh(a);
-    case Op::Sign: return a > 0 ? V(1) : (a < 0 ? V(-1) : V(0));
-    case Op::Ceil: return std::ceil(a);
-    case Op::Floor: return std::floor(a);
-    case Op::Int: return std::trunc(a);
-    case Op::Frac: return a - std::trunc(a);
+    case Op::Abs: return fabs(a);
+    case Op::Sqrt: return sqrt(fabs(a));
+    case Op::Exp: return exp(a);
+    case Op::Log: return log(a);
+    case Op::Logd: return log10(a);
+    case Op::Sin: return sin(a);
+    case Op::Cos: return cos(a);
+    case Op::Tan: return tan(a);
+    case Op::Asin: return asin(a);
+    case Op::Acos: return acos(a);
+    case Op::Atan: return atan(a);
+    case Op::Sinh: return sinh(a);
+    case Op::Cosh: return cosh(a);
+    case Op::Tanh: return tanh(a);
+    case Op::Sign: return by_sign(a, V(-1), V(0), V(1));
+    case Op::Ceil: return ceil(a);
+    case Op::Floor: return floor(a);
+    case Op::Int: return trunc(a);
+    case Op::Frac: return a - trunc(a);
     case Op::Square: return a * a;
-    case Op::SqrtRaw: return std::sqrt(a);
-    case Op::Truth: return std::fabs(a) >= eps ? V(1) : V(0);
-    case Op::Not: return std::fabs(a) >= eps ? V(0) : V(1);
+    case Op::SqrtRaw: return sqrt(a);
+    case Op::Truth: return select(fabs(a) >= eps, V(1), V(0));
+    case Op::Not: return select(fabs(a) >= eps, V(0), V(1));
     case Op::Add: return a + b;
     case Op::Sub: return a - b;
     case Op::Mul: return a * b;
     case Op::Div: return a / b;
     case Op::Pow: return static_cast<V>(power_value(a, b));
     case Op::DivRaw: return a / b;
-    case Op::PowRaw: return std::pow(a, b);
-    case Op::Max: return a > b ? a : b;
-    case Op::Min: return a < b ? a : b;
-    case Op::Atan2: return std::atan2(a, b);
-    case Op::Mod: return static_cast<V>(std::fmod(round_half_up(a), round_half_up(b)));
-    case Op::Union: return a + b + std::sqrt(a * a + b * b);
-    case Op::Inter: return a + b - std::sqrt(a * a + b * b);
-    case Op::Diff: return a - b - std::sqrt(a * a + b * b);
+    case Op::PowRaw: return pow(a, b);
+    case Op::Max: return select(a > b, a, b);
+    case Op::Min: return select(a < b, a, b);
+    case Op::Atan2: return atan2(a, b);
+    case Op::Mod: return static_cast<V>(fmod(round_half_up(a), round_half_up(b)));
+    case Op::Union: return a + b + sqrt(a * a + b * b);
+    case Op::Inter: return a + b - sqrt(a * a + b * b);
+    case Op::Diff: return a - b - sqrt(a * a + b * b);
     case Op::UnionHypot:  // in float through double, which cannot overflow (as glibc's hypotf)
       if constexpr (std::is_same_v<V, float>)
-        return a + b + V(std::sqrt(double(a) * double(a) + double(b) * double(b)));
+        return a + b + V(sqrt(double(a) * double(a) + double(b) * double(b)));
       else
-        return a + b + std::hypot(a, b);
-    case Op::Lt: return a < b ? V(1) : V(0);
-    case Op::Gt: return a > b ? V(1) : V(0);
-    case Op::Le: return a <= b ? V(1) : V(0);
-    case Op::Ge: return a >= b ? V(1) : V(0);
-    case Op::Eq: return std::fabs(a - b) < eps ? V(1) : V(0);
-    case Op::Ne: return std::fabs(a - b) < eps ? V(0) : V(1);
-    // & and |, not && and ||: no branch per operand (the lanes vectorise either way)
-    case Op::And: return (int(std::fabs(a) >= eps) & int(std::fabs(b) >= eps)) ? V(1) : V(0);
-    case Op::Or: return (int(std::fabs(a) >= eps) | int(std::fabs(b) >= eps)) ? V(1) : V(0);
-    case Op::Select: return a != 0 ? b : c;
+        return a + b + hypot(a, b);
+    case Op::Lt: return select(a < b, V(1), V(0));
+    case Op::Gt: return select(a > b, V(1), V(0));
+    case Op::Le: return select(a <= b, V(1), V(0));
+    case Op::Ge: return select(a >= b, V(1), V(0));
+    case Op::Eq: return select(fabs(a - b) < eps, V(1), V(0));
+    case Op::Ne: return select(fabs(a - b) < eps, V(0), V(1));
+    case Op::And: {  // a's truth first, as in (truth a) & (truth b)
+      const auto p = fabs(a) >= eps, q = fabs(b) >= eps;
+      return select(both(p, q), V(1), V(0));
+    }
+    case Op::Or: {
+      const auto p = fabs(a) >= eps, q = fabs(b) >= eps;
+      return select(either(p, q), V(1), V(0));
+    }
+    case Op::Select: return select(a != 0, b, c);
     // Not arithmetic: each evaluator runs these itself.
     case Op::Assert: case Op::AssertNotNaN: case Op::AssertFinite: case Op::Call: case Op::Load:
     case Op::LoopCheck: case Op::JumpIfNot: case Op::Jump:

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "hfx/povray.h"
+#include "sdl_value.h"
 
 namespace hfx::pov {
 
@@ -73,12 +74,19 @@ std::string sdl_helpers(const std::string& P) {
   auto def = [&](const std::string& name, const std::string& params, const std::string& body) {
     std::string ps;
     std::string b = sdl_rename_params(P, params, body, &ps);
+    for (size_t p = b.find('@'); p != std::string::npos; p = b.find('@', p + P.size())) b.replace(p, 1, P);
     s += "#declare " + P + "__" + name + " = function(" + ps + ") { " + b + " }\n";
   };
-  def("sq", "a", "a*a");
-  def("union", "a,b", "a+b+sqrt(a*a+b*b)");
-  def("inter", "a,b", "a+b-sqrt(a*a+b*b)");
-  def("diff", "a,b", "a-b-sqrt(a*a+b*b)");
+  // The ops written as helper calls (sdl::kernel_helper): their kernels over a, b.
+  std::map<std::string, std::string> kernel_bodies;
+  auto kernel_def = [&](Op op) {
+    kernel_bodies[sdl::kernel_helper(op)] = sdl::kernel_helper_body(op);
+    def(sdl::kernel_helper(op), op_info(op).arity == 1 ? "a" : "a,b", sdl::kernel_helper_body(op));
+  };
+  kernel_def(Op::Square);
+  kernel_def(Op::Union);
+  kernel_def(Op::Inter);
+  kernel_def(Op::Diff);
   def("div", "a,b", "select(abs(b)-" + e + ",0,a/b)");
   def("divraw", "a,b", "select(-abs(b),a/b,0)");
   def("log", "a", "select(a,0,0,ln(a))");
@@ -86,9 +94,9 @@ std::string sdl_helpers(const std::string& P) {
   def("tan", "a", "select(abs(cos(a))-" + e + ",0,tan(a))");
   def("asin", "a", "select(1-abs(a),0,asin(a))");
   def("acos", "a", "select(1-abs(a),0,acos(a))");
-  def("frac", "a", "a-int(a)");
+  kernel_def(Op::Frac);
   def("mod1", "p,d", "select(-abs(d),mod(p,d),0)");
-  def("mod", "a,b", P + "__mod1(floor(a+0.5),floor(b+0.5))");
+  kernel_def(Op::Mod);
   def("powi", "a,k", "select(abs(a)-" + e + ",0,pow(a,k))");
   def("powinv", "a,k", "select(abs(a)-" + e + ",0,1/pow(a,k))");
   def("powf", "a,b", "select(abs(a)-" + e + ",0,select(a,0,exp(b*ln(a))))");
@@ -101,6 +109,12 @@ std::string sdl_helpers(const std::string& P) {
   def("wave1", "t,lo,hi", "lo+t*(hi-lo)");
   def("wave", "v,c1,c2,f", P + "__wave1(0.5*(1+sin(f*v)),min(c1,c2),max(c1,c2))");
   def("clamp01", "a", "min(max(a,0),1)");
+  for (int i = 0; i < kOpCount; ++i) {  // every kernel helper defined; ops sharing one, one body
+    const Op op = static_cast<Op>(i);
+    const char* h = sdl::kernel_helper(op);
+    if (h && kernel_bodies[h] != sdl::kernel_helper_body(op))
+      throw PovError(std::string("internal: op '") + op_info(op).name + "' differs from its SDL helper " + h);
+  }
   // The sRGB-family decoding curve (OCIO ExponentWithLinear, moncurve: gamma g, offset o):
   // ((v + o)/(1 + o))^g above the break o/(g - 1), v * slope below (negatives too).
   return s;

@@ -1,6 +1,9 @@
-// Tape -> SdlGraph: every op as an SDL expression with hfx's exact semantics (kernels.h):
-// the values hfx computes where an unarmed check fails (sqrt|a|, log -> 0, x/0 -> 0 ...) and,
-// for armed checks, an error flag that the include turns into "outside" (F) and 0 (s[]).
+// Tape -> SdlGraph: every op as an SDL expression with hfx's exact semantics. An arithmetic
+// op is its kernel (ir/op_kernels.h) instantiated with sdl::Value (sdl_value.h), which gives
+// the values hfx computes where an unarmed check fails (sqrt|a|, log -> 0 ...); this file adds
+// what the kernels do not say: armed checks (an error flag that the include turns into
+// "outside" for F and 0 for s[]), hfx's division by |b| < eps, ^ by a constant, loads and
+// library calls.
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -9,6 +12,7 @@
 #include "hfx/call_operands.h"
 #include "hfx/library.h"
 #include "hfx/povray.h"
+#include "sdl_value.h"
 
 namespace hfx::pov {
 namespace {
@@ -71,9 +75,9 @@ class Translator {
   bool is_const(int i) const { return node(i).kind == SdlNode::Const; }
   bool nonneg(int i) const { return node(i).nonneg; }
 
-  // An armed check: err += guard ? cond : 0.
+  // An armed check: err += guard ? cond : 0 (no check: cond < 0).
   void error_term(const Instr& in, int cond) {
-    if (in.guard == kGuardNever) return;
+    if (in.guard == kGuardNever || cond < 0) return;
     if (is_const(cond) && node(cond).value == 0) return;
     int term = cond;
     if (in.guard >= 0) {
@@ -93,172 +97,14 @@ class Translator {
     const int c = in.c >= 0 && op_info(in.op).arity >= 3 ? value(in.c) : -1;
     int out = -1;
     switch (in.op) {
-      case Op::Mov:
-        out = a;
-        break;
-      case Op::Neg:
-        out = expr("(-$0)", {a});
-        break;
-      case Op::Abs:
-        out = expr("abs($0)", {a}, true);
-        break;
-      case Op::Sqrt:
-        if (nonneg(a)) {
-          out = expr("sqrt($0)", {a}, true);
-        } else {
-          out = expr("sqrt(abs($0))", {a}, true);
-          error_term(in, expr("($0<0)", {a}));
-        }
-        break;
-      case Op::SqrtRaw:
-        out = expr(nonneg(a) ? "sqrt($0)" : "sqrt(max($0,0))", {a}, true);
-        break;
-      case Op::Exp:
-        out = expr("exp($0)", {a}, true);
-        break;
-      case Op::Log:
-      case Op::Logd:
-        out = expr(in.op == Op::Log ? "@__log($0)" : "@__logd($0)", {a});
-        error_term(in, expr("($0<=0)", {a}));
-        break;
-      case Op::Sin:
-        out = expr("sin($0)", {a});
-        break;
-      case Op::Cos:
-        out = expr("cos($0)", {a});
-        break;
-      case Op::Tan:
-        out = expr("@__tan($0)", {a});
-        error_term(in, expr(std::string("(abs(cos($0))<") + kEpsText + ")", {a}));
-        break;
-      case Op::Asin:
-      case Op::Acos:
-        out = expr(in.op == Op::Asin ? "@__asin($0)" : "@__acos($0)", {a});
-        error_term(in, expr("(abs($0)>1)", {a}));
-        break;
-      case Op::Atan:
-        out = expr("atan($0)", {a});
-        break;
-      case Op::Sinh:
-        out = expr("sinh($0)", {a});
-        break;
-      case Op::Cosh:
-        out = expr("cosh($0)", {a}, true);
-        break;
-      case Op::Tanh:
-        out = expr("tanh($0)", {a});
-        break;
-      case Op::Sign:
-        out = expr("select($0,-1,0,1)", {a});
-        break;
-      case Op::Ceil:
-        out = expr("ceil($0)", {a});
-        break;
-      case Op::Floor:
-        out = expr("floor($0)", {a});
-        break;
-      case Op::Int:
-        out = expr("int($0)", {a});
-        break;
-      case Op::Frac:
-        out = expr("@__frac($0)", {a});
-        break;
-      case Op::Square:
-        out = expr("@__sq($0)", {a}, true);
-        break;
-      case Op::Truth:
-        out = expr(std::string("(abs($0)>=") + kEpsText + ")", {a}, true);
-        break;
-      case Op::Not:
-        out = expr(std::string("(abs($0)<") + kEpsText + ")", {a}, true);
-        break;
-      case Op::Add:
-        out = expr("($0+$1)", {a, b}, nonneg(a) && nonneg(b));
-        break;
-      case Op::Sub:
-        out = expr("($0-$1)", {a, b});
-        break;
-      case Op::Mul:
-        out = expr("($0*$1)", {a, b}, (nonneg(a) && nonneg(b)) || a == b);
-        break;
-      case Op::Div:
-        if (is_const(b) && std::fabs(node(b).value) >= kEps) {
-          out = expr("($0/$1)", {a, b});
-        } else {
-          out = expr("@__div($0,$1)", {a, b});
-          error_term(in, expr(std::string("(abs($0)<") + kEpsText + ")", {b}));
-        }
-        break;
-      case Op::DivRaw:
-        out = is_const(b) && node(b).value != 0 ? expr("($0/$1)", {a, b}) : expr("@__divraw($0,$1)", {a, b});
-        break;
-      case Op::Pow:
-        out = power(in, a, b);
-        break;
-      case Op::PowRaw:
-        if (is_const(b) && node(b).value == std::floor(node(b).value) && node(b).value >= 0)
-          out = expr("pow($0,$1)", {a, b});
-        else
-          out = expr("@__powraw($0,$1)", {a, b});
-        break;
-      case Op::Max:
-        out = expr("max($0,$1)", {a, b}, nonneg(a) || nonneg(b));
-        break;
-      case Op::Min:
-        out = expr("min($0,$1)", {a, b}, nonneg(a) && nonneg(b));
-        break;
-      case Op::Atan2:
-        out = expr("atan2($0,$1)", {a, b});
-        break;
-      case Op::Mod:
-        out = expr("@__mod($0,$1)", {a, b});
-        error_term(in, expr("(abs(floor($0+0.5))<0.5)", {b}));
-        break;
-      case Op::Union:
-        out = expr("@__union($0,$1)", {a, b});
-        break;
-      case Op::UnionHypot:  // hypot as sqrt(a^2 + b^2): within an ulp short of overflow
-        out = expr("@__union($0,$1)", {a, b});
-        break;
-      case Op::Inter:
-        out = expr("@__inter($0,$1)", {a, b});
-        break;
-      case Op::Diff:
-        out = expr("@__diff($0,$1)", {a, b});
-        break;
-      case Op::Lt:
-        out = expr("($0<$1)", {a, b}, true);
-        break;
-      case Op::Gt:
-        out = expr("($0>$1)", {a, b}, true);
-        break;
-      case Op::Le:
-        // x <= +inf is hfx's NaN test; POV-Ray never sees a NaN here (every op is guarded).
-        out = is_const(b) && node(b).value == INFINITY ? constant(1) : expr("($0<=$1)", {a, b}, true);
-        break;
-      case Op::Ge:
-        out = expr("($0>=$1)", {a, b}, true);
-        break;
-      case Op::Eq:
-        out = expr(std::string("(abs($0-$1)<") + kEpsText + ")", {a, b}, true);
-        break;
-      case Op::Ne:
-        out = expr(std::string("(abs($0-$1)>=") + kEpsText + ")", {a, b}, true);
-        break;
-      case Op::And:
-        out = expr(std::string("((abs($0)>=") + kEpsText + ")*(abs($1)>=" + kEpsText + "))", {a, b}, true);
-        break;
-      case Op::Or:
-        out = expr(std::string("((abs($0)>=") + kEpsText + ")|(abs($1)>=" + kEpsText + "))", {a, b}, true);
-        break;
-      case Op::Select:
-        out = expr("select(-abs($0),$1,$2)", {a, b, c}, nonneg(b) && nonneg(c));
+      HFX_VALUE_OP_CASES
+        out = arithmetic(in, a, b, c);
         break;
       case Op::Assert:
         if (is_const(a) && node(a).value != 0) return;
         error_term(in, expr("(abs($0)<=0)", {a}));
         return;
-      case Op::AssertNotNaN: return;  // POV-Ray never sees a NaN here (see Op::Le)
+      case Op::AssertNotNaN: return;  // POV-Ray never sees a NaN here (see sdl_value.cpp's <=)
       case Op::AssertFinite:
         error_term(in, expr("(abs($0)>$1)", {a, constant(std::numeric_limits<double>::max())}));
         return;
@@ -275,11 +121,65 @@ class Translator {
     if (in.dst >= 0 && out >= 0) reg_[in.dst] = out;
   }
 
+  // An arithmetic op: its kernel in SDL, then its armed check. Division keeps hfx's 0 where
+  // |b| < eps (the kernel's a / b is the value elsewhere; its / in SDL is IEEE's, guarded at 0),
+  // and a constant exponent of ^ has forms of its own.
+  int arithmetic(const Instr& in, int a, int b, int c) {
+    if (in.op == Op::Pow) return power(in, a, b);
+    const int out = in.op == Op::Div && !divisor_is_safe(b) ? expr("@__div($0,$1)", {a, b}) : kernel(in, a, b, c);
+    if ((op_info(in.op).flags & kOpErr) != 0) error_term(in, domain_condition(in, a, b));
+    return out;
+  }
+  bool divisor_is_safe(int b) const { return is_const(b) && std::fabs(node(b).value) >= kEps; }
+
+  // Where op raises its domain error (kernels::domain_error), as a 0/1 node; -1 where it cannot.
+  int domain_condition(const Instr& in, int a, int b) {
+    const std::string eps = kEpsText;
+    switch (in.op) {
+      case Op::Sqrt: return nonneg(a) ? -1 : expr("($0<0)", {a});
+      case Op::Log: case Op::Logd: return expr("($0<=0)", {a});
+      case Op::Tan: return expr("(abs(cos($0))<" + eps + ")", {a});
+      case Op::Asin: case Op::Acos: return expr("(abs($0)>1)", {a});
+      case Op::Div: return divisor_is_safe(b) ? -1 : expr("(abs($0)<" + eps + ")", {b});
+      case Op::Mod: return expr("(abs(floor($0+0.5))<0.5)", {b});
+      default:
+        throw PovError(std::string("internal: the SDL writer has no domain condition for op '") + op_info(in.op).name +
+                       "'");
+    }
+  }
+
+  // Op's kernel (ir/op_kernels.h) over sdl::Value: the op as one node.
+  int kernel(const Instr& in, int a, int b, int c) {
+    const int arity = op_info(in.op).arity;
+    const std::vector<int> args = std::vector<int>{a, b, c};
+    std::vector<sdl::Value> v;
+    for (int i = 0; i < 3; ++i)
+      v.push_back(i < arity ? sdl::Value::operand(i, args[i], nonneg(args[i]),
+                                                  is_const(args[i]) ? &node(args[i]).value : nullptr)
+                            : sdl::Value(0.0));
+    const sdl::Value r = sdl::kernel(in.op, v[0], v[1], v[2]);
+    if (r.is_operand()) return r.operand_node();
+    if (r.is_number()) return constant(r.number());
+    const std::vector<int> used(args.begin(), args.begin() + arity);
+    if (const char* helper = sdl::kernel_helper(in.op)) {
+      std::string call = std::string("@__") + helper + "(";
+      for (int i = 0; i < arity; ++i) call += (i ? ",$" : "$") + std::to_string(i);
+      return expr(call + ")", used, r.nonneg());
+    }
+    // A node's template holds each operand once (sdl_split.cpp): else the op needs a helper.
+    for (int i = 0; i < arity; ++i)
+      if (r.uses(i) != 1)
+        throw PovError(std::string("internal: the SDL form of op '") + op_info(in.op).name + "' reads operand " +
+                       std::to_string(i + 1) + " " + std::to_string(r.uses(i)) +
+                       " times; give it a helper (sdl_value.cpp, kernel_helper)");
+    return expr(r.node_text(), used, r.nonneg());
+  }
+
   // HyperFun's b ^ e (kernels::power), specialised for a constant exponent.
   int power(const Instr& in, int b, int e) {
     if (!is_const(e)) {
       error_term(in, expr("@__powerr($0,$1)", {b, e}));
-      return expr("@__pow($0,$1)", {b, e});
+      return kernel(in, b, e, -1);
     }
     const double ev = node(e).value;
     if (ev - std::floor(ev) < kEps) {
