@@ -151,7 +151,7 @@ class Translator {
   // Op's kernel (ir/op_kernels.h) over sdl::Value: the op as one node.
   int kernel(const Instr& in, int a, int b, int c) {
     const int arity = op_info(in.op).arity;
-    const std::vector<int> args = std::vector<int>{a, b, c};
+    const std::vector<int> args{a, b, c};
     std::vector<sdl::Value> v;
     for (int i = 0; i < 3; ++i)
       v.push_back(i < arity ? sdl::Value::operand(i, args[i], nonneg(args[i]),
