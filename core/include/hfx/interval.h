@@ -59,6 +59,7 @@ class IntervalEvaluator {
     double lo[4], hi[4];
   };
   std::shared_ptr<const Tape> prune_single_assignment(const uint8_t* choice, size_t stride) const;
+  void size_prune_scratch() const;
 
   std::shared_ptr<const Tape> tape_;
   std::vector<Interval> regs_;
@@ -70,8 +71,6 @@ class IntervalEvaluator {
   std::vector<uint8_t> can_fail_;
   mutable std::vector<int32_t> alias_;  // prune() scratch, identity between calls
   mutable std::vector<uint8_t> live_;   // prune() scratch, all 0 between calls
-  mutable std::vector<Instr> code_;     // prune() scratch
-  mutable std::vector<uint8_t> keep_;   // prune() scratch
   mutable std::vector<int32_t> order_;  // prune() scratch
   mutable std::vector<int32_t> renamed_;  // prune() scratch
   std::vector<Ranges4> regs4_;      // eval4() registers, constants filled per family

@@ -3,43 +3,31 @@
 #include <atomic>
 
 #include "emitter.h"
+#include "liveness.h"
 #include "operands.h"
 
 namespace hfx {
 
+namespace {
+
+// Nothing is decided at compile time; an expansion's checks go with their owners.
+struct CompileHooks {
+  static constexpr bool kOwnersDecide = true;
+  uint8_t* live;
+  uint8_t choice(size_t) const { return 0; }
+  bool disarmed(const Instr&, size_t) const { return false; }
+  void keep(size_t pc) { live[pc] = 1; }
+  void keep_choice(size_t) {}
+};
+
+}  // namespace
+
 std::vector<uint8_t> live_code(const Tape& t, const std::vector<int>& outputs) {
-  const size_t n = t.code.size();
-  std::vector<std::vector<int>> defs(t.num_regs);
-  for (size_t i = 0; i < n; ++i)
-    for_each_reg(t, t.code[i], [](int) {}, [&](int r) { if (r >= 0) defs[r].push_back(static_cast<int>(i)); });
-  std::vector<std::vector<int>> owned(t.num_regs);  // the checks each register keeps
-  for (size_t i = 0; i < n; ++i)
-    if (is_check(t.code[i].op) && t.code[i].c >= 0) owned[t.code[i].c].push_back(static_cast<int>(i));
-  std::vector<uint8_t> live(n, 0), live_reg(t.num_regs, 0);
-  std::vector<int> work;
-  auto mark_reg = [&](int r) {
-    if (r >= 0 && !live_reg[r]) {
-      live_reg[r] = 1;
-      for (int d : defs[r]) work.push_back(d);
-      for (int d : owned[r]) work.push_back(d);
-    }
-  };
-  for (int r : outputs) mark_reg(r);
-  for (size_t i = 0; i < n; ++i) {
-    const Instr& in = t.code[i];
-    const unsigned flags = op_info(in.op).flags;
-    const bool effect = (flags & kOpControl) || in.op == Op::LoopCheck ||
-                        ((flags & kOpErr) && in.op != Op::Call && in.guard != kGuardNever &&
-                         !(is_check(in.op) && in.c >= 0));
-    if (effect) work.push_back(static_cast<int>(i));
-  }
-  while (!work.empty()) {
-    const int i = work.back();
-    work.pop_back();
-    if (live[i]) continue;
-    live[i] = 1;
-    for_each_reg(t, t.code[i], mark_reg, mark_reg);
-  }
+  std::vector<uint8_t> live(t.code.size(), 0), live_reg(t.num_regs, 0);
+  for (int r : outputs)
+    if (r >= 0) live_reg[r] = 1;
+  CompileHooks hooks{live.data()};
+  mark_live<LiveFlow::kJumps>(t, live_reg.data(), hooks);
   return live;
 }
 

@@ -56,10 +56,8 @@ void for_each_reg(const Tape& t, const Instr& in, Read read, Write write) {
   for_each_reg(mt, copy, [&](int32_t& r) { read(static_cast<int>(r)); }, [&](int32_t& r) { write(static_cast<int>(r)); });
 }
 
-// Liveness for dead-code passes (the compiler's DCE, geometry_tape): an instruction is live
-// when it defines a register an output needs, or has an effect — an error check other than
-// a library Call's, control flow, a loop check — whatever it feeds; an Assert with an owner
-// (Instr::c, an expansion's output) only once its owner is live. 1 per live instruction.
+// Liveness for dead-code passes (the compiler's DCE, geometry_tape): liveness.h's rule over
+// code with jumps and loops, owners deciding their checks. 1 per live instruction.
 std::vector<uint8_t> live_code(const Tape& t, const std::vector<int>& outputs);
 
 // The live instructions in order, jump targets moved with them.
