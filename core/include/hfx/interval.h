@@ -59,7 +59,6 @@ class IntervalEvaluator {
     double lo[4], hi[4];
   };
   std::shared_ptr<const Tape> prune_single_assignment(const uint8_t* choice, size_t stride) const;
-  void size_prune_scratch() const;
 
   std::shared_ptr<const Tape> tape_;
   std::vector<Interval> regs_;

@@ -30,20 +30,19 @@ bool disarmed_op(const Instr& in, const uint8_t* can_fail, size_t pc) {
   return (op_info(in.op).flags & kOpErr) && in.op != Op::Call && !can_fail[pc];
 }
 
-}  // namespace
-
 // Scratch kept between calls and left clean (alias[] the identity, live[] zero): pruning a
 // short tape then does not cost the length of the original.
-void IntervalEvaluator::size_prune_scratch() const {
-  const Tape& t = *tape_;
-  if (alias_.size() < static_cast<size_t>(t.num_regs)) {
-    size_t old = alias_.size();
-    alias_.resize(t.num_regs);
-    for (size_t r = old; r < alias_.size(); ++r) alias_[r] = static_cast<int32_t>(r);
-    live_.resize(t.num_regs, 0);
+[[gnu::always_inline]] inline void size_scratch(const Tape& t, std::vector<int32_t>& alias, std::vector<uint8_t>& live, std::vector<int32_t>& order) {
+  if (alias.size() < static_cast<size_t>(t.num_regs)) {
+    size_t old = alias.size();
+    alias.resize(t.num_regs);
+    for (size_t r = old; r < alias.size(); ++r) alias[r] = static_cast<int32_t>(r);
+    live.resize(t.num_regs, 0);
   }
-  if (order_.size() < t.code.size()) order_.resize(t.code.size());
+  if (order.size() < t.code.size()) order.resize(t.code.size());
 }
+
+}  // namespace
 
 std::shared_ptr<const Tape> IntervalEvaluator::prune() const {
   const Tape& t = *tape_;
@@ -53,7 +52,7 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune() const {
   if (t.single_assignment) return prune_single_assignment(choice_.data(), 1);
   // Registers are reused (a write ends a lifetime), so the registers stay as they are and a
   // decided choice becomes a copy of its chosen operand.
-  size_prune_scratch();
+  size_scratch(t, alias_, live_, order_);
   uint8_t* live = live_.data();
   live[t.f_reg] = 1;
   for (int32_t r : t.s_out_regs) live[r] = 1;
@@ -98,7 +97,7 @@ std::shared_ptr<const Tape> IntervalEvaluator::prune() const {
 std::shared_ptr<const Tape> IntervalEvaluator::prune_single_assignment(const uint8_t* choice, size_t stride) const {
   const Tape& t = *tape_;
   const size_t n = t.code.size();
-  size_prune_scratch();
+  size_scratch(t, alias_, live_, order_);
   uint8_t* live = live_.data();
   int32_t* al = alias_.data();
   const Instr* code = t.code.data();

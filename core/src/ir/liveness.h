@@ -57,8 +57,10 @@ enum class LiveFlow {
 
 // Per op: its arity when it is plain (is_plain: reads a, b, c, writes dst, raises no
 // error), which the passes handle without the general operand walk; else kNotPlain.
+// Internal linkage (constexpr, not inline): a table of the shared library's own, which
+// the loops address directly rather than through the GOT.
 inline constexpr uint8_t kNotPlain = 0xff;
-inline constexpr auto kPlainArity = [] {
+constexpr auto kPlainArity = [] {
   std::array<uint8_t, kOpCount> arity{};
   for (int i = 0; i < kOpCount; ++i)
     arity[i] = is_plain(kOpInfo[i].op) ? static_cast<uint8_t>(kOpInfo[i].arity) : kNotPlain;
