@@ -144,6 +144,53 @@ void check_four_wide(const std::shared_ptr<const Tape>& tape, double lo, double 
 
 }  // namespace
 
+// A straight-line tape that writes a register twice (not single assignment: prune() keeps
+// its registers): a write ends the register's lifetime, so the first values of r3 and r4
+// die; the decided min becomes a mov; the check that cannot fire goes, the sqrt that
+// cannot fail stays for its value, disarmed.
+TEST(Interval, PruningATapeThatReusesRegisters) {
+  auto t = std::make_shared<Tape>();
+  t->object_name = "reuse";
+  t->x_dim = 2;
+  t->constant_pool = std::make_shared<const std::vector<double>>(std::vector<double>{1.0});
+  t->x_regs = {1, 2};
+  t->strings = {"boom"};
+  t->code = {
+      {Op::Sin, 3, 1, -1, -1, kGuardAlways, -1},
+      {Op::Add, 4, 1, 0, -1, kGuardAlways, -1},
+      {Op::Mul, 3, 2, 2, -1, kGuardAlways, -1},
+      {Op::Min, 4, 4, 3, -1, kGuardAlways, -1},
+      {Op::AssertFinite, -1, 4, 0, -1, kGuardAlways, -1},
+      {Op::Sqrt, 5, 1, -1, -1, kGuardAlways, -1},
+      {Op::Add, 4, 4, 5, -1, kGuardAlways, -1},
+  };
+  t->num_regs = 6;
+  t->f_reg = 4;
+  t->family = 0x5e05e;
+  const std::shared_ptr<const Tape> tape = t;
+  IntervalEvaluator ie(tape);
+  const Interval box[2] = {{5, 6}, {0, 1}};
+  bool may_fail = true;
+  ie.eval(box, nullptr, &may_fail);
+  EXPECT_FALSE(may_fail);
+  auto pruned = ie.prune();
+  EXPECT_EQ(disassemble(*pruned),
+            "; reuse: 4 instructions, 6 registers, 1 constants\n"
+            "  r0 = 1\n  r1 = x[1]\n  r2 = x[2]\n"
+            "  0: r3 = mul r2 r2\n  1: r4 = mov r3\n  2: r5 = sqrt r1\n  3: r4 = add r4 r5\n  F = r4\n");
+  ASSERT_EQ(pruned->size(), 4u);
+  EXPECT_EQ(pruned->code[2].guard, kGuardNever);
+  ScalarEvaluator full(tape), small(pruned);
+  for (double x1 : {5.0, 5.5, 6.0})
+    for (double x2 : {0.0, 0.25, 1.0}) {
+      const double x[2] = {x1, x2};
+      double f = 0, g = 1;
+      ASSERT_TRUE(full.eval(x, nullptr, &f, nullptr, nullptr));
+      ASSERT_TRUE(small.eval(x, nullptr, &g, nullptr, nullptr));
+      EXPECT_EQ(f, g) << x1 << " " << x2;
+    }
+}
+
 TEST(Interval, FourBoxesAtOnceAsOneByOne) {
   const char* models[] = {
       "my_model(x[3], a[1]) { my_model = max(min(x[1] * x[2] - x[3], x[1] * x[1] + 1), -abs(x[2]) + x[3] * x[3]); }",
