@@ -27,12 +27,13 @@ struct BoxHooks {
 
 // An error op other than a Call that cannot fire in the box: it stays for its value only.
 bool disarmed_op(const Instr& in, const uint8_t* can_fail, size_t pc) {
-  return (op_info(in.op).flags & kOpErr) && in.op != Op::Call && !can_fail[pc];
+  return disarmable(in.op) && !can_fail[pc];
 }
 
 // Scratch kept between calls and left clean (alias[] the identity, live[] zero): pruning a
 // short tape then does not cost the length of the original.
-[[gnu::always_inline]] inline void size_scratch(const Tape& t, std::vector<int32_t>& alias, std::vector<uint8_t>& live, std::vector<int32_t>& order) {
+[[gnu::always_inline]] inline void size_scratch(const Tape& t, std::vector<int32_t>& alias, std::vector<uint8_t>& live,
+                                                std::vector<int32_t>& order) {
   if (alias.size() < static_cast<size_t>(t.num_regs)) {
     size_t old = alias.size();
     alias.resize(t.num_regs);

@@ -27,8 +27,8 @@
 //   struct Hooks {
 //     static constexpr bool kOwnersDecide = false;     // see above
 //     uint8_t choice(size_t pc) const;                 // 0: undecided; 1, 2, 3: a, b or c wins
-//     bool disarmed(const Instr& in, size_t pc) const; // this error op cannot fire (asked of
-//                                                      // kOpErr ops other than Call only)
+//     bool disarmed(const Instr& in, size_t pc) const; // this error op cannot fire (asked
+//                                                      // of disarmable ops only)
 //     void keep(size_t pc);                            // pc is live (last first)
 //     void keep_choice(size_t pc);                     // pc is a live decided choice
 //   } hooks{...};
@@ -66,6 +66,10 @@ constexpr auto kPlainArity = [] {
     arity[i] = is_plain(kOpInfo[i].op) ? static_cast<uint8_t>(kOpInfo[i].arity) : kNotPlain;
   return arity;
 }();
+
+// An op whose error check a pass may disarm: one that may raise, other than a library Call
+// (whose errors go with its outputs).
+constexpr bool disarmable(Op op) { return (op_info(op).flags & kOpErr) && op != Op::Call; }
 
 // The operand a decided choice (1, 2, 3) passes on.
 inline int32_t chosen_operand(const Instr& in, uint8_t choice) {
@@ -107,7 +111,7 @@ bool mark_live_pass(const Tape& t, uint8_t* live, Hooks& hooks) {
     const unsigned flags = op_info(in.op).flags;
     Instr op = in;
     bool effect = (flags & kOpControl) || in.op == Op::LoopCheck;
-    if (!effect && (flags & kOpErr) && in.op != Op::Call) {
+    if (!effect && disarmable(in.op)) {
       if (hooks.disarmed(in, pc)) {
         if (is_check(in.op)) continue;
         op.guard = kGuardNever;
