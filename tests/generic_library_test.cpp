@@ -26,12 +26,15 @@ namespace {
 #define HFX_SKIP(name, params, signature, summary, kernel, interval)
 #define HFX_TEXTURE_NAME(name, params, signature, summary, def, interval, lanes) name,
 #define HFX_TEXTURE_SKIP(name, params, signature, summary, kernel, interval, lanes, choices)
+// The COLOUR rows expand only in a model's own colour space (tests/color_model_test.cpp).
+#define HFX_COLOUR_SKIP(name, params, signature, summary, def, interval, choices)
 const char* const kGeneric[] = {HFX_FREP_FUNCTIONS(HFX_NAME, HFX_NAME, HFX_NAME, HFX_SKIP)
-                                    HFX_TEXTURE_FUNCTIONS(HFX_TEXTURE_NAME, HFX_TEXTURE_SKIP)};
+                                    HFX_TEXTURE_FUNCTIONS(HFX_TEXTURE_NAME, HFX_COLOUR_SKIP, HFX_TEXTURE_SKIP)};
 #undef HFX_NAME
 #undef HFX_SKIP
 #undef HFX_TEXTURE_NAME
 #undef HFX_TEXTURE_SKIP
+#undef HFX_COLOUR_SKIP
 
 int calls_of(const Tape& t, int fn) {
   int n = 0;

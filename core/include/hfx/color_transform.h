@@ -57,7 +57,8 @@ struct ColorTransform {
 // and the sRGB matrix): the native kernels then give the values, bit for bit as without one.
 bool is_language_srgb(const ColorTransform& t);
 
-// Applies `steps` to one triple in double precision (the reference for the tape ops).
+// Applies `steps` to one triple in double precision, with the arithmetic of the tape ops the
+// compiler makes of them.
 void apply_color_steps(const std::vector<ColorStep>& steps, double rgb[3]);
 
 }  // namespace hfx

@@ -17,7 +17,6 @@
 #include "lang/ast.h"
 #include "library/color_lut.h"
 #include "lower.h"
-#include "lower_colorspace.h"
 
 namespace hfx {
 namespace {
@@ -344,7 +343,7 @@ class Compiler {
     for_each_call_param(fn.params, operands.data(), [&](const CallParam<int32_t>& p) {
       if (p.kind == 's') texts.push_back(em_.tape().strings[p.regs[0]]);
     });
-    const bool colour = lowering::is_color_space_function(fn.name, texts);
+    const bool colour = reads_color_space(e.ref_index, texts);
     if (colour) em_.tape().uses_color_space = true;
     const bool own_colour = colour && options_.color && !lib::tex::is_builtin_srgb(*options_.color);
     if (all_const && options_.fold && !own_colour) {
@@ -369,9 +368,8 @@ class Compiler {
         else arg.elements.assign(p.regs, p.regs + p.n);
       });
       int result = -1;
-      const bool lowered = own_colour
-                               ? lowering::lower_color_call(em_, fn.name, largs, *options_.color, guard_, l, result)
-                               : lower_call(em_, e.ref_index, largs, guard_, l, result);
+      const bool lowered =
+          lower_call(em_, e.ref_index, largs, guard_, l, result, own_colour ? options_.color.get() : nullptr);
       if (lowered) {
         size_t o = 0;
         for (size_t i = 0; i < kinds.size(); ++i)

@@ -1,10 +1,11 @@
 // Expansions of library functions into tape ops (see lower.h): the GENERIC rows of
 // library/frep_table.h and texture_table.h get theirs from the one definition their native
 // kernel is made of (lower_generic.h), so the two agree bit for bit: values, sentinels and
-// error messages. In a model colour space other than sRGB, lower_colorspace.cpp expands the
-// Lab / OkLab functions.
+// error messages. The COLOUR rows' expansions are for a model authored in a colour space other
+// than the language's sRGB, whose transform they read.
 #include <iterator>
 
+#include "library/colour_spaces.h"
 #include "library/frep_blends.h"
 #include "library/frep_convolution.h"
 #include "library/frep_primitives.h"
@@ -32,26 +33,46 @@ namespace gen = lib::gen;
 #define HFX_EXPAND_GENERIC_CHECKED(name, params, signature, summary, def) &expand_checked<gen::def>,
 #define HFX_EXPAND_NONE(name, params, signature, summary, kernel, interval) nullptr,
 #define HFX_EXPAND_NONE_TEXTURE(name, params, signature, summary, kernel, interval, lanes, choices) nullptr,
+#define HFX_EXPAND_NONE_COLOUR(name, params, signature, summary, def, interval, choices) nullptr,
 #define HFX_EXPAND_TEXTURE(name, params, signature, summary, def, interval, lanes) \
   &expand_tex<gen::def, lib::texture_params::out_index(lib::texture_params::params)>,
 constexpr Lowering kGenerated[] = {
     HFX_FREP_FUNCTIONS(HFX_EXPAND_GENERIC, HFX_EXPAND_GENERIC_MAP, HFX_EXPAND_GENERIC_CHECKED, HFX_EXPAND_NONE)
-        HFX_TEXTURE_FUNCTIONS(HFX_EXPAND_TEXTURE, HFX_EXPAND_NONE_TEXTURE)};
+        HFX_TEXTURE_FUNCTIONS(HFX_EXPAND_TEXTURE, HFX_EXPAND_NONE_COLOUR, HFX_EXPAND_NONE_TEXTURE)};
 #undef HFX_EXPAND_GENERIC
 #undef HFX_EXPAND_GENERIC_MAP
 #undef HFX_EXPAND_GENERIC_CHECKED
+
+// The expansions of the COLOUR rows in a model's own colour space (Ops::colour), same order.
+#define HFX_EXPAND_NONE_GENERIC(name, params, signature, summary, def) nullptr,
+#define HFX_EXPAND_NONE_GENERIC_TEXTURE(name, params, signature, summary, def, interval, lanes) nullptr,
+#define HFX_EXPAND_COLOUR(name, params, signature, summary, def, interval, choices) \
+  &expand_tex<gen::def, lib::texture_params::out_index(lib::texture_params::params)>,
+constexpr Lowering kColour[] = {
+    HFX_FREP_FUNCTIONS(HFX_EXPAND_NONE_GENERIC, HFX_EXPAND_NONE_GENERIC, HFX_EXPAND_NONE_GENERIC, HFX_EXPAND_NONE)
+        HFX_TEXTURE_FUNCTIONS(HFX_EXPAND_NONE_GENERIC_TEXTURE, HFX_EXPAND_COLOUR, HFX_EXPAND_NONE_TEXTURE)};
+#undef HFX_EXPAND_NONE_GENERIC
+#undef HFX_EXPAND_NONE_GENERIC_TEXTURE
+#undef HFX_EXPAND_COLOUR
 #undef HFX_EXPAND_NONE
 #undef HFX_EXPAND_TEXTURE
 #undef HFX_EXPAND_NONE_TEXTURE
+#undef HFX_EXPAND_NONE_COLOUR
 
 }  // namespace
 
-bool lower_call(Emitter& em, int fn, std::vector<LoweredArg>& args, int guard, int loc, int& result) {
+bool reads_color_space(int fn, const std::vector<std::string>& texts) {
+  return fn >= 0 && static_cast<size_t>(fn) < std::size(kColour) && kColour[fn] && gen::reads_colour_space(texts);
+}
+
+bool lower_call(Emitter& em, int fn, std::vector<LoweredArg>& args, int guard, int loc, int& result,
+                const ColorTransform* colour) {
   const auto fns = lib::functions();
-  if (fn < 0 || static_cast<size_t>(fn) >= fns.size()) return false;
-  const Lowering lower = static_cast<size_t>(fn) < std::size(kGenerated) ? kGenerated[fn] : nullptr;
+  if (fn < 0 || static_cast<size_t>(fn) >= fns.size() || static_cast<size_t>(fn) >= std::size(kGenerated)) return false;
+  const Lowering lower = colour ? kColour[fn] : kGenerated[fn];
   if (!lower) return false;
   Ops o{em, guard, loc};
+  o.colour = colour;
   std::vector<LoweredArg> work = args;  // untouched if the expansion gives up
   if (!lower(o, work, result) || o.failed) return false;
   args = std::move(work);

@@ -4,9 +4,11 @@
 // 0 + -0 rule, add_nz without), so a definition instantiated with SymCtx emits the same
 // arithmetic as its native kernel.
 #pragma once
+#include <string>
 #include <utility>
 #include <vector>
 
+#include "library/colour_spaces.h"
 #include "library/generic.h"
 #include "library/lanes.h"
 #include "lower_internal.h"
@@ -49,6 +51,11 @@ inline Sym sin(Sym a) { return {a.o->op(Op::Sin, a.r), a.o}; }
 inline Sym cos(Sym a) { return {a.o->op(Op::Cos, a.r), a.o}; }
 inline Sym atan(Sym a) { return {a.o->op(Op::Atan, a.r), a.o}; }
 inline Sym pow(Sym a, Sym b) { return {a.o->pow(a.r, b.r), a.o}; }
+inline Sym pow(Sym a, double b) { return pow(a, sym_detail::lift(a.o, b)); }
+inline Sym pow(double a, Sym b) { return pow(sym_detail::lift(b.o, a), b); }
+inline Sym log(Sym a) { return {a.o->op(Op::Log, a.r), a.o}; }
+inline Sym cube_root(Sym a) { return pow(a, 1.0 / 3); }
+inline Sym constant_like(Sym v, double k) { return sym_detail::lift(v.o, k); }
 inline Sym add_nz(Sym a, Sym b) { return {a.o->add_nz(a.r, b.r), a.o}; }
 inline Sym select(Sym cond, Sym t, Sym f) { return {t.o->select(cond.r, t.r, f.r), t.o}; }
 inline Sym r_union(Sym a, Sym b) { return {a.o->op(Op::Union, a.r, b.r), a.o}; }
@@ -73,6 +80,7 @@ struct SymCtx {
   Args& a;
   int size(int i) const { return static_cast<int>(a[i].elements.size()); }
   Sym value(int i) { return {a[i].value, &o}; }
+  const char* text(int i) const { return a[i].text.c_str(); }
   Sym elem(int i, int k) { return {a[i].elements[k], &o}; }
   void set(int i, int k, Sym v) { a[i].elements[k] = v.r; }
   Sym k(double v) { return {o.c(v), &o}; }
@@ -167,6 +175,29 @@ struct SymCtx {
     return false;
   }
 };
+
+// ---- the colour-space definitions (library/colour_spaces.h)
+
+// The colour space the model is authored in (lower_call's transform).
+inline lib::gen::ColourSpace colour_space(const SymCtx& c) { return lib::gen::colour_space_of(*c.o.colour); }
+
+// A LUT step: a call of hfA_ColorLut1D, which reads the registered table (folded for a constant).
+inline Sym lut_step(const ColorStep& s, int ch, Sym v) {
+  Ops& o = *v.o;
+  double value;
+  if (o.em.is_const(v.r, &value)) return {o.c(color_lut_lookup(s.lut[ch], value, s.half_domain)), &o};
+  static const int lut_fn = lib::find("hfA_ColorLut1D");
+  const int id = lib::register_color_lut(s.lut[ch], s.half_domain);
+  if (id < 0 || lut_fn < 0) return o.failed = true, v;
+  const int key = o.em.add_string("lut#" + std::to_string(id));
+  return {o.em.call(lut_fn, {v.r, key}, {}, o.guard, o.loc, true), &o};
+}
+
+// HLS mixing is not expanded (lib::gen::mix_colours leaves those calls native first).
+inline lib::gen::Rgb<Sym> mix_hls(SymCtx& c, const lib::gen::Rgb<Sym>& p, const lib::gen::Rgb<Sym>&, Sym) {
+  c.o.failed = true;
+  return p;
+}
 
 // The expansion of definition F (a Lowering): F's value, with guarded<>'s NaN check.
 template <Sym (*F)(SymCtx&)>

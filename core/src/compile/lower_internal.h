@@ -5,8 +5,9 @@
 #include <utility>
 #include <vector>
 
-#include "ir/emitter.h"
+#include "hfx/color_transform.h"
 #include "hfx/library.h"
+#include "ir/emitter.h"
 #include "lower.h"
 
 namespace hfx::lowering {
@@ -16,6 +17,7 @@ struct Ops {
   Emitter& em;
   int guard, loc;
   bool failed = false;  // an error that is certain at compile time: leave the call native
+  const ColorTransform* colour = nullptr;  // the model's colour space, for the COLOUR rows
 
   int c(double v) { return em.constant(v); }
   int op(Op o, int a, int b = -1, int cc = -1) { return em.op(o, a, b, cc, guard, loc); }

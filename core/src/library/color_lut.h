@@ -34,19 +34,6 @@ namespace tex {
 double color_lut_1d(Arg* a, Status& s);
 void color_lut_1d_lanes(const LaneCall& c);
 
-// The constants of the language's sRGB (texture_colorspace.cpp).
-struct SrgbConstants {
-  double to_xyz[3][3];
-  double from_xyz[3][3];
-  double white[3];
-};
-const SrgbConstants& srgb_constants();
-// Oklab's matrices (from linear sRGB) and their exact inverses (texture_colorspace.cpp).
-struct OklabConstants {
-  double m1[3][3], m2[3][3], m1_inv[3][3], m2_inv[3][3];
-};
-const OklabConstants& oklab_constants();
-
 // True when `t` is the language's own sRGB, whose native kernels then give the values.
 bool is_builtin_srgb(const ColorTransform& t);
 

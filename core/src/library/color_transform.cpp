@@ -1,6 +1,7 @@
-// The colour transform of a model's colour space as data (hfx/color_transform.h): its double
-// reference (apply_color_steps), the 1-D LUT kernel that tapes call for a LUT step, and the
-// test that a transform is the language's own sRGB (whose native kernels then stay).
+// The colour transform of a model's colour space as data (hfx/color_transform.h): its steps in
+// double precision (apply_color_steps: colour_spaces.h's, the tape ops' own arithmetic), the
+// 1-D LUT kernel that tapes call for a LUT step, and the test that a transform is the
+// language's own sRGB (whose native kernels then stay).
 #include "hfx/color_transform.h"
 
 #include <atomic>
@@ -10,68 +11,11 @@
 #include <mutex>
 
 #include "color_lut.h"
+#include "colour_spaces.h"
 #include "lanes.h"
 #include "texture.h"
 
 namespace hfx {
-namespace {
-
-// ---- the steps, per channel
-
-double ewl_break(double gamma, double offset) { return offset / (gamma - 1); }
-double ewl_lin_break(double gamma, double offset) {
-  const double b = ewl_break(gamma, offset);
-  return std::pow((b + offset) / (1 + offset), gamma);
-}
-
-double exponent(const ColorStep& s, int c, double v) {
-  using N = ColorStep::Negative;
-  const double g = s.gamma[c];
-  if (s.negative == N::Mirror) return v < 0 ? -std::pow(-v, g) : std::pow(v, g);
-  if (s.negative == N::PassThru) return v < 0 ? v : std::pow(v, g);
-  return std::pow(v > 0 ? v : 0.0, g);
-}
-
-double ewl_forward(const ColorStep& s, int c, double v) {
-  const double g = s.gamma[c], a = s.offset[c];
-  if (s.negative == ColorStep::Negative::Mirror && v < 0) return -ewl_forward(s, c, -v);
-  const double brk = ewl_break(g, a), slope = brk / ewl_lin_break(g, a);
-  return v < brk ? v / slope : std::pow((v + a) / (1 + a), g);
-}
-
-double ewl_inverse(const ColorStep& s, int c, double l) {
-  const double g = s.gamma[c], a = s.offset[c];
-  if (s.negative == ColorStep::Negative::Mirror && l < 0) return -ewl_inverse(s, c, -l);
-  const double lin_brk = ewl_lin_break(g, a), slope = ewl_break(g, a) / lin_brk;
-  return l < lin_brk ? l * slope : (1 + a) * std::pow(l, 1 / g) - a;
-}
-
-double log_forward(const ColorStep& s, int c, double v) {
-  if (s.has_break && v <= s.lin_side_break[c]) return s.linear_slope[c] * v + s.linear_offset[c];
-  double x = s.lin_side_slope[c] * v + s.lin_side_offset[c];
-  if (!(x > FLT_MIN)) x = FLT_MIN;
-  return s.log_side_slope[c] * std::log(x) / std::log(s.base) + s.log_side_offset[c];
-}
-
-double log_inverse(const ColorStep& s, int c, double v) {
-  if (s.has_break) {
-    ColorStep fwd = s;
-    const double log_break = log_forward(fwd, c, s.lin_side_break[c]);
-    if (v <= log_break) return (v - s.linear_offset[c]) / s.linear_slope[c];
-  }
-  const double x = (v - s.log_side_offset[c]) / s.log_side_slope[c];
-  return (std::pow(s.base, x) - s.lin_side_offset[c]) / s.lin_side_slope[c];
-}
-
-double range(const ColorStep& s, int c, double v) {
-  double o = v * s.scale[c] + s.offset[c];
-  if (s.has_lo && !(o > s.lo[c])) o = s.lo[c];
-  if (s.has_hi && !(o < s.hi[c])) o = s.hi[c];
-  return o;
-}
-
-}  // namespace
-
 namespace {
 
 constexpr double kHalfMax = 65504;
@@ -118,29 +62,8 @@ double color_lut_lookup(const std::vector<double>& lut, double v, bool half_doma
 }
 
 void apply_color_steps(const std::vector<ColorStep>& steps, double rgb[3]) {
-  using K = ColorStep::Kind;
-  for (const ColorStep& s : steps) {
-    if (s.kind == K::Matrix) {
-      double r[3];
-      for (int i = 0; i < 3; ++i)
-        r[i] = s.m[3 * i] * rgb[0] + s.m[3 * i + 1] * rgb[1] + s.m[3 * i + 2] * rgb[2] + s.offset[i];
-      for (int i = 0; i < 3; ++i) rgb[i] = r[i];
-      continue;
-    }
-    for (int c = 0; c < 3; ++c) {
-      double& v = rgb[c];
-      switch (s.kind) {
-        case K::Matrix: break;
-        case K::Exponent: v = exponent(s, c, v); break;
-        case K::ExponentWithLinear: v = ewl_forward(s, c, v); break;
-        case K::ExponentWithLinearInverse: v = ewl_inverse(s, c, v); break;
-        case K::Log: v = log_forward(s, c, v); break;
-        case K::AntiLog: v = log_inverse(s, c, v); break;
-        case K::Range: v = range(s, c, v); break;
-        case K::Lut1D: v = color_lut_lookup(s.lut[c], v, s.half_domain); break;
-      }
-    }
-  }
+  const lib::gen::Rgb<double> r = lib::gen::apply_steps(steps, lib::gen::Rgb<double>{rgb[0], rgb[1], rgb[2]});
+  for (int i = 0; i < 3; ++i) rgb[i] = r[i];
 }
 
 namespace lib {
@@ -193,14 +116,14 @@ double color_lut_1d(Arg* a, Status& s) {
 HFX_LANES_KERNEL(color_lut_1d, Guard::Texture)
 
 // The language's sRGB: ExponentWithLinear(2.4, 0.055) then the sRGB matrix, the white its
-// row sums (texture_colorspace.cpp) — equal to the tenth digit.
+// row sums (colour_spaces.h) — equal to the tenth digit.
 bool is_builtin_srgb(const ColorTransform& t) {
   using K = ColorStep::Kind;
   auto close = [](double a, double b) { return std::fabs(a - b) <= 1e-10 * (1 + std::fabs(b)); };
   auto is_curve = [&](const ColorStep& s, K kind) {
     if (s.kind != kind || s.negative != ColorStep::Negative::Linear) return false;
     for (int c = 0; c < 3; ++c)
-      if (!close(s.gamma[c], 2.4) || !close(s.offset[c], 0.055)) return false;
+      if (!close(s.gamma[c], gen::kSrgbGamma) || !close(s.offset[c], gen::kSrgbOffset)) return false;
     return true;
   };
   auto is_matrix = [&](const ColorStep& s, const double (*m)[3]) {
@@ -211,12 +134,12 @@ bool is_builtin_srgb(const ColorTransform& t) {
       if (o != 0) return false;
     return true;
   };
-  const SrgbConstants& k = srgb_constants();
   if (t.to_xyz.size() != 2 || t.from_xyz.size() != 2) return false;
-  if (!is_curve(t.to_xyz[0], K::ExponentWithLinear) || !is_matrix(t.to_xyz[1], k.to_xyz)) return false;
-  if (!is_matrix(t.from_xyz[0], k.from_xyz) || !is_curve(t.from_xyz[1], K::ExponentWithLinearInverse)) return false;
+  if (!is_curve(t.to_xyz[0], K::ExponentWithLinear) || !is_matrix(t.to_xyz[1], gen::kSrgbToXyz)) return false;
+  if (!is_matrix(t.from_xyz[0], gen::kSrgbFromXyz.m) || !is_curve(t.from_xyz[1], K::ExponentWithLinearInverse))
+    return false;
   for (int c = 0; c < 3; ++c)
-    if (!close(t.white[c], k.white[c])) return false;
+    if (!close(t.white[c], gen::kSrgbWhite[c])) return false;
   return true;
 }
 

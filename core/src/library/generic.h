@@ -1,13 +1,15 @@
 // Internal: library functions written once, generic over the value type. A definition is a
 // function template over a context C; instantiated with NativeCtx (V = double) it is the
 // native kernel, with compile/'s symbolic context (V = a register of the op builder) it is
-// the expansion of a call into tape ops. One text, so the two agree bit for bit.
+// the expansion of a call into tape ops. One text, so the two agree bit for bit (cube_root
+// aside, below).
 //
 // A definition sees its arguments and its vocabulary through the context `c`:
 //   C::V                 the value type
 //   c.size(i)            element count of array argument i (0: not an array); a fact at
 //                        compile time for the expansion, read at run time by the kernel
 //   c.value(i)           real argument i;  c.elem(i, k): element k of array argument i
+//   c.text(i)            string argument i (a fact at compile time for the expansion)
 //   c.set(i, k, v)       element k of 'w' argument i becomes v
 //   c.k(v)               the constant v
 //   c.check(ok, msg)     the error msg where ok is false. Native: false at once (return);
@@ -39,8 +41,9 @@
 //   c.known(v, limit, n) n = v, a count. Native: always; symbolic: only a constant of at most
 //                        `limit` (else the call stays native)
 // and the free functions below (for V = double; compile/lower_generic.h has the symbolic
-// ones): sq, sqrt, abs, exp, sin, cos, atan, pow, add_nz, select, r_union, r_union_hypot,
-// r_inter_alpha0, not_nan, is_nan, is_finite, floor, trunc, odd_integer.
+// ones): sq, sqrt, abs, exp, sin, cos, atan, pow, log, cube_root, constant_like, add_nz,
+// select, r_union, r_union_hypot, r_inter_alpha0, not_nan, is_nan, is_finite, floor, trunc,
+// odd_integer.
 // Comparisons give bool natively and a 0/1 register symbolically; `==` is exact.
 // add_nz is `a + b` where neither can be -0 (sums of squares, positive terms): the emitter
 // may then fold 0 + b to b, which `+` does not (0 + -0 is +0).
@@ -59,6 +62,13 @@ inline double sin(double v) { return std::sin(v); }
 inline double cos(double v) { return std::cos(v); }
 inline double atan(double v) { return std::atan(v); }
 inline double pow(double a, double b) { return std::pow(a, b); }
+inline double log(double v) { return std::log(v); }  // of v > 0 (Op::Log symbolically)
+// The cube root. Symbolically pow(v, 1/3) of v >= 0 (the tape has no cube root), within an ulp
+// of it: the colour-space definitions use it, whose native kernel (the language's sRGB) and
+// expansion (a model's own colour space) never compute the same call.
+inline double cube_root(double v) { return std::cbrt(v); }
+// The constant k in the value type of v.
+inline double constant_like(double /*v*/, double k) { return k; }
 inline double add_nz(double a, double b) { return a + b; }
 inline bool is_nan(double v) { return std::isnan(v); }
 inline bool is_finite(double v) { return std::isfinite(v); }
@@ -87,6 +97,7 @@ struct NativeCtx {
   Status& s;
   int size(int i) const { return a[i].data != nullptr ? a[i].size : 0; }
   double value(int i) const { return a[i].value; }
+  const char* text(int i) const { return a[i].text; }
   double elem(int i, int k) const { return a[i].data[k]; }
   void set(int i, int k, double v) { a[i].data[k] = v; }
   static double k(double v) { return v; }

@@ -39,18 +39,9 @@ double hsv_to_rgb(Arg* a, Status& s);         // hfA_HSVToRGB(hsv, rgb)
 double rgb_to_hls(Arg* a, Status& s);         // hfA_RGBToHLS(rgb, hls)
 double hls_to_rgb(Arg* a, Status& s);         // hfA_HLSToRGB(hls, rgb)
 
-// ---- perceptual colour spaces and blending in a colour space (texture_colorspace.cpp)
-// RGB is sRGB-encoded (the model's colour space); Lab has a D65 white and L in 0..100.
-double rgb_to_lab(Arg* a, Status& s);         // hfA_RGBToLab(rgb, lab)
-double lab_to_rgb(Arg* a, Status& s);         // hfA_LabToRGB(lab, rgb)
-double rgb_to_oklab(Arg* a, Status& s);       // hfA_RGBToOkLab(rgb, lab)
-double oklab_to_rgb(Arg* a, Status& s);       // hfA_OkLabToRGB(lab, rgb)
-double mix(Arg* a, Status& s);                // hfA_Mix(out, c1, c2, t, space)
-double blend_union(Arg* a, Status& s);        // hfA_BlendUnion(f1, f2, out, c1, c2, a0, a1, a2, space)
+// ---- blending in a colour space (colour_spaces.h; texture_colorspace.cpp)
 // The weight of c2 in hfA_BlendUnion's colour (docs/texturing.md).
 double blend_union_weight(double f1, double f2);
-// The names the space argument may take (any case), nullptr-terminated.
-extern const char* const kColorSpaceChoices[];
 
 // ---- scalar helpers (texture_math.cpp)
 
@@ -65,12 +56,6 @@ void rgb_to_hsv_lanes(const LaneCall& c);
 void hsv_to_rgb_lanes(const LaneCall& c);
 void rgb_to_hls_lanes(const LaneCall& c);
 void hls_to_rgb_lanes(const LaneCall& c);
-void rgb_to_lab_lanes(const LaneCall& c);
-void lab_to_rgb_lanes(const LaneCall& c);
-void rgb_to_oklab_lanes(const LaneCall& c);
-void oklab_to_rgb_lanes(const LaneCall& c);
-void mix_lanes(const LaneCall& c);
-void blend_union_lanes(const LaneCall& c);
 
 // Shared helpers.
 inline int min_size(const Arg& a, const Arg& b) { return a.size < b.size ? a.size : b.size; }

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "color_lut.h"
+#include "colour_spaces.h"
 #include "interval_forms.h"
 #include "lanes.h"
 #include "texture.h"
@@ -43,10 +44,14 @@ constexpr LanesKernel lanes_of(LanesKernel own) {
 #define HFX_ROW_GENERIC(name, params, signature, summary, def, interval, lanes)                                 \
   {name, params, signature, summary, &guarded<gen::native<gen::def>, params>, nullptr, interval, \
    lanes_of<gen::native<gen::def>>(lanes)},
+#define HFX_ROW_COLOUR(name, params, signature, summary, def, interval, choices)                  \
+  {name, params, signature, summary, &guarded<gen::native<gen::def>, params>, choices, interval, \
+   lanes_of<gen::native<gen::def>>(by_point)},
 #define HFX_ROW_NATIVE(name, params, signature, summary, kernel, interval, lanes, choices) \
   {name, params, signature, summary, &guarded<kernel, params>, choices, interval, &lanes},
-const Function kTexture[] = {HFX_TEXTURE_FUNCTIONS(HFX_ROW_GENERIC, HFX_ROW_NATIVE)};
+const Function kTexture[] = {HFX_TEXTURE_FUNCTIONS(HFX_ROW_GENERIC, HFX_ROW_COLOUR, HFX_ROW_NATIVE)};
 #undef HFX_ROW_GENERIC
+#undef HFX_ROW_COLOUR
 #undef HFX_ROW_NATIVE
 
 }  // namespace

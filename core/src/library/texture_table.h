@@ -6,6 +6,11 @@
 //                                        texture_colours.h, texture_tables.h): the native
 //                                        kernel and the compiler's expansion (compile/lower.cpp);
 //                                        lanes by_point: the kernel run lane by lane
+//   COLOUR(..., def, interval, choices)  written once over the value type and the colour space
+//                                        (colour_spaces.h): the native kernel for the
+//                                        language's sRGB, the expansion for the colour space
+//                                        a model is authored in (compile/lower.cpp; none in
+//                                        sRGB); lanes by point; choices as NATIVE's
 //   NATIVE(..., kernel, interval, lanes, choices)  a native kernel of texture.h only; choices:
 //                                        the values its 's' parameter accepts (nullptr: any)
 // lib::functions() appends these rows to the FRep ones (library_table.cpp). Names, argument
@@ -48,7 +53,7 @@ constexpr int out_index(const char* params) {
 }  // namespace hfx::lib::texture_params
 
 // clang-format off
-#define HFX_TEXTURE_FUNCTIONS(GENERIC, NATIVE) \
+#define HFX_TEXTURE_FUNCTIONS(GENERIC, COLOUR, NATIVE) \
   /* --- operations on attribute arrays */ \
   GENERIC("hfA_Union", kUnion, "hfA_Union(f1, f2, out[], c1[], c2[], mode)", "returns f1 | f2; out = c1 or c2 where one object holds the point, else by mode: 0 c1, 1 c2, 2 c1+c2, 3 min, 4 max, 5 c1-c2", union_attr, texture_forms::union_attr, tex::union_attr_lanes) \
   GENERIC("hfA_Lerp", kLerp, "hfA_Lerp(out[], c1[], c2[], f, fmin, fmax)", "out = linear mix of c1 and c2 by t = (f-fmin)/(fmax-fmin) (c1 below 0, c2 above 1); returns t", interpolate<false>, nullptr, by_point) \
@@ -75,12 +80,12 @@ constexpr int out_index(const char* params) {
   NATIVE("hfA_RGBToHLS", kAW, "hfA_RGBToHLS(rgb[3], hls[3])", "RGB to HLS (h in degrees, l, s)", rgb_to_hls, texture_forms::rgb_to_hls, tex::rgb_to_hls_lanes, nullptr) \
   NATIVE("hfA_HLSToRGB", kAW, "hfA_HLSToRGB(hls[3], rgb[3])", "HLS (h in degrees, l, s) to RGB", hls_to_rgb, texture_forms::hls_to_rgb, tex::hls_to_rgb_lanes, nullptr) \
   /* --- perceptual colour spaces (rgb sRGB-encoded; Lab D65, L in 0..100) and blending in a space */ \
-  NATIVE("hfA_RGBToLab", kAW, "hfA_RGBToLab(rgb[3], lab[3])", "sRGB to CIELab (D65 white, L in 0..100)", rgb_to_lab, texture_forms::convert, tex::rgb_to_lab_lanes, nullptr) \
-  NATIVE("hfA_LabToRGB", kAW, "hfA_LabToRGB(lab[3], rgb[3])", "CIELab (D65 white, L in 0..100) to sRGB", lab_to_rgb, texture_forms::convert, tex::lab_to_rgb_lanes, nullptr) \
-  NATIVE("hfA_RGBToOkLab", kAW, "hfA_RGBToOkLab(rgb[3], lab[3])", "sRGB to Oklab (L in 0..1)", rgb_to_oklab, texture_forms::convert, tex::rgb_to_oklab_lanes, nullptr) \
-  NATIVE("hfA_OkLabToRGB", kAW, "hfA_OkLabToRGB(lab[3], rgb[3])", "Oklab (L in 0..1) to sRGB", oklab_to_rgb, texture_forms::convert, tex::oklab_to_rgb_lanes, nullptr) \
-  NATIVE("hfA_Mix", kMix, "hfA_Mix(out[], c1[], c2[], t, \"RGB\"|\"HLS\"|\"Lab\"|\"OkLab\")", "out = c1 mixed with c2 by t in [0, 1] in the named colour space; returns the clamped t", mix, texture_forms::mix, tex::mix_lanes, kColorSpaceChoices) \
-  NATIVE("hfA_BlendUnion", kBlendUnion, "hfA_BlendUnion(f1, f2, out[], c1[], c2[], a0, a1, a2, \"RGB\"|\"HLS\"|\"Lab\"|\"OkLab\")", "returns hfBlendUni(f1, f2, a0, a1, a2); out = c1 mixed with c2 by the relative influence of f1 and f2 in the named colour space", blend_union, texture_forms::blend_union, tex::blend_union_lanes, kColorSpaceChoices) \
+  COLOUR("hfA_RGBToLab", kAW, "hfA_RGBToLab(rgb[3], lab[3])", "sRGB to CIELab (D65 white, L in 0..100)", rgb_to_lab, texture_forms::convert, nullptr) \
+  COLOUR("hfA_LabToRGB", kAW, "hfA_LabToRGB(lab[3], rgb[3])", "CIELab (D65 white, L in 0..100) to sRGB", lab_to_rgb, texture_forms::convert, nullptr) \
+  COLOUR("hfA_RGBToOkLab", kAW, "hfA_RGBToOkLab(rgb[3], lab[3])", "sRGB to Oklab (L in 0..1)", rgb_to_oklab, texture_forms::convert, nullptr) \
+  COLOUR("hfA_OkLabToRGB", kAW, "hfA_OkLabToRGB(lab[3], rgb[3])", "Oklab (L in 0..1) to sRGB", oklab_to_rgb, texture_forms::convert, nullptr) \
+  COLOUR("hfA_Mix", kMix, "hfA_Mix(out[], c1[], c2[], t, \"RGB\"|\"HLS\"|\"Lab\"|\"OkLab\")", "out = c1 mixed with c2 by t in [0, 1] in the named colour space; returns the clamped t", mix, texture_forms::mix, gen::kColourSpaceNames) \
+  COLOUR("hfA_BlendUnion", kBlendUnion, "hfA_BlendUnion(f1, f2, out[], c1[], c2[], a0, a1, a2, \"RGB\"|\"HLS\"|\"Lab\"|\"OkLab\")", "returns hfBlendUni(f1, f2, a0, a1, a2); out = c1 mixed with c2 by the relative influence of f1 and f2 in the named colour space", blend_union, texture_forms::blend_union, gen::kColourSpaceNames) \
   /* the LUT step of a model's colour transform (docs/color.md); the compiler emits it, models do not call it */ \
   NATIVE("hfA_ColorLut1D", kRS, "hfA_ColorLut1D(v, table)", "internal: linear interpolation in a 1-D LUT of a colour transform", color_lut_1d, texture_forms::color_lut_1d, tex::color_lut_1d_lanes, nullptr) \
   /* --- scalar helpers */ \
