@@ -58,6 +58,11 @@ inline Sym cube_root(Sym a) { return pow(a, 1.0 / 3); }
 inline Sym constant_like(Sym v, double k) { return sym_detail::lift(v.o, k); }
 inline Sym add_nz(Sym a, Sym b) { return {a.o->add_nz(a.r, b.r), a.o}; }
 inline Sym select(Sym cond, Sym t, Sym f) { return {t.o->select(cond.r, t.r, f.r), t.o}; }
+template <class T, class E>
+Sym pick(Sym cond, T&& then, E&& otherwise) {
+  const Sym t = then(), f = otherwise();
+  return select(cond, t, f);
+}
 inline Sym r_union(Sym a, Sym b) { return {a.o->op(Op::Union, a.r, b.r), a.o}; }
 inline Sym r_inter(Sym a, Sym b) { return {a.o->op(Op::Inter, a.r, b.r), a.o}; }
 inline Sym r_inter_alpha0(Sym a, Sym b) { return {a.o->op(Op::Inter, a.r, b.r), a.o}; }

@@ -136,13 +136,14 @@ inline LinearToe linear_toe(double g, double a) {
   const double brk = a / (g - 1), lin_brk = std::pow((brk + a) / (1 + a), g);
   return {g, a, brk, lin_brk, brk / lin_brk};
 }
+inline const LinearToe kSrgbToe = linear_toe(kSrgbGamma, kSrgbOffset);
 template <class V>
 V toe_decode(V v, const LinearToe& t) {
-  return select(v < t.brk, v / t.slope, pow((v + t.a) / (1 + t.a), t.g));
+  return pick(v < t.brk, [&] { return v / t.slope; }, [&] { return pow((v + t.a) / (1 + t.a), t.g); });
 }
 template <class V>
 V toe_encode(V l, const LinearToe& t) {
-  return select(l < t.lin_brk, l * t.slope, (1 + t.a) * pow(l, 1 / t.g) - t.a);
+  return pick(l < t.lin_brk, [&] { return l * t.slope; }, [&] { return (1 + t.a) * pow(l, 1 / t.g) - t.a; });
 }
 
 using ColorKind = ColorStep::Kind;
@@ -231,14 +232,12 @@ struct ColourSpace {
   template <class V>
   Rgb<V> linear(const Rgb<V>& rgb) const {
     if (transform) return apply_steps(transform->to_xyz, rgb);
-    static const LinearToe toe = linear_toe(kSrgbGamma, kSrgbOffset);
-    return {toe_decode(rgb[0], toe), toe_decode(rgb[1], toe), toe_decode(rgb[2], toe)};
+    return {toe_decode(rgb[0], kSrgbToe), toe_decode(rgb[1], kSrgbToe), toe_decode(rgb[2], kSrgbToe)};
   }
   template <class V>
   Rgb<V> encoded(const Rgb<V>& l) const {
     if (transform) return apply_steps(transform->from_xyz, l);
-    static const LinearToe toe = linear_toe(kSrgbGamma, kSrgbOffset);
-    return {toe_encode(l[0], toe), toe_encode(l[1], toe), toe_encode(l[2], toe)};
+    return {toe_encode(l[0], kSrgbToe), toe_encode(l[1], kSrgbToe), toe_encode(l[2], kSrgbToe)};
   }
 };
 
@@ -260,12 +259,12 @@ inline const ColourSpace& colour_space(const NativeCtx&) { return kLanguageSrgb;
 inline constexpr double kLabEpsilon = 216.0 / 24389.0, kLabKappa = 24389.0 / 27.0;
 template <class V>
 V lab_f(V t) {
-  return select(t > kLabEpsilon, cube_root(t), (kLabKappa * t + 16) / 116);
+  return pick(t > kLabEpsilon, [&] { return cube_root(t); }, [&] { return (kLabKappa * t + 16) / 116; });
 }
 template <class V>
 V lab_f_inv(V f) {
   const V f3 = f * f * f;
-  return select(f3 > kLabEpsilon, f3, (116 * f - 16) / kLabKappa);
+  return pick(f3 > kLabEpsilon, [&] { return f3; }, [&] { return (116 * f - 16) / kLabKappa; });
 }
 
 template <class V>
@@ -407,9 +406,13 @@ V blend_union_weight(V f1, V f2) {
   const V zero = constant_like(f1, 0.0), half = constant_like(f1, 0.5), one = constant_like(f1, 1.0);
   const V p1 = select(f1 > 0, f1, zero), p2 = select(f2 > 0, f2, zero);
   const V sp = p1 + p2, sf = f1 + f2;
-  const V inside = select(abs(p2) > DBL_MAX, select(abs(p1) > DBL_MAX, half, one), p2 / sp);
-  const V outside = select(abs(f1) > DBL_MAX, select(abs(f2) > DBL_MAX, half, one), f1 / sf);
-  return select(sp > 0, inside, select(sf < 0, outside, half));
+  return pick(sp > 0, [&] {
+    return pick(abs(p2) > DBL_MAX, [&] { return select(abs(p1) > DBL_MAX, half, one); }, [&] { return p2 / sp; });
+  }, [&] {
+    return pick(sf < 0, [&] {
+      return pick(abs(f1) > DBL_MAX, [&] { return select(abs(f2) > DBL_MAX, half, one); }, [&] { return f1 / sf; });
+    }, [&] { return half; });
+  });
 }
 
 // hfA_BlendUnion(f1, f2, out, c1, c2, a0, a1, a2, space): hfBlendUni's value; out = c1 mixed

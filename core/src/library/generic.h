@@ -42,7 +42,7 @@
 //                        `limit` (else the call stays native)
 // and the free functions below (for V = double; compile/lower_generic.h has the symbolic
 // ones): sq, sqrt, abs, exp, sin, cos, atan, pow, log, cube_root, constant_like, add_nz,
-// select, r_union, r_union_hypot, r_inter_alpha0, not_nan, is_nan, is_finite, floor, trunc,
+// select, pick, r_union, r_union_hypot, r_inter_alpha0, not_nan, is_nan, is_finite, floor, trunc,
 // odd_integer.
 // Comparisons give bool natively and a 0/1 register symbolically; `==` is exact.
 // add_nz is `a + b` where neither can be -0 (sums of squares, positive terms): the emitter
@@ -75,6 +75,11 @@ inline bool is_finite(double v) { return std::isfinite(v); }
 inline double trunc(double v) { return std::trunc(v); }
 inline double floor(double v) { return std::floor(v); }
 inline double select(bool cond, double t, double f) { return cond ? t : f; }
+// c.pick for code that has no context: then() where cond holds, else otherwise().
+template <class T, class E>
+double pick(bool cond, T&& then, E&& otherwise) {
+  return cond ? then() : otherwise();
+}
 // The R-union f1 + f2 + sqrt(f1^2 + f2^2) (Op::Union symbolically, which computes exactly so).
 inline double r_union(double a, double b) { return a + b + std::sqrt(a * a + b * b); }
 inline double r_inter(double a, double b) { return a + b - std::sqrt(a * a + b * b); }
