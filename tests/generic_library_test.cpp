@@ -10,8 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "hfx/color_transform.h"
 #include "hfx/compile.h"
 #include "hfx/library.h"
+#include "library/colour_spaces.h"
 #include "library/frep_table.h"
 #include "library/texture_table.h"
 #include "test_util.h"
@@ -167,6 +169,92 @@ TEST(GenericLibrary, NativeAndExpansionAgreeOnEdgeArguments) {
   EXPECT_GE(functions, 40);
   EXPECT_GT(errors, compared / 50);  // the error paths (NaN results, zero radii) were reached
   EXPECT_LT(errors, compared);
+}
+
+// A transform with a step of every kind but the LUT's (each negative style, a log with its
+// linear segment and its inverse, clamping and free ranges), in from_xyz.
+ColorTransform every_step_transform() {
+  using K = ColorStep::Kind;
+  using N = ColorStep::Negative;
+  ColorTransform t;
+  ColorStep m;
+  m.kind = K::Matrix;
+  const double mat[9] = {0.9, 0.1, 0, 0.05, 1, -0.05, 0, 0.2, 0.7};
+  for (int i = 0; i < 9; ++i) m.m[i] = mat[i];
+  m.offset[1] = 0.01;
+  t.from_xyz.push_back(m);
+  for (N n : {N::Clamp, N::Mirror, N::PassThru}) {
+    ColorStep e;
+    e.kind = K::Exponent, e.negative = n;
+    e.gamma[0] = 1.1, e.gamma[1] = 0.9, e.gamma[2] = 1.05;
+    t.from_xyz.push_back(e);
+  }
+  for (K k : {K::ExponentWithLinearInverse, K::ExponentWithLinear}) {
+    ColorStep e;
+    e.kind = k, e.negative = N::Mirror;
+    for (int c = 0; c < 3; ++c) e.gamma[c] = 2.2, e.offset[c] = 0.099;
+    t.from_xyz.push_back(e);
+  }
+  for (K k : {K::Log, K::AntiLog}) {
+    ColorStep l;
+    l.kind = k, l.base = 10, l.has_break = true;
+    for (int c = 0; c < 3; ++c)
+      l.log_side_slope[c] = 0.25, l.log_side_offset[c] = 0.6, l.lin_side_slope[c] = 5, l.lin_side_offset[c] = 0.05,
+      l.lin_side_break[c] = 0.01, l.linear_slope[c] = 3, l.linear_offset[c] = 0.4;
+    t.from_xyz.push_back(l);
+  }
+  for (bool clamp : {true, false}) {
+    ColorStep r;
+    r.kind = K::Range, r.has_lo = r.has_hi = clamp;
+    for (int c = 0; c < 3; ++c) r.scale[c] = 1.25, r.offset[c] = -0.1, r.lo[c] = 0, r.hi[c] = 1;
+    t.from_xyz.push_back(r);
+  }
+  t.to_xyz = t.from_xyz;  // the expansion reads both; this test the way back
+  return t;
+}
+
+// The COLOUR rows' expansion in a model's colour space is the generic definition over that
+// space: the tape's values equal the definition's native instantiation over the same
+// ColourSpace bit for bit (LabToRGB and OkLabToRGB, which take no cube root, the one word
+// whose two sides differ), through every kind of transform step.
+TEST(GenericLibrary, ColourExpansionsAreTheirDefinitionsOverTheTransform) {
+  auto t = std::make_shared<ColorTransform>(every_step_transform());
+  CompileOptions options;
+  options.color = t;
+  const Compiled c = compile_text(R"(my_model(x[3], a[1], s[6]) {
+  array v[3], p[3], q[3];
+  v[1] = x[1]; v[2] = x[2]; v[3] = x[3];
+  p = [0, 0, 0]; q = [0, 0, 0];
+  u = hfA_LabToRGB(v, p);
+  u = hfA_OkLabToRGB(v, q);
+  s[1] = p[1]; s[2] = p[2]; s[3] = p[3]; s[4] = q[1]; s[5] = q[2]; s[6] = q[3];
+  my_model = u;
+})", options);
+  ASSERT_TRUE(c.tape) << c.messages;
+  const int lab = lib::find("hfA_LabToRGB"), ok = lib::find("hfA_OkLabToRGB");
+  EXPECT_EQ(calls_of(*c.tape, lab) + calls_of(*c.tape, ok), 0) << disassemble(*c.tape);
+  const lib::gen::ColourSpace space = lib::gen::colour_space_of(*t);
+  ScalarEvaluator ev(c.tape);
+  std::mt19937 rng(19);
+  std::uniform_real_distribution<double> l(-5, 105), ab(-60, 60), okl(-0.1, 1.1), okab(-0.3, 0.3);
+  int compared = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const bool oklab = i % 2;
+    const double x[3] = {oklab ? okl(rng) : l(rng), oklab ? okab(rng) : ab(rng), oklab ? okab(rng) : ab(rng)};
+    double f = 0, s[6];
+    RuntimeError err;
+    if (!ev.eval(x, nullptr, &f, s, &err)) continue;  // a NaN colour: the texturing guard's error
+    const lib::gen::Rgb<double> in = {x[0], x[1], x[2]};
+    const lib::gen::Rgb<double> want_lab = lib::gen::from_lab(space, in), want_ok = lib::gen::from_oklab(space, in);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(s[k], want_lab[k]) << "LabToRGB " << x[0] << " " << x[1] << " " << x[2] << " [" << k << "]";
+      EXPECT_EQ(std::signbit(s[k]), std::signbit(want_lab[k]));
+      EXPECT_EQ(s[3 + k], want_ok[k]) << "OkLabToRGB " << x[0] << " " << x[1] << " " << x[2] << " [" << k << "]";
+      EXPECT_EQ(std::signbit(s[3 + k]), std::signbit(want_ok[k]));
+    }
+    ++compared;
+  }
+  EXPECT_GT(compared, 500);
 }
 
 }  // namespace
