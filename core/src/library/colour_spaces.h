@@ -130,20 +130,20 @@ V mirrored(V v, F f) {
 // ExponentWithLinear(g, a): ((v + a) / (1 + a))^g above the break a / (g - 1), a line through
 // 0 below it; encode is its exact inverse.
 struct LinearToe {
-  double g, a, brk, lin_brk, slope;
+  double g, a, brk, lin_brk, slope, one_a, inv_g;  // one_a = 1 + a, inv_g = 1 / g
 };
 inline LinearToe linear_toe(double g, double a) {
   const double brk = a / (g - 1), lin_brk = std::pow((brk + a) / (1 + a), g);
-  return {g, a, brk, lin_brk, brk / lin_brk};
+  return {g, a, brk, lin_brk, brk / lin_brk, 1 + a, 1 / g};
 }
 inline const LinearToe kSrgbToe = linear_toe(kSrgbGamma, kSrgbOffset);
 template <class V>
 V toe_decode(V v, const LinearToe& t) {
-  return pick(v < t.brk, [&] { return v / t.slope; }, [&] { return pow((v + t.a) / (1 + t.a), t.g); });
+  return pick(v < t.brk, [&] { return v / t.slope; }, [&] { return pow((v + t.a) / t.one_a, t.g); });
 }
 template <class V>
 V toe_encode(V l, const LinearToe& t) {
-  return pick(l < t.lin_brk, [&] { return l * t.slope; }, [&] { return (1 + t.a) * pow(l, 1 / t.g) - t.a; });
+  return pick(l < t.lin_brk, [&] { return l * t.slope; }, [&] { return t.one_a * pow(l, t.inv_g) - t.a; });
 }
 
 using ColorKind = ColorStep::Kind;
