@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <string_view>
+#include <type_traits>
 
 namespace hfx {
 
@@ -109,14 +110,58 @@ inline constexpr int kOpCount = sizeof(kOpInfo) / sizeof(kOpInfo[0]);
 
 constexpr const OpInfo& op_info(Op op) { return kOpInfo[static_cast<int>(op)]; }
 
-// `case Op::X:` for every op of kind Value: the switches that treat all arithmetic ops alike
-// take a new one without an edit (its kernel's switch in ir/op_kernels.h names it), and
-// -Wswitch names the switches that treat some of them otherwise.
-#define HFX_OP_CASE_OF_KIND_Value(e) case Op::e:
-#define HFX_OP_CASE_OF_KIND_Check(e)
-#define HFX_OP_CASE_OF_KIND_Special(e)
-#define HFX_OP_VALUE_CASE(e, n, ar, fl, kind) HFX_OP_CASE_OF_KIND_##kind(e)
-#define HFX_VALUE_OP_CASES HFX_OPCODES(HFX_OP_VALUE_CASE)
+// Generated case lists: `case Op::X:` for every op of one kind (and arity) of the table, so
+// that a switch treating a group alike takes a new op of the group without an edit, and a
+// switch that lists the ops of one group by name and the other groups by these lists is
+// exhaustive without `default:` (-Wswitch names the op it lacks). The switches split along
+// kinds: one function per kind (or arity), each listing its own ops.
+#define HFX_VALUE_OP_CASES HFX_OPCODES(HFX_OP_CASE_IF_VALUE)           // kind Value
+#define HFX_UNARY_VALUE_OP_CASES HFX_OPCODES(HFX_OP_CASE_IF_UNARY)     // kind Value, arity 1
+#define HFX_BINARY_VALUE_OP_CASES HFX_OPCODES(HFX_OP_CASE_IF_BINARY)   // kind Value, arity 2
+#define HFX_TERNARY_VALUE_OP_CASES HFX_OPCODES(HFX_OP_CASE_IF_TERNARY) // kind Value, arity 3
+#define HFX_CHECK_OP_CASES HFX_OPCODES(HFX_OP_CASE_IF_CHECK)           // kind Check
+#define HFX_SPECIAL_OP_CASES HFX_OPCODES(HFX_OP_CASE_IF_SPECIAL)       // kind Special
+// Membership: HFX_OP_IN_<group>_<kind>[_<arity>] defined as HFX_PP_YES.
+#define HFX_OP_IN_VALUE_Value HFX_PP_YES
+#define HFX_OP_IN_UNARY_Value_1 HFX_PP_YES
+#define HFX_OP_IN_BINARY_Value_2 HFX_PP_YES
+#define HFX_OP_IN_TERNARY_Value_3 HFX_PP_YES
+#define HFX_OP_IN_CHECK_Check HFX_PP_YES
+#define HFX_OP_IN_SPECIAL_Special HFX_PP_YES
+#define HFX_OP_CASE_IF_VALUE(e, n, ar, fl, kind) HFX_OP_CASE_IF(HFX_OP_IN_VALUE_##kind, e)
+#define HFX_OP_CASE_IF_UNARY(e, n, ar, fl, kind) HFX_OP_CASE_IF(HFX_OP_IN_UNARY_##kind##_##ar, e)
+#define HFX_OP_CASE_IF_BINARY(e, n, ar, fl, kind) HFX_OP_CASE_IF(HFX_OP_IN_BINARY_##kind##_##ar, e)
+#define HFX_OP_CASE_IF_TERNARY(e, n, ar, fl, kind) HFX_OP_CASE_IF(HFX_OP_IN_TERNARY_##kind##_##ar, e)
+#define HFX_OP_CASE_IF_CHECK(e, n, ar, fl, kind) HFX_OP_CASE_IF(HFX_OP_IN_CHECK_##kind, e)
+#define HFX_OP_CASE_IF_SPECIAL(e, n, ar, fl, kind) HFX_OP_CASE_IF(HFX_OP_IN_SPECIAL_##kind, e)
+// `case Op::e:` where `member` expands to HFX_PP_YES, nothing where it is not a macro.
+#define HFX_OP_CASE_IF(member, e) HFX_PP_CAT(HFX_OP_CASE_, HFX_PP_TEST(member))(e)
+#define HFX_OP_CASE_1(e) case Op::e:
+#define HFX_OP_CASE_0(e)
+#define HFX_PP_YES ~, 1
+#define HFX_PP_TEST(...) HFX_PP_SECOND(__VA_ARGS__, 0, ~)
+#define HFX_PP_SECOND(a, b, ...) b
+#define HFX_PP_CAT(a, b) HFX_PP_CAT_(a, b)
+#define HFX_PP_CAT_(a, b) a##b
+
+// f(std::integral_constant<Op, op>{}): a run-time op handed to a template, where the ops a
+// rule covers are chosen by the table's flags (`if constexpr`) rather than listed by hand,
+// and an op whose flags ask for a form that is missing fails a static_assert that names it.
+template <class F>
+__attribute__((always_inline)) constexpr decltype(auto) with_static_op(Op op, F&& f) {
+  switch (op) {
+#define HFX_OP_STATIC_CASE(e, n, ar, fl, kind) \
+  case Op::e: return f(std::integral_constant<Op, Op::e>{});
+    HFX_OPCODES(HFX_OP_STATIC_CASE)
+#undef HFX_OP_STATIC_CASE
+  }
+  __builtin_unreachable();
+}
+
+// false, depending on O: the condition of the static_assert that ends an `if constexpr`
+// chain of with_static_op's rules (the compiler then prints the op, kMissingForm<Op::X>).
+template <Op O>
+inline constexpr bool kMissingForm = false;
 
 // Assert and its fused forms (the emitter turns `assert(le(abs(v), inf) and ...)` into one
 // AssertNotNaN / AssertFinite per value: no stores, and the checks of library expansions are

@@ -11,6 +11,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <type_traits>
 
 #include "batch_lanes.h"
@@ -72,172 +73,234 @@ __attribute__((always_inline)) inline P dependent_on(P p) {
 // values that no one reads (FP exceptions are masked) and stay out of masks and errors.
 constexpr int kPad = 16;
 
+// One batch's run of the tape: what the ops' loops share. A local of run(), handed to the
+// per-kind functions below, which are inlined (the compiler keeps its fields in registers).
+template <class T>
+struct LaneRun {
+  static constexpr int kLanes = BatchLanes<T>::kLanes;
+  const Tape& t;
+  BatchLanes<T>& s;
+  T* R;
+  int32_t* err;
+  const char** msg;
+  uint8_t* mask;
+  int n, nv, nconst;
+  int depth;  // loops being executed: s.loop_pc[0..depth)
+};
+
+// One instruction and its operands' lanes (a register's lanes, or R where there is none).
+template <class T>
+struct LaneOperands {
+  const Instr& in;
+  int pc;
+  T* d;
+  const T *a, *b, *c;
+};
+
+// Domain checks: one vectorised pass asks whether any lane is bad at all (the common answer
+// is no); only then the branchy pass records errors lane by lane.
+template <class T, class Bad>
+__attribute__((always_inline)) inline void fail_where(LaneRun<T>& r, const Instr& in, int pc, const char* message,
+                                                      Bad&& bad) {
+  const int n = r.n, nv = r.nv;
+  int any = 0;  // an int, not a bool: gcc vectorises this reduction only then
+  for (int i = 0; i < nv; ++i) any |= bad(i) ? 1 : 0;
+  if (!any) return;
+  const T* g = in.guard >= 0 ? r.R + in.guard * r.kLanes : nullptr;
+  for (int i = 0; i < n; ++i)
+    if (r.err[i] == kBatchOk && r.mask[i] && (!g || g[i] != 0) && in.guard != kGuardNever && bad(i))
+      r.err[i] = pc, r.msg[i] = message;
+}
+
+// Kind Value: an arithmetic op over the lanes, its kernel (ir/op_kernels.h) after its domain
+// check, except where the lane loops have a form of their own: the float vector math of
+// vec_math.h (branch-free, taking the constant registers' broadcast lanes as any other; the
+// double lanes call libm, the reference), and the ops run point by point through the scalar
+// kernels (run_scalar_op_lanes).
+template <Op O, class T>
+__attribute__((always_inline)) inline void value_lanes(LaneRun<T>& r, const LaneOperands<T>& o) {
+  constexpr bool kVecMath = std::is_same_v<T, float>;
+  const Tape& t = r.t;
+  const Instr& in = o.in;
+  const int pc = o.pc, n = r.n, nv = r.nv, nconst = r.nconst;
+  T* d = o.d;
+  const T *a = o.a, *b = o.b, *c = o.c;
+  // The vector-math calls take float lanes: their operands made dependent on O, so that
+  // clang checks them only where their branch is kept (T = float), as it checks a template's.
+  const auto* fa = dependent_on<O>(a);
+  const auto* fb = dependent_on<O>(b);
+  auto* fd = dependent_on<O>(d);
+  if constexpr (O == Op::Mov) {
+    if (r.depth > 0) {  // in a loop: only the lanes still in it
+      for (int i = 0; i < n; ++i) d[i] = r.mask[i] ? a[i] : d[i];
+      return;
+    }
+  }
+  if constexpr (kVecMath && O == Op::Exp) {
+    HFX_VEC_LANES(vm::exp_f)
+  } else if constexpr (kVecMath && O == Op::Atan) {
+    HFX_VEC_LANES(vm::atan_f)
+  } else if constexpr (kVecMath && O == Op::Sinh) {
+    HFX_VEC_LANES(vm::sinh_f)
+  } else if constexpr (kVecMath && O == Op::Cosh) {
+    HFX_VEC_LANES(vm::cosh_f)
+  } else if constexpr (kVecMath && O == Op::Tanh) {
+    HFX_VEC_LANES(vm::tanh_f)
+  } else if constexpr (kVecMath && (O == Op::Sin || O == Op::Cos)) {
+    if (!vm::sincos_lanes(fa, fd, n, nv, O == Op::Cos)) HFX_LANES((kernels::value<O, T>(va, vb, vc)))  // |x| > 2^20: libm
+  } else if constexpr (kVecMath && O == Op::PowRaw) {
+    vm::pow_lanes(fa, fb, fd, n, nv, [](float x, float y) { return std::pow(x, y); });
+  } else if constexpr (kVecMath && O == Op::Atan2) {
+    vm::atan2_lanes(fa, fb, fd, n, nv, [](float y, float x) { return std::atan2(y, x); });
+  } else if constexpr (kVecMath && (O == Op::Log || O == Op::Logd)) {
+    // kernels::apply's rule: an error and 0 for a <= 0; NaN and +Inf through libm
+    fail_where(r, in, pc, kernels::domain_error<O, T>(0, 0), [&](int i) { return kernels::domain_error<O, T>(a[i], b[i]) != nullptr; });
+    if constexpr (O == Op::Log)
+      vm::log_lanes(fa, fd, n, nv, false, [](float x) { return x <= 0 ? 0.0f : float(std::log(double(x))); });
+    else
+      vm::log_lanes(fa, fd, n, nv, true, [](float x) { return x <= 0 ? 0.0f : float(std::log10(double(x))); });
+  } else if constexpr (kVecMath && O == Op::Pow) {
+    if (!vm::hyperfun_pow_lanes(fa, fb, fd, n, nv, kEps)) run_scalar_op_lanes(t, in, pc, n, r.s);
+  } else if constexpr (O == Op::Log || O == Op::Logd || O == Op::Pow || O == Op::Tan || O == Op::Asin ||
+                       O == Op::Acos || O == Op::Mod) {
+    run_scalar_op_lanes(t, in, pc, n, r.s);
+  } else {
+    if constexpr ((op_info(O).flags & kOpErr) != 0)  // the message of a failing operand
+      fail_where(r, in, pc, kernels::domain_error<O, T>(-1, 0), [&](int i) { return kernels::domain_error<O, T>(a[i], b[i]) != nullptr; });
+    HFX_LANES((kernels::value<O, T>(va, vb, vc)))
+  }
+}
+
+// Kind Check: an assertion over the lanes, its message strings[b].
+template <class T>
+__attribute__((always_inline)) inline void check_lanes(LaneRun<T>& r, const LaneOperands<T>& o) {
+  const T* a = o.a;
+  const char* message = r.t.strings[o.in.b].c_str();
+  const T dbl_max = static_cast<T>(std::numeric_limits<double>::max());  // inf in float
+  switch (o.in.op) {
+    case Op::Assert: fail_where(r, o.in, o.pc, message, [&](int i) { return a[i] == 0; }); break;
+    case Op::AssertNotNaN: fail_where(r, o.in, o.pc, message, [&](int i) { return a[i] != a[i]; }); break;
+    case Op::AssertFinite:  // in float the bound is T(DBL_MAX) = inf, as an unfused check's
+      fail_where(r, o.in, o.pc, message, [&](int i) { return !(std::fabs(a[i]) <= dbl_max); });
+      break;
+    HFX_VALUE_OP_CASES HFX_SPECIAL_OP_CASES break;  // (not checks)
+  }
+}
+
+// Load: dst = r[extra[b + round(a) - 1]] per lane; an index out of range is an error and
+// takes element 1.
+template <class T>
+__attribute__((always_inline)) inline void load_lanes(LaneRun<T>& r, const LaneOperands<T>& o) {
+  constexpr int kLanes = LaneRun<T>::kLanes;
+  const Instr& in = o.in;
+  const T* g = in.guard >= 0 ? r.R + in.guard * kLanes : nullptr;
+  for (int i = 0; i < r.n; ++i) {
+    double k = kernels::round_half_up(o.a[i]);
+    if (!(k >= 1 && k <= in.c)) {
+      if (r.err[i] == kBatchOk && r.mask[i] && (!g || g[i] != 0) && in.guard != kGuardNever)
+        r.err[i] = o.pc, r.msg[i] = "array index out of range";
+      k = 1;
+    }
+    o.d[i] = r.R[r.t.extra[in.b + static_cast<int>(k) - 1] * kLanes + i];
+  }
+}
+
+// JumpIfNot at the head of a loop: the lanes whose condition a holds stay in it; the pc to
+// go on from (the loop's exit once no lane is left).
+template <class T>
+__attribute__((always_inline)) inline int jump_if_not_lanes(LaneRun<T>& r, const LaneOperands<T>& o) {
+  constexpr int kLanes = LaneRun<T>::kLanes;
+  const int n = r.n, pc = o.pc;
+  uint8_t* mask = r.mask;
+  if (r.depth == 0 || r.s.loop_pc[r.depth - 1] != pc) {
+    r.s.loop_pc[r.depth] = pc;
+    uint8_t* saved = r.s.loop_saved + r.depth * kLanes;
+    for (int i = 0; i < n; ++i) saved[i] = mask[i];
+    ++r.depth;
+  }
+  bool any = false;
+  for (int i = 0; i < n; ++i) {
+    mask[i] = mask[i] && o.a[i] != 0 && r.err[i] == kBatchOk;
+    any |= mask[i];
+  }
+  if (any) return pc;
+  --r.depth;
+  const uint8_t* saved = r.s.loop_saved + r.depth * kLanes;
+  for (int i = 0; i < n; ++i) mask[i] = saved[i];
+  return o.in.b - 1;
+}
+
+// Kind Special: Call, Load and the loops' ops. Returns the pc to go on from (+1).
+template <class T>
+__attribute__((always_inline)) inline int special_lanes(LaneRun<T>& r, const LaneOperands<T>& o) {
+  switch (o.in.op) {
+    case Op::Load: load_lanes(r, o); break;
+    case Op::Call: run_call_lanes(r.t, o.in, o.pc, r.n, r.s); break;
+    case Op::JumpIfNot: return jump_if_not_lanes(r, o);
+    case Op::Jump: return o.in.b - 1;
+    case Op::LoopCheck: {
+      uint64_t* trips = r.s.trips;
+      for (int i = 0; i < r.n; ++i) {
+        if (!r.mask[i]) continue;
+        if (++trips[i] > r.t.loop_limit && r.err[i] == kBatchOk) r.err[i] = o.pc, r.msg[i] = kernels::kLoopLimitMessage;
+      }
+      break;
+    }
+    HFX_VALUE_OP_CASES HFX_CHECK_OP_CASES break;  // (not special)
+  }
+  return o.pc;
+}
+
+// The whole tape as machine code (batch_jit.h), where s.jit holds it: true if it ran the
+// batch; false if it handed it back (a sin/cos argument beyond 2^20, ...) with x and s in
+// their registers for the lane loops.
+template <class T>
+bool run_compiled(const Tape& t, int n, int nv, BatchLanes<T>& s) {
+  constexpr int kLanes = BatchLanes<T>::kLanes;
+  int32_t* err = s.err;
+  const int outcome = s.jit(s.regs, err, n, reinterpret_cast<const void* const*>(s.in));
+  if (!(outcome & 2)) {
+    if (outcome & 1)
+      for (int i = 0; i < n; ++i)
+        if (err[i] != kBatchOk) s.msg[i] = check_message(t, err[i]);
+    finish(t, n, s, (outcome & 5) == 0);  // neither an error nor a NaN output: copy
+    return true;
+  }
+  for (int i = 0; i < nv; ++i) err[i] = kBatchOk;
+  if (s.in) {  // the lane loops read x and s from the registers
+    for (int i = 0; i < t.x_dim; ++i) std::copy_n(s.in[i], n, s.regs + t.x_regs[i] * kLanes);
+    for (int i = 0; i < t.s_dim; ++i) std::copy_n(s.in[t.x_dim + i], n, s.regs + t.s_in_regs[i] * kLanes);
+  }
+  return false;
+}
+
 template <class T>
 void run(const Tape& t, int n, BatchLanes<T>& s) {
   constexpr int kLanes = BatchLanes<T>::kLanes;
-  constexpr bool kVecMath = std::is_same_v<T, float>;
   static_assert(kLanes % kPad == 0);
   static_assert(kLanes <= vm::Patches::kMax);
   const int nv = (n + kPad - 1) & ~(kPad - 1);
   T* R = static_cast<T*>(__builtin_assume_aligned(s.regs, 64));
-  int32_t* err = s.err;
-  const char** msg = s.msg;
-  uint8_t* mask = s.mask;
-  for (int i = 0; i < nv; ++i) err[i] = kBatchOk;
-  if (s.jit) {  // the whole tape as machine code (batch_jit.h)
-    const int outcome = s.jit(R, err, n, reinterpret_cast<const void* const*>(s.in));
-    if (!(outcome & 2)) {
-      if (outcome & 1)
-        for (int i = 0; i < n; ++i)
-          if (err[i] != kBatchOk) msg[i] = check_message(t, err[i]);
-      finish(t, n, s, (outcome & 5) == 0);  // neither an error nor a NaN output: copy
-      return;
-    }
-    for (int i = 0; i < nv; ++i) err[i] = kBatchOk;  // 2: a sin/cos argument beyond 2^20, ...
-    if (s.in) {  // the lane loops read x and s from the registers
-      for (int i = 0; i < t.x_dim; ++i) std::copy_n(s.in[i], n, R + t.x_regs[i] * kLanes);
-      for (int i = 0; i < t.s_dim; ++i) std::copy_n(s.in[t.x_dim + i], n, R + t.s_in_regs[i] * kLanes);
-    }
-  }
-  for (int i = 0; i < nv; ++i) mask[i] = i < n;
+  for (int i = 0; i < nv; ++i) s.err[i] = kBatchOk;
+  if (s.jit && run_compiled(t, n, nv, s)) return;
+  for (int i = 0; i < nv; ++i) s.mask[i] = i < n;
   if (t.has_jumps)
     for (int i = 0; i < n; ++i) s.trips[i] = 0;
-  const T dbl_max = static_cast<T>(std::numeric_limits<double>::max());  // inf in float
-  const int nconst = static_cast<int>(t.constants().size());
-  int depth = 0;  // loops being executed: s.loop_pc[0..depth)
-
-  // Domain checks: one vectorised pass asks whether any lane is bad at all (the common
-  // answer is no); only then the branchy pass records errors lane by lane.
-  auto fail_where = [&](const Instr& in, int pc, const char* message, auto&& bad) {
-    int any = 0;  // an int, not a bool: gcc vectorises this reduction only then
-    for (int i = 0; i < nv; ++i) any |= bad(i) ? 1 : 0;
-    if (!any) return;
-    const T* g = in.guard >= 0 ? R + in.guard * kLanes : nullptr;
-    for (int i = 0; i < n; ++i)
-      if (err[i] == kBatchOk && mask[i] && (!g || g[i] != 0) && in.guard != kGuardNever && bad(i))
-        err[i] = pc, msg[i] = message;
-  };
-
-  const int size = static_cast<int>(t.code.size());
-  for (int pc = 0; pc < size; ++pc) {
-    const Instr& in = t.code[pc];
-    T* d = in.dst >= 0 ? R + in.dst * kLanes : nullptr;
-    const T* a = in.a >= 0 ? R + in.a * kLanes : R;
-    const T* b = in.b >= 0 ? R + in.b * kLanes : R;
-    const T* c = in.c >= 0 ? R + in.c * kLanes : R;
-    // An arithmetic op over the lanes: its kernel (ir/op_kernels.h) after its domain check,
-    // except where the lane loops have a form of their own: the float vector math of
-    // vec_math.h (branch-free, taking the constant registers' broadcast lanes as any other;
-    // the double lanes call libm, the reference), and the ops run point by point through the
-    // scalar kernels (run_scalar_op_lanes).
-    auto value_lanes = [&](auto op) __attribute__((always_inline)) {
-      constexpr Op O = decltype(op)::value;
-      // The vector-math calls take float lanes: their operands made dependent on O, so that
-      // clang checks them only where their branch is kept (T = float), as it checks a template's.
-      const auto* fa = dependent_on<O>(a);
-      const auto* fb = dependent_on<O>(b);
-      auto* fd = dependent_on<O>(d);
-      if constexpr (O == Op::Mov) {
-        if (depth > 0) {  // in a loop: only the lanes still in it
-          for (int i = 0; i < n; ++i) d[i] = mask[i] ? a[i] : d[i];
-          return;
-        }
-      }
-      if constexpr (kVecMath && O == Op::Exp) {
-        HFX_VEC_LANES(vm::exp_f)
-      } else if constexpr (kVecMath && O == Op::Atan) {
-        HFX_VEC_LANES(vm::atan_f)
-      } else if constexpr (kVecMath && O == Op::Sinh) {
-        HFX_VEC_LANES(vm::sinh_f)
-      } else if constexpr (kVecMath && O == Op::Cosh) {
-        HFX_VEC_LANES(vm::cosh_f)
-      } else if constexpr (kVecMath && O == Op::Tanh) {
-        HFX_VEC_LANES(vm::tanh_f)
-      } else if constexpr (kVecMath && (O == Op::Sin || O == Op::Cos)) {
-        if (!vm::sincos_lanes(fa, fd, n, nv, O == Op::Cos)) HFX_LANES((kernels::value<O, T>(va, vb, vc)))  // |x| > 2^20: libm
-      } else if constexpr (kVecMath && O == Op::PowRaw) {
-        vm::pow_lanes(fa, fb, fd, n, nv, [](float x, float y) { return std::pow(x, y); });
-      } else if constexpr (kVecMath && O == Op::Atan2) {
-        vm::atan2_lanes(fa, fb, fd, n, nv, [](float y, float x) { return std::atan2(y, x); });
-      } else if constexpr (kVecMath && (O == Op::Log || O == Op::Logd)) {
-        // kernels::apply's rule: an error and 0 for a <= 0; NaN and +Inf through libm
-        fail_where(in, pc, kernels::domain_error<O, T>(0, 0), [&](int i) { return kernels::domain_error<O, T>(a[i], b[i]) != nullptr; });
-        if constexpr (O == Op::Log)
-          vm::log_lanes(fa, fd, n, nv, false, [](float x) { return x <= 0 ? 0.0f : float(std::log(double(x))); });
-        else
-          vm::log_lanes(fa, fd, n, nv, true, [](float x) { return x <= 0 ? 0.0f : float(std::log10(double(x))); });
-      } else if constexpr (kVecMath && O == Op::Pow) {
-        if (!vm::hyperfun_pow_lanes(fa, fb, fd, n, nv, kEps)) run_scalar_op_lanes(t, in, pc, n, s);
-      } else if constexpr (O == Op::Log || O == Op::Logd || O == Op::Pow || O == Op::Tan || O == Op::Asin ||
-                           O == Op::Acos || O == Op::Mod) {
-        run_scalar_op_lanes(t, in, pc, n, s);
-      } else {
-        if constexpr ((op_info(O).flags & kOpErr) != 0)  // the message of a failing operand
-          fail_where(in, pc, kernels::domain_error<O, T>(-1, 0), [&](int i) { return kernels::domain_error<O, T>(a[i], b[i]) != nullptr; });
-        HFX_LANES((kernels::value<O, T>(va, vb, vc)))
-      }
-    };
-#define HFX_VALUE_LANES_Value(e)                      \
-  case Op::e:                                         \
-    value_lanes(std::integral_constant<Op, Op::e>{}); \
-    break;
+  LaneRun<T> r{t, s, R, s.err, s.msg, s.mask, n, nv, static_cast<int>(t.constants().size()), 0};
+#define HFX_VALUE_LANES_Value(e) \
+  case Op::e: value_lanes<Op::e>(r, o); break;
 #define HFX_VALUE_LANES_Check(e)
 #define HFX_VALUE_LANES_Special(e)
 #define HFX_VALUE_LANES(e, n, ar, fl, kind) HFX_VALUE_LANES_##kind(e)
+  const int size = static_cast<int>(t.code.size());
+  for (int pc = 0; pc < size; ++pc) {
+    const Instr& in = t.code[pc];
+    const LaneOperands<T> o{in, pc, in.dst >= 0 ? R + in.dst * kLanes : nullptr, in.a >= 0 ? R + in.a * kLanes : R,
+                            in.b >= 0 ? R + in.b * kLanes : R, in.c >= 0 ? R + in.c * kLanes : R};
     switch (in.op) {
       HFX_OPCODES(HFX_VALUE_LANES)
-      case Op::Assert:
-        fail_where(in, pc, t.strings[in.b].c_str(), [&](int i) { return a[i] == 0; });
-        break;
-      case Op::AssertNotNaN:
-        fail_where(in, pc, t.strings[in.b].c_str(), [&](int i) { return a[i] != a[i]; });
-        break;
-      case Op::AssertFinite:  // in float the bound is T(DBL_MAX) = inf, as an unfused check's
-        fail_where(in, pc, t.strings[in.b].c_str(), [&](int i) { return !(std::fabs(a[i]) <= dbl_max); });
-        break;
-      case Op::Load: {
-        const T* g = in.guard >= 0 ? R + in.guard * kLanes : nullptr;
-        for (int i = 0; i < n; ++i) {
-          double k = kernels::round_half_up(a[i]);
-          if (!(k >= 1 && k <= in.c)) {
-            if (err[i] == kBatchOk && mask[i] && (!g || g[i] != 0) && in.guard != kGuardNever)
-              err[i] = pc, msg[i] = "array index out of range";
-            k = 1;
-          }
-          d[i] = R[t.extra[in.b + static_cast<int>(k) - 1] * kLanes + i];
-        }
-        break;
-      }
-      case Op::Call: run_call_lanes(t, in, pc, n, s); break;
-      case Op::JumpIfNot: {
-        if (depth == 0 || s.loop_pc[depth - 1] != pc) {
-          s.loop_pc[depth] = pc;
-          uint8_t* saved = s.loop_saved + depth * kLanes;
-          for (int i = 0; i < n; ++i) saved[i] = mask[i];
-          ++depth;
-        }
-        bool any = false;
-        for (int i = 0; i < n; ++i) {
-          mask[i] = mask[i] && a[i] != 0 && err[i] == kBatchOk;
-          any |= mask[i];
-        }
-        if (!any) {
-          --depth;
-          const uint8_t* saved = s.loop_saved + depth * kLanes;
-          for (int i = 0; i < n; ++i) mask[i] = saved[i];
-          pc = in.b - 1;
-        }
-        break;
-      }
-      case Op::Jump: pc = in.b - 1; break;
-      case Op::LoopCheck: {
-        uint64_t* trips = s.trips;
-        for (int i = 0; i < n; ++i) {
-          if (!mask[i]) continue;
-          if (++trips[i] > t.loop_limit && err[i] == kBatchOk) err[i] = pc, msg[i] = kernels::kLoopLimitMessage;
-        }
-        break;
-      }
+      HFX_CHECK_OP_CASES check_lanes(r, o); break;
+      HFX_SPECIAL_OP_CASES pc = special_lanes(r, o); break;
     }
   }
   finish(t, n, s);
