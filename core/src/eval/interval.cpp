@@ -98,20 +98,19 @@ Interval r_function(Op op, Interval a, Interval b) {
 // returns its choice; -1: an op of the general path.
 // (Inlined, as general_op: a call per instruction costs a fifth of the evaluation.)
 __attribute__((always_inline)) inline int fast_op(const Instr& in, Interval* R, uint8_t* N) {
-  switch (in.op) {
-    case Op::Add: {
+  return with_static_op(in.op, [&](auto op) __attribute__((always_inline)) -> int {
+    constexpr Op O = decltype(op)::value;
+    if constexpr (O == Op::Add) {
       const Interval a = R[in.a], b = R[in.b];
       R[in.dst] = finite_or_whole({a.lo + b.lo, a.hi + b.hi});
       N[in.dst] = N[in.a] | N[in.b] | add_nan(a, b);
       return 0;
-    }
-    case Op::Sub: {
+    } else if constexpr (O == Op::Sub) {
       const Interval a = R[in.a], b = R[in.b];
       R[in.dst] = finite_or_whole({a.lo - b.hi, a.hi - b.lo});
       N[in.dst] = N[in.a] | N[in.b] | sub_nan(a, b);
       return 0;
-    }
-    case Op::Mul: {
+    } else if constexpr (O == Op::Mul) {
       const Interval a = R[in.a], b = R[in.b];
       if (in.a == in.b) {
         R[in.dst] = finite_or_whole(square(a));
@@ -121,22 +120,20 @@ __attribute__((always_inline)) inline int fast_op(const Instr& in, Interval* R, 
         N[in.dst] = N[in.a] | N[in.b] | mul_nan(a, b);
       }
       return 0;
-    }
-    case Op::Square:
+    } else if constexpr (O == Op::Square) {
       R[in.dst] = finite_or_whole(square(R[in.a]));
       N[in.dst] = N[in.a];
       return 0;
-    case Op::Neg:
+    } else if constexpr (O == Op::Neg) {
       R[in.dst] = {-R[in.a].hi, -R[in.a].lo};
       N[in.dst] = N[in.a];
       return 0;
-    case Op::SqrtRaw: {
+    } else if constexpr (O == Op::SqrtRaw) {
       Interval a = R[in.a];
       R[in.dst] = {std::sqrt(std::max(a.lo, 0.0)), std::sqrt(std::max(a.hi, 0.0))};
       N[in.dst] = N[in.a] | (a.lo < 0);  // sqrt of a negative value is NaN
       return 0;
-    }
-    case Op::Max: {
+    } else if constexpr (O == Op::Max) {
       // a > b ? a : b: b where either is NaN, and b on a tie (max(+0, -0) is -0).
       Interval a = R[in.a], b = R[in.b];
       const uint8_t na = N[in.a], nb = N[in.b];
@@ -144,8 +141,7 @@ __attribute__((always_inline)) inline int fast_op(const Instr& in, Interval* R, 
       R[in.dst] = {na ? b.lo : std::max(a.lo, b.lo), std::max(a.hi, b.hi)};
       N[in.dst] = nb;
       return choice;
-    }
-    case Op::Min: {
+    } else if constexpr (O == Op::Min) {
       // a < b ? a : b: as max.
       Interval a = R[in.a], b = R[in.b];
       const uint8_t na = N[in.a], nb = N[in.b];
@@ -153,19 +149,10 @@ __attribute__((always_inline)) inline int fast_op(const Instr& in, Interval* R, 
       R[in.dst] = {std::min(a.lo, b.lo), na ? b.hi : std::min(a.hi, b.hi)};
       N[in.dst] = nb;
       return choice;
-    }
-    case Op::Mov: case Op::Abs: case Op::Sqrt: case Op::Exp: case Op::Log: case Op::Logd:
-    case Op::Sin: case Op::Cos: case Op::Tan: case Op::Asin: case Op::Acos: case Op::Atan:
-    case Op::Sinh: case Op::Cosh: case Op::Tanh: case Op::Sign: case Op::Ceil: case Op::Floor:
-    case Op::Int: case Op::Frac: case Op::Truth: case Op::Not: case Op::Div: case Op::Pow:
-    case Op::DivRaw: case Op::PowRaw: case Op::Atan2: case Op::Mod: case Op::Union:
-    case Op::Inter: case Op::Diff: case Op::UnionHypot: case Op::Lt: case Op::Gt: case Op::Le:
-    case Op::Ge: case Op::Eq: case Op::Ne: case Op::And: case Op::Or: case Op::Select:
-    case Op::Assert: case Op::AssertNotNaN: case Op::AssertFinite: case Op::Call: case Op::Load:
-    case Op::LoopCheck: case Op::JumpIfNot: case Op::Jump:
+    } else {
       return -1;  // the general path
-  }
-  return -1;
+    }
+  });
 }
 
 // The range of an op of the general path, whether it may be NaN (by default: where an
@@ -257,6 +244,11 @@ inline void eq_ne_range(Op op, Interval a, Interval b, OpRange& r) {
   r.out = op == Op::Eq ? eq : Interval{1 - eq.hi, 1 - eq.lo};
   r.nan = false;
 }
+// A comparison's range where an operand may be NaN: it gives 0 there.
+inline void compare_nan(OpRange& r) {
+  if (r.nan) r.out = hull(r.out, point(0));
+  r.nan = false;
+}
 inline void load_range(const Tape& t, const Instr& in, const Interval* R, const uint8_t* N, Interval a, bool na, OpRange& r) {
   // An index out of range (or NaN) is an error, and element 1 where it is masked.
   Interval k = monotone(a, kernels::round_half_up);
@@ -272,36 +264,31 @@ inline void load_range(const Tape& t, const Instr& in, const Interval* R, const 
   if (r.fail) r.out = hull(r.out, R[t.extra[in.b]]), r.nan = r.nan || N[t.extra[in.b]];
 }
 
-// The general path's rule of each op, before the masking, rounding and guard rules that
-// IntervalEvaluator::eval applies to all of them.
-__attribute__((always_inline)) inline OpRange general_op(const Tape& t, const Instr& in, Interval* R, uint8_t* N, Interval a, Interval b, Interval c, bool na,
-                          bool nb, bool nc) {
-  OpRange r;
-  r.nan = na || nb;
+// The general path's rules of the ops of each kind (and arity), before the masking,
+// rounding and guard rules that IntervalEvaluator::eval applies to all of them. Each lists
+// its own ops and the other groups by opcodes.h's generated case lists.
+__attribute__((always_inline)) inline void unary_range(Op op, Interval a, bool na, OpRange& r) {
   Interval& out = r.out;
   bool& nan = r.nan;
-  bool& fail = r.fail;
-  uint8_t& choice = r.choice;
-  switch (in.op) {
+  switch (op) {
     case Op::Mov: out = a; break;
     case Op::Neg: out = {-a.hi, -a.lo}; break;
     case Op::Abs: out = abs(a); break;
     case Op::Sqrt:
-      fail = a.lo < 0;
-      [[fallthrough]];
-    case Op::SqrtRaw: {
-      Interval m = in.op == Op::Sqrt ? abs(a) : Interval{std::max(a.lo, 0.0), std::max(a.hi, 0.0)};
-      out = monotone(m, [](double v) { return std::sqrt(v); });
-      if (in.op == Op::SqrtRaw) nan = na || a.lo < 0;
+      r.fail = a.lo < 0;
+      out = monotone(abs(a), [](double v) { return std::sqrt(v); });
       break;
-    }
+    case Op::SqrtRaw:
+      out = monotone(Interval{std::max(a.lo, 0.0), std::max(a.hi, 0.0)}, [](double v) { return std::sqrt(v); });
+      nan = na || a.lo < 0;
+      break;
     case Op::Square: out = square(a); break;
     case Op::Exp: out = monotone(a, [](double v) { return std::exp(v); }); break;
-    case Op::Log: case Op::Logd: log_range(in.op, a, r); break;
+    case Op::Log: case Op::Logd: log_range(op, a, r); break;
     case Op::Sin: out = sin_range(a), nan = na || may_be_inf(a); break;  // sin(inf) is NaN
     case Op::Cos: out = cos_range(a), nan = na || may_be_inf(a); break;
     case Op::Tan: tan_range(a, na, r); break;
-    case Op::Asin: case Op::Acos: asin_acos_range(in.op, a, r); break;
+    case Op::Asin: case Op::Acos: asin_acos_range(op, a, r); break;
     case Op::Atan: out = monotone(a, [](double v) { return std::atan(v); }); break;
     case Op::Sinh: out = monotone(a, [](double v) { return std::sinh(v); }); break;
     case Op::Tanh: out = monotone(a, [](double v) { return std::tanh(v); }); break;
@@ -325,6 +312,18 @@ __attribute__((always_inline)) inline OpRange general_op(const Tape& t, const In
       nan = false;
       break;
     }
+    HFX_BINARY_VALUE_OP_CASES HFX_TERNARY_VALUE_OP_CASES HFX_CHECK_OP_CASES HFX_SPECIAL_OP_CASES break;
+  }
+}
+
+// (Mul: in.a == in.b is a square.)
+__attribute__((always_inline)) inline void binary_range(const Instr& in, Interval a, Interval b, bool na, bool nb,
+                                                        OpRange& r) {
+  Interval& out = r.out;
+  bool& nan = r.nan;
+  bool& fail = r.fail;
+  uint8_t& choice = r.choice;
+  switch (in.op) {
     case Op::Add: out = {a.lo + b.lo, a.hi + b.hi}, nan = nan || add_nan(a, b); break;
     case Op::Sub: out = {a.lo - b.hi, a.hi - b.lo}, nan = nan || sub_nan(a, b); break;
     case Op::Mul:
@@ -364,17 +363,26 @@ __attribute__((always_inline)) inline OpRange general_op(const Tape& t, const In
       break;
     case Op::Atan2: atan2_range(a, b, r); break;
     case Op::Mod: mod_range(a, b, r); break;
-    // The R-functions (r_function() below the switch) are NaN where their first sum
-    // (difference) may overflow to the sign the root then cancels: inf - inf.
+    // The R-functions are NaN where their first sum (difference) may overflow to the sign
+    // the root then cancels: inf - inf.
     case Op::Union:
-    case Op::UnionHypot: nan = nan || !(a.lo + b.lo > -kInf); break;  // below
-    case Op::Inter: nan = nan || !(a.hi + b.hi < kInf); break;
-    case Op::Diff: nan = nan || !(a.hi - b.lo < kInf); break;
+    case Op::UnionHypot:
+      nan = nan || !(a.lo + b.lo > -kInf);
+      out = r_function(in.op, a, b);
+      break;
+    case Op::Inter:
+      nan = nan || !(a.hi + b.hi < kInf);
+      out = r_function(in.op, a, b);
+      break;
+    case Op::Diff:
+      nan = nan || !(a.hi - b.lo < kInf);
+      out = r_function(in.op, a, b);
+      break;
     // Comparisons are 0 where an operand is NaN.
-    case Op::Lt: out = a.hi < b.lo ? point(1) : (a.lo >= b.hi ? point(0) : kBool); break;
-    case Op::Gt: out = a.lo > b.hi ? point(1) : (a.hi <= b.lo ? point(0) : kBool); break;
-    case Op::Le: out = a.hi <= b.lo ? point(1) : (a.lo > b.hi ? point(0) : kBool); break;
-    case Op::Ge: out = a.lo >= b.hi ? point(1) : (a.hi < b.lo ? point(0) : kBool); break;
+    case Op::Lt: out = a.hi < b.lo ? point(1) : (a.lo >= b.hi ? point(0) : kBool), compare_nan(r); break;
+    case Op::Gt: out = a.lo > b.hi ? point(1) : (a.hi <= b.lo ? point(0) : kBool), compare_nan(r); break;
+    case Op::Le: out = a.hi <= b.lo ? point(1) : (a.lo > b.hi ? point(0) : kBool), compare_nan(r); break;
+    case Op::Ge: out = a.lo >= b.hi ? point(1) : (a.hi < b.lo ? point(0) : kBool), compare_nan(r); break;
     case Op::Eq: case Op::Ne: eq_ne_range(in.op, a, b, r); break;
     case Op::And: {
       Interval ta = truth_of(truth(a), na), tb = truth_of(truth(b), nb);
@@ -388,35 +396,58 @@ __attribute__((always_inline)) inline OpRange general_op(const Tape& t, const In
       nan = false;
       break;
     }
+    HFX_UNARY_VALUE_OP_CASES HFX_TERNARY_VALUE_OP_CASES HFX_CHECK_OP_CASES HFX_SPECIAL_OP_CASES break;
+  }
+}
+
+__attribute__((always_inline)) inline void ternary_range(Op op, Interval a, Interval b, Interval c, bool na, bool nb,
+                                                         bool nc, OpRange& r) {
+  switch (op) {
     case Op::Select:
       // a != 0 ? b : c: a NaN condition takes b.
-      if (a.lo > 0 || a.hi < 0) choice = 2, out = b, nan = nb;
-      else if (a.lo == 0 && a.hi == 0 && !na) choice = 3, out = c, nan = nc;
-      else out = hull(b, c), nan = nb || nc;
+      if (a.lo > 0 || a.hi < 0) r.choice = 2, r.out = b, r.nan = nb;
+      else if (a.lo == 0 && a.hi == 0 && !na) r.choice = 3, r.out = c, r.nan = nc;
+      else r.out = hull(b, c), r.nan = nb || nc;
       break;
+    HFX_UNARY_VALUE_OP_CASES HFX_BINARY_VALUE_OP_CASES HFX_CHECK_OP_CASES HFX_SPECIAL_OP_CASES break;
+  }
+}
+
+__attribute__((always_inline)) inline void check_range(Op op, Interval a, bool na, OpRange& r) {
+  switch (op) {
     case Op::Assert:
       // Fires where a == 0 (not where a is NaN); kept where a may be NaN all the same.
-      fail = (a.lo <= 0 && a.hi >= 0) || na;
-      nan = false;
+      r.fail = (a.lo <= 0 && a.hi >= 0) || na;
       break;
     // The fused checks (Emitter::assert_true): NaN is what they look for.
-    case Op::AssertNotNaN:
-      fail = na;
-      nan = false;
-      break;
-    case Op::AssertFinite:
-      fail = na || !finite(a);
-      nan = false;
-      break;
-    case Op::Load: load_range(t, in, R, N, a, na, r); break;
-    case Op::Call: fail = eval_interval_call(t, in, R, N); break;
-    case Op::JumpIfNot: case Op::Jump: case Op::LoopCheck: break;
+    case Op::AssertNotNaN: r.fail = na; break;
+    case Op::AssertFinite: r.fail = na || !finite(a); break;
+    HFX_VALUE_OP_CASES HFX_SPECIAL_OP_CASES break;
   }
-  if (in.op == Op::Union || in.op == Op::UnionHypot || in.op == Op::Inter || in.op == Op::Diff) out = r_function(in.op, a, b);
-  // Comparisons: 0 where an operand is NaN.
-  if (in.op == Op::Lt || in.op == Op::Gt || in.op == Op::Le || in.op == Op::Ge) {
-    if (nan) out = hull(out, point(0));
-    nan = false;
+  r.nan = false;
+}
+
+__attribute__((always_inline)) inline void special_range(const Tape& t, const Instr& in, Interval* R, uint8_t* N,
+                                                         Interval a, bool na, OpRange& r) {
+  switch (in.op) {
+    case Op::Load: load_range(t, in, R, N, a, na, r); break;
+    case Op::Call: r.fail = eval_interval_call(t, in, R, N); break;
+    case Op::JumpIfNot: case Op::Jump: case Op::LoopCheck: break;
+    HFX_VALUE_OP_CASES HFX_CHECK_OP_CASES break;
+  }
+}
+
+// The general path's rule of an op (nan by default: where an operand may be).
+__attribute__((always_inline)) inline OpRange general_op(const Tape& t, const Instr& in, Interval* R, uint8_t* N,
+                                                         Interval a, Interval b, Interval c, bool na, bool nb, bool nc) {
+  OpRange r;
+  r.nan = na || nb;
+  switch (in.op) {
+    HFX_UNARY_VALUE_OP_CASES unary_range(in.op, a, na, r); break;
+    HFX_BINARY_VALUE_OP_CASES binary_range(in, a, b, na, nb, r); break;
+    HFX_TERNARY_VALUE_OP_CASES ternary_range(in.op, a, b, c, na, nb, nc, r); break;
+    HFX_CHECK_OP_CASES check_range(in.op, a, na, r); break;
+    HFX_SPECIAL_OP_CASES special_range(t, in, R, N, a, na, r); break;
   }
   return r;
 }
