@@ -36,22 +36,18 @@ bool float_lane_in_double(const Tape& t, BatchLanes<float>& s, int lane) {
   return true;
 }
 
+// The message of the error a compiled kernel recorded at pc: a check's text, or the domain
+// error of a compiled op that checks one (jit::checked_op: emit_check in batch_jit_ops.cpp).
 const char* check_message(const Tape& t, int32_t pc) {
   const Instr& in = t.code[pc];
-  switch (in.op) {
-    case Op::Sqrt: return kernels::kSqrtOfNegative;
-    case Op::Div: return kernels::kDivisionByZero;
-    case Op::Mov: case Op::Neg: case Op::Abs: case Op::Exp: case Op::Log: case Op::Logd: case Op::Sin: case Op::Cos:
-    case Op::Tan: case Op::Asin: case Op::Acos: case Op::Atan: case Op::Sinh: case Op::Cosh: case Op::Tanh:
-    case Op::Sign: case Op::Ceil: case Op::Floor: case Op::Int: case Op::Frac: case Op::Square: case Op::SqrtRaw:
-    case Op::Truth: case Op::Not: case Op::Add: case Op::Sub: case Op::Mul: case Op::Pow: case Op::DivRaw:
-    case Op::PowRaw: case Op::Max: case Op::Min: case Op::Atan2: case Op::Mod: case Op::Union: case Op::Inter:
-    case Op::Diff: case Op::UnionHypot: case Op::Lt: case Op::Gt: case Op::Le: case Op::Ge: case Op::Eq: case Op::Ne:
-    case Op::And: case Op::Or: case Op::Select: case Op::Assert: case Op::AssertNotNaN: case Op::AssertFinite:
-    case Op::Call: case Op::Load: case Op::LoopCheck: case Op::JumpIfNot: case Op::Jump:
-      return t.strings[in.b].c_str();  // a check (no other op fails in the lanes)
-  }
-  return nullptr;
+  return with_static_op(in.op, [&](auto op) -> const char* {
+    constexpr Op O = decltype(op)::value;
+    if constexpr (is_check(O)) return t.strings[in.b].c_str();
+    else if constexpr (!jit::checked_op(O)) return nullptr;  // (records no error)
+    else if constexpr (O == Op::Sqrt) return kernels::kSqrtOfNegative;
+    else if constexpr (O == Op::Div) return kernels::kDivisionByZero;
+    else static_assert(kMissingForm<O>, "a compiled op that checks a domain needs its message here");
+  });
 }
 
 SourceLoc batch_error_location(const Tape& t, int32_t code) {

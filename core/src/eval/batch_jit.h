@@ -49,6 +49,14 @@ struct Kernel {
   bool direct_inputs = false;
 };
 
+// The ops whose compiled form checks a domain and records the pc where it fails: the ops
+// it compiles (kOpJit, kOpJitFloat) that may raise an error. Their checks are
+// Generator::emit_check's, their messages check_message()'s (batch.cpp).
+constexpr bool checked_op(Op op) {
+  const unsigned f = op_info(op).flags;
+  return (f & kOpErr) != 0 && (f & (kOpJit | kOpJitFloat)) != 0;
+}
+
 // Whether this build and CPU compile tapes (x86-64 with AVX-512 F/DQ/BW/VL and xbyak).
 bool supported();
 

@@ -62,109 +62,129 @@ void Generator<T>::emit(int pos) {
 }
 
 // The domain check of an armed op: k1 = its failing lanes < n, recorded (zmm0 and k1 only).
+// The ops that have one are the table's (checked_op); check_message() gives their messages.
 template <class T>
 void Generator<T>::emit_check(const Instr& in, int pc, const Zmm& A, const Zmm& B, const Zmm* guard) {
   const Zmm t0 = zmm0;
-  switch (in.op) {
-    case Op::Sqrt:
-      vcmp(k1 | k7, A, cst(zero_), kLtOQ), record(in, pc, guard);
-      break;
-    case Op::Div:
-      vbits_and(t0, B, cst(abs_)), vcmp(k1 | k7, t0, cst(eps_), kLtOQ), record(in, pc, guard);
-      break;
-    case Op::Assert:
-      vcmp(k1 | k7, A, cst(zero_), kEqOQ), record(in, pc, guard);
-      break;
-    case Op::AssertNotNaN:
-      vcmp(k1 | k7, A, A, kUnordQ), record(in, pc, guard);
-      break;
-    case Op::AssertFinite:
-      vbits_and(t0, A, cst(abs_)), vcmp(k1 | k7, t0, cst(dbl_max_), kNleUQ), record(in, pc, guard);
-      break;
-    case Op::Mov: case Op::Neg: case Op::Abs: case Op::Exp: case Op::Log: case Op::Logd: case Op::Sin: case Op::Cos:
-    case Op::Tan: case Op::Asin: case Op::Acos: case Op::Atan: case Op::Sinh: case Op::Cosh: case Op::Tanh:
-    case Op::Sign: case Op::Ceil: case Op::Floor: case Op::Int: case Op::Frac: case Op::Square: case Op::SqrtRaw:
-    case Op::Truth: case Op::Not: case Op::Add: case Op::Sub: case Op::Mul: case Op::Pow: case Op::DivRaw:
-    case Op::PowRaw: case Op::Max: case Op::Min: case Op::Atan2: case Op::Mod: case Op::Union: case Op::Inter:
-    case Op::Diff: case Op::UnionHypot: case Op::Lt: case Op::Gt: case Op::Le: case Op::Ge: case Op::Eq: case Op::Ne:
-    case Op::And: case Op::Or: case Op::Select: case Op::Call: case Op::Load: case Op::LoopCheck: case Op::JumpIfNot:
-    case Op::Jump:
-      break;  // no domain check
-  }
+  with_static_op(in.op, [&](auto op) {
+    constexpr Op O = decltype(op)::value;
+    if constexpr (checked_op(O)) {
+      if constexpr (O == Op::Sqrt) {
+        vcmp(k1 | k7, A, cst(zero_), kLtOQ);
+      } else if constexpr (O == Op::Div) {
+        vbits_and(t0, B, cst(abs_)), vcmp(k1 | k7, t0, cst(eps_), kLtOQ);
+      } else if constexpr (O == Op::Assert) {
+        vcmp(k1 | k7, A, cst(zero_), kEqOQ);
+      } else if constexpr (O == Op::AssertNotNaN) {
+        vcmp(k1 | k7, A, A, kUnordQ);
+      } else if constexpr (O == Op::AssertFinite) {
+        vbits_and(t0, A, cst(abs_)), vcmp(k1 | k7, t0, cst(dbl_max_), kNleUQ);
+      } else {
+        static_assert(kMissingForm<O>, "a compiled op that may raise an error needs its check here");
+      }
+      record(in, pc, guard);
+    }
+  });
+}
+
+// The ops emit_value() compiles: the arithmetic ops the table marks compiled (kOpJit,
+// kOpJitFloat) but for those compiled as vector math in loops of their own (kOpJitLoop,
+// emit_math_run).
+constexpr bool emits_value(Op op) {
+  const unsigned f = op_info(op).flags;
+  return !is_check(op) && (f & (kOpJit | kOpJitFloat)) != 0 && (f & kOpJitLoop) == 0;
 }
 
 // D = the op's value from A, B, C: the lane loops' expressions, op for op (batch_run.h).
 template <class T>
 void Generator<T>::emit_value(const Instr& in, const Zmm& D, const Zmm& A, const Zmm& B, const Zmm& C) {
   const Zmm t0 = zmm0, t1 = zmm1;
-  switch (in.op) {
-    case Op::Mov: if (D.getIdx() != A.getIdx()) vset_reg(D, A); break;
-    case Op::Neg: vbits_xor(D, A, cst(sign_)); break;
-    case Op::Abs: vbits_and(D, A, cst(abs_)); break;
-    case Op::Sqrt: vbits_and(t0, A, cst(abs_)); vsqrt(D, t0); break;
-    case Op::SqrtRaw: vsqrt(D, A); break;
-    case Op::Square: vmul(D, A, A); break;
-    case Op::Sign:
+  with_static_op(in.op, [&](auto op) {
+    constexpr Op O = decltype(op)::value;
+    if constexpr (!emits_value(O)) {
+      throw Xbyak::Error(Xbyak::ERR_INTERNAL);  // compiled_op() admitted it
+    } else if constexpr (O == Op::Mov) {
+      if (D.getIdx() != A.getIdx()) vset_reg(D, A);
+    } else if constexpr (O == Op::Neg) {
+      vbits_xor(D, A, cst(sign_));
+    } else if constexpr (O == Op::Abs) {
+      vbits_and(D, A, cst(abs_));
+    } else if constexpr (O == Op::Sqrt) {
+      vbits_and(t0, A, cst(abs_)), vsqrt(D, t0);
+    } else if constexpr (O == Op::SqrtRaw) {
+      vsqrt(D, A);
+    } else if constexpr (O == Op::Square) {
+      vmul(D, A, A);
+    } else if constexpr (O == Op::Sign) {
       vcmp(k1, A, cst(zero_), kGtOQ);
       vcmp(k2, A, cst(zero_), kLtOQ);
       one_where(D, k1);
       vset(D | k2, minus_one_);
-      break;
-    case Op::Ceil: vround(D, A, 0x0A); break;
-    case Op::Floor: vround(D, A, 0x09); break;
-    case Op::Int: vround(D, A, 0x0B); break;
-    case Op::Frac: vround(t0, A, 0x0B); vsub(D, A, t0); break;
-    case Op::Truth: vbits_and(t0, A, cst(abs_)); vcmp(k1, t0, cst(eps_), kGeOQ); one_where(D, k1); break;
-    case Op::Not: vbits_and(t0, A, cst(abs_)); vcmp(k1, t0, cst(eps_), kNgeUQ); one_where(D, k1); break;
-    case Op::Add: vadd(D, A, B); break;
-    case Op::Sub: vsub(D, A, B); break;
-    case Op::Mul: vmul(D, A, B); break;
-    case Op::Div: case Op::DivRaw: vdiv(D, A, B); break;
-    case Op::Max: vmax(D, A, B); break;  // (A > B ? A : B) exactly, NaN and -0 included
-    case Op::Min: vmin(D, A, B); break;
-    case Op::Union: case Op::Inter: case Op::Diff:
+    } else if constexpr (O == Op::Ceil) {
+      vround(D, A, 0x0A);
+    } else if constexpr (O == Op::Floor) {
+      vround(D, A, 0x09);
+    } else if constexpr (O == Op::Int) {
+      vround(D, A, 0x0B);
+    } else if constexpr (O == Op::Frac) {
+      vround(t0, A, 0x0B), vsub(D, A, t0);
+    } else if constexpr (O == Op::Truth) {
+      vbits_and(t0, A, cst(abs_)), vcmp(k1, t0, cst(eps_), kGeOQ), one_where(D, k1);
+    } else if constexpr (O == Op::Not) {
+      vbits_and(t0, A, cst(abs_)), vcmp(k1, t0, cst(eps_), kNgeUQ), one_where(D, k1);
+    } else if constexpr (O == Op::Add) {
+      vadd(D, A, B);
+    } else if constexpr (O == Op::Sub) {
+      vsub(D, A, B);
+    } else if constexpr (O == Op::Mul) {
+      vmul(D, A, B);
+    } else if constexpr (O == Op::Div || O == Op::DivRaw) {
+      vdiv(D, A, B);
+    } else if constexpr (O == Op::Max) {
+      vmax(D, A, B);  // (A > B ? A : B) exactly, NaN and -0 included
+    } else if constexpr (O == Op::Min) {
+      vmin(D, A, B);
+    } else if constexpr (O == Op::Union || O == Op::Inter || O == Op::Diff) {
       vmul(t0, A, A);
       vmul(t1, B, B);
       vadd(t0, t0, t1);
       vsqrt(t0, t0);
-      if (in.op == Op::Diff) vsub(t1, A, B);
+      if (O == Op::Diff) vsub(t1, A, B);
       else vadd(t1, A, B);
-      if (in.op == Op::Union) vadd(D, t1, t0);
+      if (O == Op::Union) vadd(D, t1, t0);
       else vsub(D, t1, t0);
-      break;
-    case Op::UnionHypot:  // a + b + float(sqrt(double(a)^2 + double(b)^2)), in float only
+    } else if constexpr (O == Op::UnionHypot) {  // a + b + float(sqrt(double(a)^2 + double(b)^2)), in float only
       if constexpr (kFloat) emit_union_hypot(D, A, B);
-      break;
-    case Op::Lt: vcmp(k1, A, B, kLtOQ); one_where(D, k1); break;
-    case Op::Gt: vcmp(k1, A, B, kGtOQ); one_where(D, k1); break;
-    case Op::Le: vcmp(k1, A, B, kLeOQ); one_where(D, k1); break;
-    case Op::Ge: vcmp(k1, A, B, kGeOQ); one_where(D, k1); break;
-    case Op::Eq: case Op::Ne:
+    } else if constexpr (O == Op::Lt) {
+      vcmp(k1, A, B, kLtOQ), one_where(D, k1);
+    } else if constexpr (O == Op::Gt) {
+      vcmp(k1, A, B, kGtOQ), one_where(D, k1);
+    } else if constexpr (O == Op::Le) {
+      vcmp(k1, A, B, kLeOQ), one_where(D, k1);
+    } else if constexpr (O == Op::Ge) {
+      vcmp(k1, A, B, kGeOQ), one_where(D, k1);
+    } else if constexpr (O == Op::Eq || O == Op::Ne) {
       vsub(t0, A, B);
       vbits_and(t0, t0, cst(abs_));
-      vcmp(k1, t0, cst(eps_), in.op == Op::Eq ? kLtOQ : kNltUQ);
+      vcmp(k1, t0, cst(eps_), O == Op::Eq ? kLtOQ : kNltUQ);
       one_where(D, k1);
-      break;
-    case Op::And: case Op::Or:
+    } else if constexpr (O == Op::And || O == Op::Or) {
       vbits_and(t0, A, cst(abs_));
       vbits_and(t1, B, cst(abs_));
       vcmp(k1, t0, cst(eps_), kGeOQ);
-      if (in.op == Op::And) {
+      if constexpr (O == Op::And) {
         vcmp(k1 | k1, t1, cst(eps_), kGeOQ);
       } else {
         vcmp(k2, t1, cst(eps_), kGeOQ);
         korw(k1, k1, k2);
       }
       one_where(D, k1);
-      break;
-    case Op::Select: vcmp(k1, A, cst(zero_), kNeqUQ); vblend(D | k1, C, B); break;
-    // not compiled here: vector math (emit_math_run), checks (emit_check), the rest not at all
-    case Op::Exp: case Op::Log: case Op::Logd: case Op::Sin: case Op::Cos: case Op::Tan: case Op::Asin:
-    case Op::Acos: case Op::Atan: case Op::Sinh: case Op::Cosh: case Op::Tanh: case Op::Pow: case Op::PowRaw:
-    case Op::Atan2: case Op::Mod: case Op::Assert: case Op::AssertNotNaN: case Op::AssertFinite: case Op::Call:
-    case Op::Load: case Op::LoopCheck: case Op::JumpIfNot: case Op::Jump:
-      throw Xbyak::Error(Xbyak::ERR_INTERNAL);  // compiled_op() admitted it
-  }
+    } else if constexpr (O == Op::Select) {
+      vcmp(k1, A, cst(zero_), kNeqUQ), vblend(D | k1, C, B);
+    } else {
+      static_assert(kMissingForm<O>, "an op the table marks compiled (kOpJit, kOpJitFloat) needs its instructions here");
+    }
+  });
 }
 
 // a + b + float(sqrt(double(a)^2 + double(b)^2)): UnionHypot in float (zmm0-3).
