@@ -163,35 +163,39 @@ struct FourWidePass {
       Nans& nd = N[in.dst];
       const Nans na = kNaN ? N[in.a] : Nans{};
       uint8_t* ch = choice + 4 * pc;
-      switch (in.op) {
-        case Op::Add: add(in, d, a, nd, na); break;
-        case Op::Sub: sub(in, d, a, nd, na); break;
-        case Op::Mul:
-          if (in.a != in.b) {
-            mul(in, d, a, nd, na);
-            break;
-          }
-          [[fallthrough]];
-        case Op::Square: square(in, d, a, nd, na); break;
-        case Op::Neg: neg(in, d, a, nd, na); break;
-        case Op::SqrtRaw: sqrt_raw(in, d, a, nd, na); break;
-        case Op::Mov: mov(in, d, a, nd, na); break;
-        case Op::Abs: abs(in, d, a, nd, na); break;
-        case Op::Max: minmax<true>(in, d, a, nd, na, ch); continue;
-        case Op::Min: minmax<false>(in, d, a, nd, na, ch); continue;
-        case Op::Sqrt: case Op::Exp: case Op::Log: case Op::Logd: case Op::Sin: case Op::Cos: case Op::Tan:
-        case Op::Asin: case Op::Acos: case Op::Atan: case Op::Sinh: case Op::Cosh: case Op::Tanh: case Op::Sign:
-        case Op::Ceil: case Op::Floor: case Op::Int: case Op::Frac: case Op::Truth: case Op::Not: case Op::Div:
-        case Op::Pow: case Op::DivRaw: case Op::PowRaw: case Op::Atan2: case Op::Mod: case Op::Union: case Op::Inter:
-        case Op::Diff: case Op::UnionHypot: case Op::Lt: case Op::Gt: case Op::Le: case Op::Ge: case Op::Eq:
-        case Op::Ne: case Op::And: case Op::Or: case Op::Select: case Op::Assert: case Op::AssertNotNaN:
-        case Op::AssertFinite: case Op::Call: case Op::Load: case Op::LoopCheck: case Op::JumpIfNot: case Op::Jump:
-          // four_wide() admits no other op.
+      // The ops of the table's kOpFourWide; four_wide() admits no other (true: a choice made).
+      const bool chose = with_static_op(in.op, [&](auto op) __attribute__((always_inline)) {
+        constexpr Op O = decltype(op)::value;
+        if constexpr ((op_info(O).flags & kOpFourWide) == 0) {
           for (int k = 0; k < 4; ++k) d.lo[k] = -kInf, d.hi[k] = kInf;
           if constexpr (kNaN) nd = Nans{{1, 1, 1, 1}};
           else special = 1;
-          break;
-      }
+        } else if constexpr (O == Op::Add) {
+          add(in, d, a, nd, na);
+        } else if constexpr (O == Op::Sub) {
+          sub(in, d, a, nd, na);
+        } else if constexpr (O == Op::Mul) {
+          if (in.a != in.b) mul(in, d, a, nd, na);
+          else square(in, d, a, nd, na);
+        } else if constexpr (O == Op::Square) {
+          square(in, d, a, nd, na);
+        } else if constexpr (O == Op::Neg) {
+          neg(in, d, a, nd, na);
+        } else if constexpr (O == Op::SqrtRaw) {
+          sqrt_raw(in, d, a, nd, na);
+        } else if constexpr (O == Op::Mov) {
+          mov(in, d, a, nd, na);
+        } else if constexpr (O == Op::Abs) {
+          abs(in, d, a, nd, na);
+        } else if constexpr (O == Op::Max || O == Op::Min) {
+          minmax<O == Op::Max>(in, d, a, nd, na, ch);
+          return true;
+        } else {
+          static_assert(kMissingForm<O>, "an op the table marks kOpFourWide needs its four-wide form here");
+        }
+        return false;
+      });
+      if (chose) continue;
       ch[0] = ch[1] = ch[2] = ch[3] = 0;
     }
     return special == 0 && std::isfinite(widths[0] + widths[1] + widths[2] + widths[3]);

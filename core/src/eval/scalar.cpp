@@ -59,6 +59,31 @@ struct Trace {
   }
 };
 struct NoTrace {};
+
+// A native library call: its result and 'w' outputs written to r; the error it raised where
+// it is armed (then nothing is written), or nullptr.
+template <bool kTrace>
+inline const char* call(const Tape& t, const Instr& in, bool armed, double* r, double* scratch, Trace& trace) {
+  lib::Arg args[kMaxCallArgs];
+  int32_t nonfinite_arg = -1;
+  gather_call_args(
+      t, in,
+      [&](int reg) {
+        if (kTrace && nonfinite_arg < 0 && !std::isfinite(r[reg])) nonfinite_arg = reg;
+        return r[reg];
+      },
+      scratch, args);
+  lib::Status status;
+  double v = lib::functions()[in.a].kernel(args, status);
+  if (status.error && armed) return status.error;
+  r[in.dst] = v;
+  if constexpr (kTrace) trace.write(in.dst, v, r, {nonfinite_arg}, in.loc);
+  scatter_call_outputs(t, in, scratch, [&](int reg, double value) {
+    r[reg] = value;
+    if constexpr (kTrace) trace.write(reg, value, r, {nonfinite_arg}, in.loc);
+  });
+  return nullptr;
+}
 }  // namespace
 
 bool ScalarEvaluator::eval(const double* x, const double* s_in, double* f, double* s_out, RuntimeError* error) {
@@ -124,27 +149,9 @@ bool ScalarEvaluator::run(const double* x, const double* s_in, double* f, double
         if constexpr (kTrace) origin[in.dst] = origin[src];
         continue;
       }
-      case Op::Call: {
-        lib::Arg args[kMaxCallArgs];
-        int32_t nonfinite_arg = -1;
-        gather_call_args(
-            t, in,
-            [&](int reg) {
-              if (kTrace && nonfinite_arg < 0 && !std::isfinite(r[reg])) nonfinite_arg = reg;
-              return r[reg];
-            },
-            scratch_.data(), args);
-        lib::Status status;
-        double v = lib::functions()[in.a].kernel(args, status);
-        if (status.error && armed) return fail(t, in, status.error, error);
-        r[in.dst] = v;
-        if constexpr (kTrace) trace.write(in.dst, v, r, {nonfinite_arg}, in.loc);
-        scatter_call_outputs(t, in, scratch_.data(), [&](int reg, double value) {
-          r[reg] = value;
-          if constexpr (kTrace) trace.write(reg, value, r, {nonfinite_arg}, in.loc);
-        });
+      case Op::Call:
+        if (const char* e = call<kTrace>(t, in, armed, r, scratch_.data(), trace)) return fail(t, in, e, error);
         continue;
-      }
       HFX_VALUE_OP_CASES [[likely]] {
         const char* err = nullptr;
         double v = kernels::apply(in.op, r[in.a], in.b >= 0 ? r[in.b] : 0.0, in.c >= 0 ? r[in.c] : 0.0, err);

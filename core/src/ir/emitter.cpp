@@ -65,6 +65,50 @@ int Emitter::emit(Instr in) {
   return static_cast<int>(tape_.code.size()) - 1;
 }
 
+// Algebraic identities that hold for every double the model can produce: the register
+// that o(a, b, c) equals (ka, kb, kc: a, b, c are the constants va, vb, vc), or -1.
+int Emitter::identity(Op o, int a, int b, int c, bool ka, bool kb, bool kc, double va, double vb, double vc) {
+  return with_static_op(o, [&](auto op_o) -> int {
+    constexpr Op O = decltype(op_o)::value;
+    if constexpr (O == Op::Mov) {
+      return a;
+    } else if constexpr (O == Op::Sub) {
+      // No `x + 0 -> x` (Add): IEEE gives -0 + 0 = +0, and the sign of a zero shows in atan2.
+      if (kb && vb == 0) return a;
+    } else if constexpr (O == Op::Mul) {
+      if (ka && va == 1) return b;
+      if (kb && vb == 1) return a;
+    } else if constexpr (O == Op::Div) {
+      if (kb && vb == 1) return a;
+    } else if constexpr (O == Op::Pow) {
+      // A constant positive integer exponent: HyperFun's repeated multiplication, spelt
+      // out (bit-equal to kernels::power, and visible to intervals and pruning): b^k is
+      // b*b*...*b, and 0 where |b| < EPS.
+      if (kb && vb > kEps && vb - std::floor(vb) < kEps && kernels::round_half_up(vb) <= 16) {
+        int k = static_cast<int>(kernels::round_half_up(vb));
+        int r = a;
+        for (int i = 1; i < k; ++i) r = op(Op::Mul, r, a);
+        int tiny = op(Op::Lt, op(Op::Abs, a), constant(kEps));
+        return op(Op::Select, tiny, false_, r);
+      }
+    } else if constexpr (O == Op::Select) {
+      if (ka) return va != 0 ? b : c;
+      if (b == c) return b;
+      if (kb && kc && vb == 1 && vc == 0) return a;  // a is already 0 or 1
+    } else if constexpr (O == Op::Truth) {
+      if (is_bool(a)) return a;  // comparisons already give 0 or 1
+    } else if constexpr (O == Op::And) {
+      if (ka) return va != 0 ? op(Op::Truth, b) : false_;
+      if (kb) return vb != 0 ? op(Op::Truth, a) : false_;
+      if (a == b) return op(Op::Truth, a);
+    } else if constexpr (O == Op::Or) {
+      if (ka) return va != 0 ? true_ : op(Op::Truth, b);
+      if (kb) return vb != 0 ? true_ : op(Op::Truth, a);
+    }
+    return -1;
+  });
+}
+
 int Emitter::op(Op o, int a, int b, int c, int guard, int loc) {
   const OpInfo& info = op_info(o);
   bool can_fail = info.flags & kOpErr;
@@ -87,60 +131,7 @@ int Emitter::op(Op o, int a, int b, int c, int guard, int loc) {
     const bool overflow = !std::isfinite(v) && std::isfinite(va) && std::isfinite(vb) && std::isfinite(vc);
     if ((!err || !can_fail) && !(overflow && !err)) return constant(err ? 0.0 : v);
   }
-  // Algebraic identities that hold for every double the model can produce.
-  switch (o) {
-    case Op::Mov: return a;
-    case Op::Add:
-      // No `x + 0 -> x`: IEEE gives -0 + 0 = +0, and the sign of a zero shows in atan2.
-      break;
-    case Op::Sub:
-      if (kb && vb == 0) return a;
-      break;
-    case Op::Mul:
-      if (ka && va == 1) return b;
-      if (kb && vb == 1) return a;
-      break;
-    case Op::Div:
-      if (kb && vb == 1) return a;
-      break;
-    case Op::Pow:
-      // A constant positive integer exponent: HyperFun's repeated multiplication, spelt
-      // out (bit-equal to kernels::power, and visible to intervals and pruning): b^k is
-      // b*b*...*b, and 0 where |b| < EPS.
-      if (kb && vb > kEps && vb - std::floor(vb) < kEps && kernels::round_half_up(vb) <= 16) {
-        int k = static_cast<int>(kernels::round_half_up(vb));
-        int r = a;
-        for (int i = 1; i < k; ++i) r = op(Op::Mul, r, a);
-        int tiny = op(Op::Lt, op(Op::Abs, a), constant(kEps));
-        return op(Op::Select, tiny, false_, r);
-      }
-      break;
-    case Op::Select:
-      if (ka) return va != 0 ? b : c;
-      if (b == c) return b;
-      if (kb && kc && vb == 1 && vc == 0) return a;  // a is already 0 or 1
-      break;
-    case Op::Truth:
-      if (is_bool(a)) return a;  // comparisons already give 0 or 1
-      break;
-    case Op::And:
-      if (ka) return va != 0 ? op(Op::Truth, b) : false_;
-      if (kb) return vb != 0 ? op(Op::Truth, a) : false_;
-      if (a == b) return op(Op::Truth, a);
-      break;
-    case Op::Or:
-      if (ka) return va != 0 ? true_ : op(Op::Truth, b);
-      if (kb) return vb != 0 ? true_ : op(Op::Truth, a);
-      break;
-    case Op::Neg: case Op::Abs: case Op::Sqrt: case Op::Exp: case Op::Log: case Op::Logd: case Op::Sin: case Op::Cos:
-    case Op::Tan: case Op::Asin: case Op::Acos: case Op::Atan: case Op::Sinh: case Op::Cosh: case Op::Tanh:
-    case Op::Sign: case Op::Ceil: case Op::Floor: case Op::Int: case Op::Frac: case Op::Square: case Op::SqrtRaw:
-    case Op::Not: case Op::DivRaw: case Op::PowRaw: case Op::Max: case Op::Min: case Op::Atan2: case Op::Mod:
-    case Op::Union: case Op::Inter: case Op::Diff: case Op::UnionHypot: case Op::Lt: case Op::Gt: case Op::Le:
-    case Op::Ge: case Op::Eq: case Op::Ne: case Op::Assert: case Op::AssertNotNaN: case Op::AssertFinite:
-    case Op::Call: case Op::Load: case Op::LoopCheck: case Op::JumpIfNot: case Op::Jump:
-      break;  // no simplification
-  }
+  if (int r = identity(o, a, b, c, ka, kb, kc, va, vb, vc); r >= 0) return r;
   // Commutative ops share one key for both operand orders.
   if ((o == Op::Add || o == Op::Mul || o == Op::Max || o == Op::Min || o == Op::Union || o == Op::Inter ||
        o == Op::Eq || o == Op::Ne || o == Op::And || o == Op::Or) && a > b)

@@ -72,6 +72,7 @@ class Emitter {
     size_t operator()(const Key& k) const { return k.a * 0x9E3779B97F4A7C15ull ^ (k.b + (k.a >> 7)); }
   };
   int emit(Instr in);
+  int identity(Op o, int a, int b, int c, bool ka, bool kb, bool kc, double va, double vb, double vc);
   // The checks (op, operand) whose conjunction `cond` is, or false where splitting it would
   // change its meaning; `first` becomes the lowest instruction read.
   bool split_checks(int cond, std::vector<std::pair<Op, int>>& parts, int& first) const;

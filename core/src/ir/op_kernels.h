@@ -111,10 +111,7 @@ HFX_KERNEL V value(V a, V b, V c) {
     case Op::And: return (int(std::fabs(a) >= eps) & int(std::fabs(b) >= eps)) ? V(1) : V(0);
     case Op::Or: return (int(std::fabs(a) >= eps) | int(std::fabs(b) >= eps)) ? V(1) : V(0);
     case Op::Select: return a != 0 ? b : c;
-    // Not arithmetic: each evaluator runs these itself.
-    case Op::Assert: case Op::AssertNotNaN: case Op::AssertFinite: case Op::Call: case Op::Load:
-    case Op::LoopCheck: case Op::JumpIfNot: case Op::Jump:
-      return V(0);
+    HFX_CHECK_OP_CASES HFX_SPECIAL_OP_CASES return V(0);  // not arithmetic: each evaluator runs these itself
   }
   return V(0);
 }
@@ -140,10 +137,7 @@ HFX_KERNEL const char* domain_error(V a, V b) {
     case Op::Inter: case Op::Diff: case Op::UnionHypot: case Op::Lt: case Op::Gt: case Op::Le: case Op::Ge:
     case Op::Eq: case Op::Ne: case Op::And: case Op::Or: case Op::Select:
       return nullptr;
-    // Not arithmetic: each evaluator checks these itself.
-    case Op::Assert: case Op::AssertNotNaN: case Op::AssertFinite: case Op::Call: case Op::Load:
-    case Op::LoopCheck: case Op::JumpIfNot: case Op::Jump:
-      return nullptr;
+    HFX_CHECK_OP_CASES HFX_SPECIAL_OP_CASES return nullptr;  // not arithmetic: each evaluator checks these itself
   }
   return nullptr;
 }
