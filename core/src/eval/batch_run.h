@@ -281,12 +281,16 @@ void run(const Tape& t, int n, BatchLanes<T>& s) {
   static_assert(kLanes <= vm::Patches::kMax);
   const int nv = (n + kPad - 1) & ~(kPad - 1);
   T* R = static_cast<T*>(__builtin_assume_aligned(s.regs, 64));
-  for (int i = 0; i < nv; ++i) s.err[i] = kBatchOk;
+  // (The arrays as locals: a store through uint8_t* may alias s's pointers, which the loops
+  // would then load at every lane.)
+  int32_t* err = s.err;
+  uint8_t* mask = s.mask;
+  for (int i = 0; i < nv; ++i) err[i] = kBatchOk;
   if (s.jit && run_compiled(t, n, nv, s)) return;
-  for (int i = 0; i < nv; ++i) s.mask[i] = i < n;
+  for (int i = 0; i < nv; ++i) mask[i] = i < n;
   if (t.has_jumps)
     for (int i = 0; i < n; ++i) s.trips[i] = 0;
-  LaneRun<T> r{t, s, R, s.err, s.msg, s.mask, n, nv, static_cast<int>(t.constants().size()), 0};
+  LaneRun<T> r{t, s, R, err, s.msg, mask, n, nv, static_cast<int>(t.constants().size()), 0};
 #define HFX_VALUE_LANES_Value(e) \
   case Op::e: value_lanes<Op::e>(r, o); break;
 #define HFX_VALUE_LANES_Check(e)
