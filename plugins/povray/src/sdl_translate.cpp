@@ -87,10 +87,24 @@ class Translator {
     g_.err = g_.err < 0 ? term : expr("($0+$1)", {g_.err, term});
   }
 
+  // One op's SDL expression (its node; -1: none), a function per kind (and arity) of the
+  // op table, each listing its own ops and the other groups by opcodes.h's case lists.
   void step(const Instr& in) {
     const int a = in.a >= 0 && op_info(in.op).arity >= 1 ? value(in.a) : -1;
     const int b = in.b >= 0 && op_info(in.op).arity >= 2 ? value(in.b) : -1;
     const int c = in.c >= 0 && op_info(in.op).arity >= 3 ? value(in.c) : -1;
+    int out = -1;
+    switch (in.op) {
+      HFX_UNARY_VALUE_OP_CASES out = unary(in, a); break;
+      HFX_BINARY_VALUE_OP_CASES out = binary(in, a, b); break;
+      HFX_TERNARY_VALUE_OP_CASES out = ternary(in, a, b, c); break;
+      HFX_CHECK_OP_CASES check(in, a); break;
+      HFX_SPECIAL_OP_CASES out = special(in, a); break;
+    }
+    if (in.dst >= 0 && out >= 0) reg_[in.dst] = out;
+  }
+
+  int unary(const Instr& in, int a) {
     int out = -1;
     switch (in.op) {
       case Op::Mov:
@@ -172,6 +186,14 @@ class Translator {
       case Op::Not:
         out = expr(std::string("(abs($0)<") + kEpsText + ")", {a}, true);
         break;
+      HFX_BINARY_VALUE_OP_CASES HFX_TERNARY_VALUE_OP_CASES HFX_CHECK_OP_CASES HFX_SPECIAL_OP_CASES break;
+    }
+    return out;
+  }
+
+  int binary(const Instr& in, int a, int b) {
+    int out = -1;
+    switch (in.op) {
       case Op::Add:
         out = expr("($0+$1)", {a, b}, nonneg(a) && nonneg(b));
         break;
@@ -251,28 +273,52 @@ class Translator {
       case Op::Or:
         out = expr(std::string("((abs($0)>=") + kEpsText + ")|(abs($1)>=" + kEpsText + "))", {a, b}, true);
         break;
+      HFX_UNARY_VALUE_OP_CASES HFX_TERNARY_VALUE_OP_CASES HFX_CHECK_OP_CASES HFX_SPECIAL_OP_CASES break;
+    }
+    return out;
+  }
+
+  int ternary(const Instr& in, int a, int b, int c) {
+    int out = -1;
+    switch (in.op) {
       case Op::Select:
         out = expr("select(-abs($0),$1,$2)", {a, b, c}, nonneg(b) && nonneg(c));
         break;
+      HFX_UNARY_VALUE_OP_CASES HFX_BINARY_VALUE_OP_CASES HFX_CHECK_OP_CASES HFX_SPECIAL_OP_CASES break;
+    }
+    return out;
+  }
+
+  void check(const Instr& in, int a) {
+    switch (in.op) {
       case Op::Assert:
-        if (is_const(a) && node(a).value != 0) return;
+        if (is_const(a) && node(a).value != 0) break;
         error_term(in, expr("(abs($0)<=0)", {a}));
-        return;
-      case Op::AssertNotNaN: return;  // POV-Ray never sees a NaN here (see Op::Le)
+        break;
+      case Op::AssertNotNaN: break;  // POV-Ray never sees a NaN here (see Op::Le)
       case Op::AssertFinite:
         error_term(in, expr("(abs($0)>$1)", {a, constant(std::numeric_limits<double>::max())}));
-        return;
+        break;
+      HFX_VALUE_OP_CASES HFX_SPECIAL_OP_CASES break;
+    }
+  }
+
+  // Load's value, or -1 (a Call sets its registers itself).
+  int special(const Instr& in, int a) {
+    int out = -1;
+    switch (in.op) {
       case Op::Load:
         out = load(in, a);
         break;
       case Op::Call:
-        out = call(in);
-        return;
+        call(in);
+        break;
       // (straight-line tapes only: loops are unrolled before)
       case Op::LoopCheck: case Op::JumpIfNot: case Op::Jump:
         throw PovError(std::string("internal: op '") + op_info(in.op).name + "' reached the SDL translator");
+      HFX_VALUE_OP_CASES HFX_CHECK_OP_CASES break;
     }
-    if (in.dst >= 0 && out >= 0) reg_[in.dst] = out;
+    return out;
   }
 
   // HyperFun's b ^ e (kernels::power), specialised for a constant exponent.
