@@ -65,7 +65,8 @@ def functions(path):
                 stack.append(("scope", 0, ""))
             elif in_scope and re.search(r"\)\s*(const|noexcept|override|final|mutable|->[^{]*|__attribute__\S*|\s)*$", head) \
                     and not re.search(r"=\s*$", head):
-                name = re.search(r"([~\w:<>]+)\s*\(", head)
+                bare = re.sub(r"__attribute__\s*\(\(.*?\)\)", " ", head)
+                name = re.search(r"([~\w:<>]+)\s*\(", bare)
                 first = head_start + len(head) - len(head.lstrip())
                 stack.append(("function", text.count("\n", 0, first) + 1, name.group(1) if name else "?"))
             else:
