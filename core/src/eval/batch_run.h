@@ -255,7 +255,7 @@ __attribute__((always_inline)) inline int special_lanes(LaneRun<T>& r, const Lan
 // batch; false if it handed it back (a sin/cos argument beyond 2^20, ...) with x and s in
 // their registers for the lane loops.
 template <class T>
-bool run_compiled(const Tape& t, int n, int nv, BatchLanes<T>& s) {
+__attribute__((always_inline)) inline bool run_compiled(const Tape& t, int n, int nv, BatchLanes<T>& s) {
   constexpr int kLanes = BatchLanes<T>::kLanes;
   int32_t* err = s.err;
   const int outcome = s.jit(s.regs, err, n, reinterpret_cast<const void* const*>(s.in));
