@@ -133,19 +133,23 @@ class Translator {
   bool divisor_is_safe(int b) const { return is_const(b) && std::fabs(node(b).value) >= kEps; }
 
   // Where op raises its domain error (kernels::domain_error), as a 0/1 node; -1 where it cannot.
+  // An op of the table that may fail (kOpErr; Pow has power()) without a form here stops
+  // the build (kMissingForm names it).
   int domain_condition(const Instr& in, int a, int b) {
     const std::string eps = kEpsText;
-    switch (in.op) {
-      case Op::Sqrt: return nonneg(a) ? -1 : expr("($0<0)", {a});
-      case Op::Log: case Op::Logd: return expr("($0<=0)", {a});
-      case Op::Tan: return expr("(abs(cos($0))<" + eps + ")", {a});
-      case Op::Asin: case Op::Acos: return expr("(abs($0)>1)", {a});
-      case Op::Div: return divisor_is_safe(b) ? -1 : expr("(abs($0)<" + eps + ")", {b});
-      case Op::Mod: return expr("(abs(floor($0+0.5))<0.5)", {b});
-      default:
-        throw PovError(std::string("internal: the SDL writer has no domain condition for op '") + op_info(in.op).name +
-                       "'");
-    }
+    return with_static_op(in.op, [&](auto op) -> int {
+      constexpr Op O = decltype(op)::value;
+      if constexpr (O == Op::Sqrt) return nonneg(a) ? -1 : expr("($0<0)", {a});
+      else if constexpr (O == Op::Log || O == Op::Logd) return expr("($0<=0)", {a});
+      else if constexpr (O == Op::Tan) return expr("(abs(cos($0))<" + eps + ")", {a});
+      else if constexpr (O == Op::Asin || O == Op::Acos) return expr("(abs($0)>1)", {a});
+      else if constexpr (O == Op::Div) return divisor_is_safe(b) ? -1 : expr("(abs($0)<" + eps + ")", {b});
+      else if constexpr (O == Op::Mod) return expr("(abs(floor($0+0.5))<0.5)", {b});
+      else if constexpr ((op_info(O).flags & kOpErr) == 0 || O == Op::Pow || is_check(O) || O == Op::Call ||
+                         O == Op::Load || O == Op::LoopCheck)
+        return -1;  // no domain error of its own (^, checks, calls, loads and loops are translated apart)
+      else static_assert(kMissingForm<O>, "an op that may fail needs its SDL domain condition here");
+    });
   }
 
   // Op's kernel (ir/op_kernels.h) over sdl::Value: the op as one node.
