@@ -35,7 +35,9 @@ inline double power(double b, double e, const char*& err) {
 #define HFX_APPLY_Check(e) case Op::e:
 #define HFX_APPLY_Special(e) case Op::e:
 #define HFX_APPLY(e, n, ar, fl, kind) HFX_APPLY_##kind(e)
-inline double apply(Op op, double a, double b, double c, const char*& err) {
+// Always inlined: the scalar evaluator's loop is this switch (an out-of-line call per op costs it
+// 30-50 %).
+HFX_KERNEL double apply(Op op, double a, double b, double c, const char*& err) {
   switch (op) {
     HFX_OPCODES(HFX_APPLY)  // checks and special ops fall through to the error below
     break;
