@@ -122,19 +122,15 @@ struct AttributeGrids {
   long points = 0, errors = 0;
 };
 
-AttributeGrids bake_attributes(const std::shared_ptr<const Tape>& tape, const BakeRequest& req,
-                               const openvdb::FloatGrid& surface, const hfx::color::Converter* to_target,
-                               const std::function<void(double)>& progress, const std::atomic<bool>* cancel,
-                               const openvdb::CoordBBox* owned) {
-  AttributeGrids out;
-  // Every attribute any map wants, evaluated once per point.
-  std::vector<int> wanted;
-  for (const GridMap& m : req.maps)
-    for (int s : m.s)
-      if (std::find(wanted.begin(), wanted.end(), s) == wanted.end()) wanted.push_back(s);
-  const size_t k = wanted.size();
-  auto column = [&](int s) { return size_t(std::find(wanted.begin(), wanted.end(), s) - wanted.begin()); };
+// The points of one leaf: where its attributes are evaluated, and their cube.
+struct LeafPoints {
+  std::vector<double> xyz;
+  std::vector<openvdb::Index> offsets;
+  double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+};
 
+// A grid per map with the level set's topology: float for one attribute, vec3 for three.
+void make_attribute_grids(const BakeRequest& req, const openvdb::FloatGrid& surface, AttributeGrids& out) {
   for (const GridMap& m : req.maps) {
     if (m.s.size() == 1) {
       auto g = openvdb::FloatGrid::create(0.0f);
@@ -148,16 +144,39 @@ AttributeGrids bake_attributes(const std::shared_ptr<const Tape>& tape, const Ba
       out.vectors.push_back(g);
     }
   }
+}
 
-  openvdb::tree::LeafManager<const openvdb::FloatTree> leaves(surface.tree());
-  const double h = surface.voxelSize()[0];
-  const openvdb::math::Transform& xform = surface.transform();
-  // The points of one leaf: where its attributes are evaluated, and their cube.
-  struct LeafPoints {
-    std::vector<double> xyz;
-    std::vector<openvdb::Index> offsets;
-    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-  };
+// The points of a leaf's active voxels where attributes are evaluated: a voxel near the
+// surface moves along the level set's normal to kInsideDepth voxels inside.
+template <class Accessor>
+void gather_leaf_points(const openvdb::FloatTree::LeafNodeType& leaf, Accessor& acc,
+                        const openvdb::math::Transform& xform, double h, LeafPoints& lp) {
+  for (auto it = leaf.cbeginValueOn(); it; ++it) {
+    const openvdb::Coord ijk = it.getCoord();
+    openvdb::Vec3d p = xform.indexToWorld(ijk);
+    const double d = *it;
+    if (d > -kInsideDepth * h) {
+      // Central differences of the level set: its gradient is the outward normal.
+      openvdb::Vec3d g(acc.getValue(ijk.offsetBy(1, 0, 0)) - acc.getValue(ijk.offsetBy(-1, 0, 0)),
+                       acc.getValue(ijk.offsetBy(0, 1, 0)) - acc.getValue(ijk.offsetBy(0, -1, 0)),
+                       acc.getValue(ijk.offsetBy(0, 0, 1)) - acc.getValue(ijk.offsetBy(0, 0, -1)));
+      const double len = g.length();
+      if (len > 1e-12) p -= g * ((d + kInsideDepth * h) / len);
+    }
+    for (int a = 0; a < 3; ++a) {
+      lp.xyz.push_back(p[a]);
+      lp.lo[a] = std::min(lp.lo[a], p[a]);
+      lp.hi[a] = std::max(lp.hi[a], p[a]);
+    }
+    lp.offsets.push_back(it.pos());
+  }
+}
+
+// The attribute pass over the level set's leaves, in groups of consecutive leaves
+// (neighbours in the tree's order): the whole tape is interval-evaluated once for a
+// group's cube, each leaf's tape is pruned from that one.
+struct AttributePass {
+  static constexpr size_t kGroup = 16;
   struct Scratch {
     explicit Scratch(AttributePoints p) : points(std::move(p)) {}
     AttributePoints points;
@@ -165,100 +184,122 @@ AttributeGrids bake_attributes(const std::shared_ptr<const Tape>& tape, const Ba
     std::vector<float> values, rgb;
     std::vector<uint8_t> error;
   };
-  tbb::enumerable_thread_specific<Scratch> scratch([&] { return Scratch(AttributePoints(tape, req.box, wanted)); });
+
+  const BakeRequest& req;
+  const openvdb::FloatGrid& surface;
+  const hfx::color::Converter* to_target;
+  const std::function<void(double)>& progress;
+  const std::atomic<bool>* cancel;
+  const openvdb::CoordBBox* owned;
+  std::vector<int> wanted;  // every attribute any map wants, evaluated once per point
+  AttributeGrids& out;
+  openvdb::tree::LeafManager<const openvdb::FloatTree> leaves{surface.tree()};
   std::atomic<long> points{0}, errors{0};
   std::atomic<size_t> leaves_done{0};
-  const size_t leaf_count = leaves.leafCount();
-  // Groups of consecutive leaves (neighbours in the tree's order): the whole tape is
-  // interval-evaluated once for a group's cube, each leaf's tape is pruned from that one.
-  constexpr size_t kGroup = 16;
-  const size_t group_count = (leaf_count + kGroup - 1) / kGroup;
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, group_count), [&](const tbb::blocked_range<size_t>& range) {
-    Scratch& w = scratch.local();
+
+  size_t column(int s) const { return size_t(std::find(wanted.begin(), wanted.end(), s) - wanted.begin()); }
+  void check_cancel() const {
+    if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
+  }
+
+  // Gathers the group's points; false when it has none.
+  bool gather_group(Scratch& w, size_t first, size_t last, double glo[3], double ghi[3]) {
     auto acc = surface.getConstUnsafeAccessor();
-    w.group.resize(kGroup);
-    for (size_t gi = range.begin(); gi != range.end(); ++gi) {
-      const size_t first = gi * kGroup, last = std::min(first + kGroup, leaf_count);
-      double glo[3] = {INFINITY, INFINITY, INFINITY}, ghi[3] = {-INFINITY, -INFINITY, -INFINITY};
-      for (size_t li = first; li != last; ++li) {
-        // One leaf is at most 512 points: checked this often, a cancel stops the pass at once.
-        if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
-        const openvdb::FloatTree::LeafNodeType& leaf = leaves.leaf(li);
-        LeafPoints& lp = w.group[li - first];
-        lp.xyz.clear();
-        lp.offsets.clear();
-        for (int a = 0; a < 3; ++a) lp.lo[a] = INFINITY, lp.hi[a] = -INFINITY;
-        // A tile's halo leaves are clipped off before writing: no attributes for them.
-        if (owned && !owned->isInside(leaf.origin())) continue;
-        for (auto it = leaf.cbeginValueOn(); it; ++it) {
-          const openvdb::Coord ijk = it.getCoord();
-          openvdb::Vec3d p = xform.indexToWorld(ijk);
-          const double d = *it;
-          if (d > -kInsideDepth * h) {
-            // Central differences of the level set: its gradient is the outward normal.
-            openvdb::Vec3d g(acc.getValue(ijk.offsetBy(1, 0, 0)) - acc.getValue(ijk.offsetBy(-1, 0, 0)),
-                             acc.getValue(ijk.offsetBy(0, 1, 0)) - acc.getValue(ijk.offsetBy(0, -1, 0)),
-                             acc.getValue(ijk.offsetBy(0, 0, 1)) - acc.getValue(ijk.offsetBy(0, 0, -1)));
-            const double len = g.length();
-            if (len > 1e-12) p -= g * ((d + kInsideDepth * h) / len);
-          }
-          for (int a = 0; a < 3; ++a) {
-            lp.xyz.push_back(p[a]);
-            lp.lo[a] = std::min(lp.lo[a], p[a]);
-            lp.hi[a] = std::max(lp.hi[a], p[a]);
-          }
-          lp.offsets.push_back(it.pos());
-        }
-        for (int a = 0; a < 3; ++a) glo[a] = std::min(glo[a], lp.lo[a]), ghi[a] = std::max(ghi[a], lp.hi[a]);
-      }
-      if (!(glo[0] <= ghi[0])) {  // no points in the group
-        leaves_done += last - first;
+    for (size_t li = first; li != last; ++li) {
+      check_cancel();  // one leaf is at most 512 points: checked this often, a cancel stops at once
+      const openvdb::FloatTree::LeafNodeType& leaf = leaves.leaf(li);
+      LeafPoints& lp = w.group[li - first];
+      lp.xyz.clear();
+      lp.offsets.clear();
+      for (int a = 0; a < 3; ++a) lp.lo[a] = INFINITY, lp.hi[a] = -INFINITY;
+      // A tile's halo leaves are clipped off before writing: no attributes for them.
+      if (owned && !owned->isInside(leaf.origin())) continue;
+      gather_leaf_points(leaf, acc, surface.transform(), surface.voxelSize()[0], lp);
+      for (int a = 0; a < 3; ++a) glo[a] = std::min(glo[a], lp.lo[a]), ghi[a] = std::max(ghi[a], lp.hi[a]);
+    }
+    return glo[0] <= ghi[0];
+  }
+
+  // The leaf's values into every map's grid (colours converted, never NaN).
+  void write_maps(Scratch& w, const openvdb::FloatTree::LeafNodeType& leaf, const LeafPoints& lp, size_t n) {
+    const size_t k = wanted.size();
+    for (size_t mi = 0; mi < req.maps.size(); ++mi) {
+      const GridMap& m = req.maps[mi];
+      if (out.floats[mi]) {
+        auto* dst = out.floats[mi]->tree().probeLeaf(leaf.origin());
+        const size_t c = column(m.s[0]);
+        for (size_t q = 0; q < n; ++q) dst->setValueOnly(lp.offsets[q], w.values[q * k + c]);
         continue;
       }
-      w.points.narrow(glo, ghi);
-      for (size_t li = first; li != last; ++li) {
-        if (cancel && cancel->load(std::memory_order_relaxed)) throw Cancelled();
-        const openvdb::FloatTree::LeafNodeType& leaf = leaves.leaf(li);
-        LeafPoints& lp = w.group[li - first];
-        const size_t n = lp.offsets.size();
-        if (n == 0) {
-          ++leaves_done;
-          continue;
-        }
-        w.values.resize(n * k);
-        w.error.resize(n);
-        errors += w.points.eval(n, lp.xyz.data(), lp.lo, lp.hi, w.values.data(), w.error.data());
-        points += static_cast<long>(n);
-        for (size_t mi = 0; mi < req.maps.size(); ++mi) {
-          const GridMap& m = req.maps[mi];
-          if (out.floats[mi]) {
-            auto* dst = out.floats[mi]->tree().probeLeaf(leaf.origin());
-            const size_t c = column(m.s[0]);
-            for (size_t q = 0; q < n; ++q) dst->setValueOnly(lp.offsets[q], w.values[q * k + c]);
-          } else {
-            w.rgb.resize(n * 3);
-            const size_t c0 = column(m.s[0]), c1 = column(m.s[1]), c2 = column(m.s[2]);
-            for (size_t q = 0; q < n; ++q) {
-              w.rgb[q * 3] = w.values[q * k + c0];
-              w.rgb[q * 3 + 1] = w.values[q * k + c1];
-              w.rgb[q * 3 + 2] = w.values[q * k + c2];
-            }
-            if (is_color(m, req) && to_target && !to_target->is_noop()) to_target->apply(w.rgb.data(), n);
-            auto* dst = out.vectors[mi]->tree().probeLeaf(leaf.origin());
-            for (size_t q = 0; q < n; ++q) {
-              openvdb::Vec3s v(w.rgb[q * 3], w.rgb[q * 3 + 1], w.rgb[q * 3 + 2]);
-              for (int a = 0; a < 3; ++a)
-                if (!std::isfinite(v[a])) v[a] = 0;  // a conversion can overflow: still no NaN
-              dst->setValueOnly(lp.offsets[q], v);
-            }
-          }
-        }
-        if (progress) progress(double(++leaves_done) / double(leaf_count));
+      w.rgb.resize(n * 3);
+      const size_t c0 = column(m.s[0]), c1 = column(m.s[1]), c2 = column(m.s[2]);
+      for (size_t q = 0; q < n; ++q) {
+        w.rgb[q * 3] = w.values[q * k + c0];
+        w.rgb[q * 3 + 1] = w.values[q * k + c1];
+        w.rgb[q * 3 + 2] = w.values[q * k + c2];
+      }
+      if (is_color(m, req) && to_target && !to_target->is_noop()) to_target->apply(w.rgb.data(), n);
+      auto* dst = out.vectors[mi]->tree().probeLeaf(leaf.origin());
+      for (size_t q = 0; q < n; ++q) {
+        openvdb::Vec3s v(w.rgb[q * 3], w.rgb[q * 3 + 1], w.rgb[q * 3 + 2]);
+        for (int a = 0; a < 3; ++a)
+          if (!std::isfinite(v[a])) v[a] = 0;  // a conversion can overflow: still no NaN
+        dst->setValueOnly(lp.offsets[q], v);
       }
     }
-  });
-  out.points = points;
-  out.errors = errors;
+  }
+
+  void run_group(Scratch& w, size_t gi) {
+    const size_t leaf_count = leaves.leafCount();
+    const size_t first = gi * kGroup, last = std::min(first + kGroup, leaf_count);
+    double glo[3] = {INFINITY, INFINITY, INFINITY}, ghi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    if (!gather_group(w, first, last, glo, ghi)) {
+      leaves_done += last - first;
+      return;
+    }
+    w.points.narrow(glo, ghi);
+    for (size_t li = first; li != last; ++li) {
+      check_cancel();
+      const LeafPoints& lp = w.group[li - first];
+      const size_t n = lp.offsets.size();
+      if (n == 0) {
+        ++leaves_done;
+        continue;
+      }
+      w.values.resize(n * wanted.size());
+      w.error.resize(n);
+      errors += w.points.eval(n, lp.xyz.data(), lp.lo, lp.hi, w.values.data(), w.error.data());
+      points += static_cast<long>(n);
+      write_maps(w, leaves.leaf(li), lp, n);
+      if (progress) progress(double(++leaves_done) / double(leaf_count));
+    }
+  }
+
+  void run(const std::shared_ptr<const Tape>& tape) {
+    tbb::enumerable_thread_specific<Scratch> scratch([&] { return Scratch(AttributePoints(tape, req.box, wanted)); });
+    const size_t group_count = (leaves.leafCount() + kGroup - 1) / kGroup;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, group_count), [&](const tbb::blocked_range<size_t>& range) {
+      Scratch& w = scratch.local();
+      w.group.resize(kGroup);
+      for (size_t gi = range.begin(); gi != range.end(); ++gi) run_group(w, gi);
+    });
+  }
+};
+
+AttributeGrids bake_attributes(const std::shared_ptr<const Tape>& tape, const BakeRequest& req,
+                               const openvdb::FloatGrid& surface, const hfx::color::Converter* to_target,
+                               const std::function<void(double)>& progress, const std::atomic<bool>* cancel,
+                               const openvdb::CoordBBox* owned) {
+  AttributeGrids out;
+  std::vector<int> wanted;
+  for (const GridMap& m : req.maps)
+    for (int s : m.s)
+      if (std::find(wanted.begin(), wanted.end(), s) == wanted.end()) wanted.push_back(s);
+  make_attribute_grids(req, surface, out);
+  AttributePass pass{req, surface, to_target, progress, cancel, owned, std::move(wanted), out};
+  pass.run(tape);
+  out.points = pass.points;
+  out.errors = pass.errors;
   return out;
 }
 
@@ -304,42 +345,127 @@ void describe(GridT& grid, const BakeRequest& req) {
   if (req.half) grid.setSaveFloatAsHalf(true);
 }
 
-BakeStats bake_in_arena(const std::shared_ptr<const Tape>& tape, const BakeRequest& req, const std::string& path,
-                        Clock::time_point t0) {
-
-  std::optional<hfx::color::Converter> to_target;
+// The OCIO conversion of the colour maps (none without one).
+std::optional<hfx::color::Converter> target_converter(const BakeRequest& req) {
   for (const GridMap& m : req.maps)
     if (is_color(m, req)) {
       try {
-        to_target = hfx::color::Config::load(req.ocio_config).converter(req.color_from, req.color_to);
+        return hfx::color::Config::load(req.ocio_config).converter(req.color_from, req.color_to);
       } catch (const hfx::color::ColorError& e) {
         throw BakeError(e.what());
       }
     }
+  return std::nullopt;
+}
+
+// A tile: the sampler visits the owned range and its halo only (the whole grid's octree, so
+// every block is the one-piece bake's block). The level set's leaves need no halo (each is
+// made from its own block and that block's sampled apron); the attribute extension reads the
+// level set one voxel beyond a leaf (central differences), so the halo is kTileHalo voxels,
+// which the sampler rounds up to the whole leaves around the range. Returns the owned voxels.
+openvdb::CoordBBox restrict_to_tile(const TileSpec& t, BoxRequest& box) {
+  const int n[3] = {box.nx, box.ny, box.nz};
+  for (int a = 0; a < 3; ++a) {
+    if (t.lo[a] < 0 || t.hi[a] < t.lo[a] || t.hi[a] >= n[a])
+      throw BakeError("tile " + std::to_string(t.index) + "/" + std::to_string(t.count) +
+                      ": its owned range is not inside the grid", BakeError::BadRequest);
+    box.region_lo[a] = std::max(0, t.lo[a] - kTileHalo);
+    box.region_hi[a] = std::min(n[a], t.hi[a] + 1 + kTileHalo);
+  }
+  int lo[3], hi[3];
+  tile_reach(t, n, lo, hi);
+  return openvdb::CoordBBox(openvdb::Coord(lo[0], lo[1], lo[2]), openvdb::Coord(hi[0], hi[1], hi[2]));
+}
+
+// A bake without surface voxels is an error unless allowed: says why there are none.
+void require_surface(const BakeStats& stats, const BakeRequest& req, const Tape& tape) {
+  if (stats.surface_voxels != 0 || req.allow_empty) return;
+  const double points = double(req.box.nx) * req.box.ny * req.box.nz;
+  if (stats.sample.inside == 0)
+    throw BakeError("object '" + tape.object_name +
+                    "' has no point inside the box (F <= 0 everywhere): give a box around it (--bbox)");
+  if (double(stats.sample.inside) >= points)
+    throw BakeError("the box lies entirely inside object '" + tape.object_name +
+                    "' (F > 0 everywhere): give a larger box (--bbox)");
+  throw BakeError("object '" + tape.object_name + "' has no surface the grid resolves: use a smaller voxel size");
+}
+
+// The attribute grids named, placed and described, appended to `grids` in the maps' order.
+void add_attribute_grids(AttributeGrids& attrs, const BakeRequest& req, const openvdb::math::Transform::Ptr& xform,
+                         openvdb::GridPtrVec& grids, BakeStats& stats) {
+  for (size_t mi = 0; mi < req.maps.size(); ++mi) {
+    const GridMap& m = req.maps[mi];
+    if (attrs.floats[mi]) {
+      auto& g = *attrs.floats[mi];
+      g.setName(m.name);
+      g.setTransform(xform);
+      describe(g, req);
+      grids.push_back(attrs.floats[mi]);
+      stats.grids.push_back({m.name, "float", long(g.activeVoxelCount())});
+    } else {
+      auto& g = *attrs.vectors[mi];
+      const bool colour = is_color(m, req);
+      g.setName(colour ? req.color_name : m.name);
+      g.setTransform(xform);
+      g.setVectorType(openvdb::VEC_INVARIANT);
+      describe(g, req);
+      if (colour) g.insertMeta("hfx_colorspace", openvdb::StringMetadata(req.color_to));
+      grids.push_back(attrs.vectors[mi]);
+      stats.grids.push_back({g.getName(), "vec3f", long(g.activeVoxelCount())});
+    }
+  }
+}
+
+// The density (fog) and surface grids, put before the attributes.
+void add_geometry_grids(const openvdb::FloatGrid::Ptr& surface, const BakeRequest& req, openvdb::GridPtrVec& grids,
+                        BakeStats& stats) {
+  if (req.density) {
+    openvdb::FloatGrid::Ptr fog = fog_volume(*surface);
+    fog->setName("density");
+    fog->setGridClass(openvdb::GRID_FOG_VOLUME);
+    fog->setTransform(surface->transformPtr());
+    describe(*fog, req);
+    grids.insert(grids.begin(), fog);
+    stats.grids.insert(stats.grids.begin(), {"density", "fog", long(fog->activeVoxelCount())});
+  }
+  if (req.surface) {
+    describe(*surface, req);
+    grids.insert(grids.begin(), surface);
+    stats.grids.insert(stats.grids.begin(), {"surface", "level set", stats.surface_voxels});
+  }
+}
+
+// The file's metadata: the request's, the version, and a tile's keys (merge.h).
+openvdb::MetaMap file_metadata(const BakeRequest& req) {
+  openvdb::MetaMap file_meta;
+  for (const auto& [key, value] : req.metadata) file_meta.insertMeta(key, openvdb::StringMetadata(value));
+  file_meta.insertMeta("hfx_version", openvdb::StringMetadata(HFX_VERSION_STRING));
+  if (req.tile) {
+    // The tile keys (the file's only): which tile, what it owns, of which grid.
+    const TileSpec& t = *req.tile;
+    auto triple = [](int a, int b, int c) {
+      return std::to_string(a) + "," + std::to_string(b) + "," + std::to_string(c);
+    };
+    file_meta.insertMeta("hfx_tile", openvdb::StringMetadata(std::to_string(t.index) + "/" + std::to_string(t.count)));
+    file_meta.insertMeta("hfx_tile_owned", openvdb::StringMetadata(triple(t.lo[0], t.lo[1], t.lo[2]) + "," +
+                                                                   triple(t.hi[0], t.hi[1], t.hi[2])));
+    file_meta.insertMeta("hfx_tile_grid", openvdb::StringMetadata(triple(req.box.nx, req.box.ny, req.box.nz)));
+    file_meta.insertMeta("hfx_tile_alignment", openvdb::StringMetadata(std::to_string(t.alignment)));
+  }
+  return file_meta;
+}
+
+// The bake's phases: the level set of F, the attribute grids on its band, a tile's clip, the
+// density and surface grids, the file.
+BakeStats bake_in_arena(const std::shared_ptr<const Tape>& tape, const BakeRequest& req, const std::string& path,
+                        Clock::time_point t0) {
+  const std::optional<hfx::color::Converter> to_target = target_converter(req);
   Reporter progress(req.progress);
   progress(0, "sampling", true);
   BoxRequest box = req.box;
   box.cancel = req.progress.cancel;
-  // A tile: the sampler visits the owned range and its halo only (the whole grid's octree, so
-  // every block is the one-piece bake's block). The level set's leaves need no halo (each is
-  // made from its own block and that block's sampled apron); the attribute extension reads the
-  // level set one voxel beyond a leaf (central differences), so the halo is kTileHalo voxels,
-  // which the sampler rounds up to the whole leaves around the range.
   std::optional<openvdb::CoordBBox> owned;
-  if (req.tile) {
-    const TileSpec& t = *req.tile;
-    const int n[3] = {box.nx, box.ny, box.nz};
-    for (int a = 0; a < 3; ++a) {
-      if (t.lo[a] < 0 || t.hi[a] < t.lo[a] || t.hi[a] >= n[a])
-        throw BakeError("tile " + std::to_string(t.index) + "/" + std::to_string(t.count) +
-                        ": its owned range is not inside the grid", BakeError::BadRequest);
-      box.region_lo[a] = std::max(0, t.lo[a] - kTileHalo);
-      box.region_hi[a] = std::min(n[a], t.hi[a] + 1 + kTileHalo);
-    }
-    int lo[3], hi[3];
-    tile_reach(t, n, lo, hi);
-    owned = openvdb::CoordBBox(openvdb::Coord(lo[0], lo[1], lo[2]), openvdb::Coord(hi[0], hi[1], hi[2]));
-  }
+  if (req.tile) owned = restrict_to_tile(*req.tile, box);
 
   BakeStats stats;
   openvdb::GridPtrVec grids;
@@ -359,20 +485,10 @@ BakeStats bake_in_arena(const std::shared_ptr<const Tape>& tape, const BakeReque
   stats.surface_voxels = ls.active_voxels;
   stats.sample_ms = ls.fill_ms;
   stats.rebuild_ms = ls.rebuild_ms;
-  if (stats.surface_voxels == 0 && !req.allow_empty) {
-    const double points = double(req.box.nx) * req.box.ny * req.box.nz;
-    if (stats.sample.inside == 0)
-      throw BakeError("object '" + tape->object_name +
-                      "' has no point inside the box (F <= 0 everywhere): give a box around it (--bbox)");
-    if (double(stats.sample.inside) >= points)
-      throw BakeError("the box lies entirely inside object '" + tape->object_name +
-                      "' (F > 0 everywhere): give a larger box (--bbox)");
-    throw BakeError("object '" + tape->object_name + "' has no surface the grid resolves: use a smaller voxel size");
-  }
+  require_surface(stats, req, *tape);
 
   progress.check();
   auto t_attr = Clock::now();
-  const openvdb::math::Transform::Ptr xform = surface->transformPtr();
   if (!req.maps.empty()) {
     AttributeGrids attrs =
         bake_attributes(tape, req, *surface, to_target ? &*to_target : nullptr,
@@ -380,27 +496,7 @@ BakeStats bake_in_arena(const std::shared_ptr<const Tape>& tape, const BakeReque
                         owned ? &*owned : nullptr);
     stats.attribute_points = attrs.points;
     stats.attribute_errors = attrs.errors;
-    for (size_t mi = 0; mi < req.maps.size(); ++mi) {
-      const GridMap& m = req.maps[mi];
-      if (attrs.floats[mi]) {
-        auto& g = *attrs.floats[mi];
-        g.setName(m.name);
-        g.setTransform(xform);
-        describe(g, req);
-        grids.push_back(attrs.floats[mi]);
-        stats.grids.push_back({m.name, "float", long(g.activeVoxelCount())});
-      } else {
-        auto& g = *attrs.vectors[mi];
-        const bool colour = is_color(m, req);
-        g.setName(colour ? req.color_name : m.name);
-        g.setTransform(xform);
-        g.setVectorType(openvdb::VEC_INVARIANT);
-        describe(g, req);
-        if (colour) g.insertMeta("hfx_colorspace", openvdb::StringMetadata(req.color_to));
-        grids.push_back(attrs.vectors[mi]);
-        stats.grids.push_back({g.getName(), "vec3f", long(g.activeVoxelCount())});
-      }
-    }
+    add_attribute_grids(attrs, req, surface->transformPtr(), grids, stats);
   }
   stats.attribute_ms = ms_since(t_attr);
   progress.check();
@@ -411,39 +507,12 @@ BakeStats bake_in_arena(const std::shared_ptr<const Tape>& tape, const BakeReque
     stats.surface_voxels = static_cast<long>(surface->activeVoxelCount());
     for (GridSummary& g : stats.grids) g.active_voxels = long(surface->activeVoxelCount());
   }
-  if (req.density) {
-    openvdb::FloatGrid::Ptr fog = fog_volume(*surface);
-    fog->setName("density");
-    fog->setGridClass(openvdb::GRID_FOG_VOLUME);
-    fog->setTransform(xform);
-    describe(*fog, req);
-    grids.insert(grids.begin(), fog);
-    stats.grids.insert(stats.grids.begin(), {"density", "fog", long(fog->activeVoxelCount())});
-  }
-  if (req.surface) {
-    describe(*surface, req);
-    grids.insert(grids.begin(), surface);
-    stats.grids.insert(stats.grids.begin(), {"surface", "level set", stats.surface_voxels});
-  }
+  add_geometry_grids(surface, req, grids, stats);
 
   progress.check();
   progress(kGeometryShare + kAttributeShare, "writing", true);
   auto t_write = Clock::now();
-  openvdb::MetaMap file_meta;
-  for (const auto& [key, value] : req.metadata) file_meta.insertMeta(key, openvdb::StringMetadata(value));
-  file_meta.insertMeta("hfx_version", openvdb::StringMetadata(HFX_VERSION_STRING));
-  if (req.tile) {
-    // The tile keys (the file's only): which tile, what it owns, of which grid (merge.h).
-    const TileSpec& t = *req.tile;
-    auto triple = [](int a, int b, int c) {
-      return std::to_string(a) + "," + std::to_string(b) + "," + std::to_string(c);
-    };
-    file_meta.insertMeta("hfx_tile", openvdb::StringMetadata(std::to_string(t.index) + "/" + std::to_string(t.count)));
-    file_meta.insertMeta("hfx_tile_owned", openvdb::StringMetadata(triple(t.lo[0], t.lo[1], t.lo[2]) + "," +
-                                                                   triple(t.hi[0], t.hi[1], t.hi[2])));
-    file_meta.insertMeta("hfx_tile_grid", openvdb::StringMetadata(triple(req.box.nx, req.box.ny, req.box.nz)));
-    file_meta.insertMeta("hfx_tile_alignment", openvdb::StringMetadata(std::to_string(t.alignment)));
-  }
+  const openvdb::MetaMap file_meta = file_metadata(req);
   for (auto& g : grids) g->insertMeta("hfx_version", openvdb::StringMetadata(HFX_VERSION_STRING));
   try {
     write_vdb_file(path, openvdb::GridCPtrVec(grids.begin(), grids.end()), file_meta, req.progress, req.space_check);
