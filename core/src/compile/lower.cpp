@@ -28,48 +28,42 @@ namespace gen = lib::gen;
 // hfConvArc/Triangle/Mesh, and the texturing functions built on Perlin's tables or colour
 // spaces). The lookup tables and hfA_Spline are expanded up to a size (texture_tables.h) and
 // hfA_Union for a constant mode; beyond, they stay native calls.
-#define HFX_EXPAND_GENERIC(name, params, signature, summary, def) &expand<gen::def>,
-#define HFX_EXPAND_GENERIC_MAP(name, params, signature, summary, def) &expand_map<gen::def>,
-#define HFX_EXPAND_GENERIC_CHECKED(name, params, signature, summary, def) &expand_checked<gen::def>,
-#define HFX_EXPAND_NONE(name, params, signature, summary, kernel, interval) nullptr,
-#define HFX_EXPAND_NONE_TEXTURE(name, params, signature, summary, kernel, interval, lanes, choices) nullptr,
-#define HFX_EXPAND_NONE_COLOUR(name, params, signature, summary, def, interval, choices) nullptr,
+// Each row's two expansions: in the language's own sRGB (`plain`) and, for the COLOUR rows,
+// in a model's own colour space (Ops::colour).
+struct Lowerings {
+  Lowering plain, colour;
+};
+#define HFX_EXPAND_GENERIC(name, params, signature, summary, def) {&expand<gen::def>, nullptr},
+#define HFX_EXPAND_GENERIC_MAP(name, params, signature, summary, def) {&expand_map<gen::def>, nullptr},
+#define HFX_EXPAND_GENERIC_CHECKED(name, params, signature, summary, def) {&expand_checked<gen::def>, nullptr},
+#define HFX_EXPAND_NONE(name, params, signature, summary, kernel, interval) {nullptr, nullptr},
+#define HFX_EXPAND_NONE_TEXTURE(name, params, signature, summary, kernel, interval, lanes, choices) {nullptr, nullptr},
+#define HFX_EXPAND_COLOUR(name, params, signature, summary, def, interval, choices) \
+  {nullptr, &expand_tex<gen::def, lib::texture_params::out_index(lib::texture_params::params)>},
 #define HFX_EXPAND_TEXTURE(name, params, signature, summary, def, interval, lanes) \
-  &expand_tex<gen::def, lib::texture_params::out_index(lib::texture_params::params)>,
-constexpr Lowering kGenerated[] = {
+  {&expand_tex<gen::def, lib::texture_params::out_index(lib::texture_params::params)>, nullptr},
+constexpr Lowerings kGenerated[] = {
     HFX_FREP_FUNCTIONS(HFX_EXPAND_GENERIC, HFX_EXPAND_GENERIC_MAP, HFX_EXPAND_GENERIC_CHECKED, HFX_EXPAND_NONE)
-        HFX_TEXTURE_FUNCTIONS(HFX_EXPAND_TEXTURE, HFX_EXPAND_NONE_COLOUR, HFX_EXPAND_NONE_TEXTURE)};
+        HFX_TEXTURE_FUNCTIONS(HFX_EXPAND_TEXTURE, HFX_EXPAND_COLOUR, HFX_EXPAND_NONE_TEXTURE)};
 #undef HFX_EXPAND_GENERIC
 #undef HFX_EXPAND_GENERIC_MAP
 #undef HFX_EXPAND_GENERIC_CHECKED
-
-// The expansions of the COLOUR rows in a model's own colour space (Ops::colour), same order.
-#define HFX_EXPAND_NONE_GENERIC(name, params, signature, summary, def) nullptr,
-#define HFX_EXPAND_NONE_GENERIC_TEXTURE(name, params, signature, summary, def, interval, lanes) nullptr,
-#define HFX_EXPAND_COLOUR(name, params, signature, summary, def, interval, choices) \
-  &expand_tex<gen::def, lib::texture_params::out_index(lib::texture_params::params)>,
-constexpr Lowering kColour[] = {
-    HFX_FREP_FUNCTIONS(HFX_EXPAND_NONE_GENERIC, HFX_EXPAND_NONE_GENERIC, HFX_EXPAND_NONE_GENERIC, HFX_EXPAND_NONE)
-        HFX_TEXTURE_FUNCTIONS(HFX_EXPAND_NONE_GENERIC_TEXTURE, HFX_EXPAND_COLOUR, HFX_EXPAND_NONE_TEXTURE)};
-#undef HFX_EXPAND_NONE_GENERIC
-#undef HFX_EXPAND_NONE_GENERIC_TEXTURE
-#undef HFX_EXPAND_COLOUR
 #undef HFX_EXPAND_NONE
-#undef HFX_EXPAND_TEXTURE
 #undef HFX_EXPAND_NONE_TEXTURE
-#undef HFX_EXPAND_NONE_COLOUR
+#undef HFX_EXPAND_COLOUR
+#undef HFX_EXPAND_TEXTURE
 
 }  // namespace
 
 bool reads_color_space(int fn, const std::vector<std::string>& texts) {
-  return fn >= 0 && static_cast<size_t>(fn) < std::size(kColour) && kColour[fn] && gen::reads_colour_space(texts);
+  return fn >= 0 && static_cast<size_t>(fn) < std::size(kGenerated) && kGenerated[fn].colour && gen::reads_colour_space(texts);
 }
 
 bool lower_call(Emitter& em, int fn, std::vector<LoweredArg>& args, int guard, int loc, int& result,
                 const ColorTransform* colour) {
   const auto fns = lib::functions();
   if (fn < 0 || static_cast<size_t>(fn) >= fns.size() || static_cast<size_t>(fn) >= std::size(kGenerated)) return false;
-  const Lowering lower = colour ? kColour[fn] : kGenerated[fn];
+  const Lowering lower = colour ? kGenerated[fn].colour : kGenerated[fn].plain;
   if (!lower) return false;
   Ops o{em, guard, loc};
   o.colour = colour;
