@@ -228,29 +228,35 @@ void check_ply_header(const std::string& path, std::istream& in) {
 }
 
 // OpenMesh's OBJ reader asserts (aborting the process) on a face none of whose vertices it
-// can use: every vertex reference of an `f` line is checked here first. It must be a
-// non-zero integer (negative: relative to the vertices so far), optionally followed by
-// /texture and /normal indices, and name a vertex defined before the face.
+// can use, and writes a vertex colour at any index below its colour count, vertex or not:
+// every vertex reference of an `f` line is checked here first. It must be a non-zero
+// integer (negative: relative to the vertices so far), optionally followed by /texture and
+// /normal indices, and name a vertex defined before the face. Lines are read as OpenMesh
+// reads them (trimmed of " \t\r\n", skipped when they then start with '#' or other
+// white space, numbers extracted as floats by a stream), so that every `v` line accepted
+// here is one vertex there: a `v` line OpenMesh would drop is an error, not a shifted count.
 void check_obj_faces(const std::string& path, std::istream& in) {
   std::string line;
   long vertices = 0, vertex_colours = 0;
   for (long n = 1; std::getline(in, line); ++n) {
-    std::istringstream words(line);
-    std::string key;
-    words >> key;
     auto bad = [&](const std::string& why) {
       throw MeshError("'" + path + "' is malformed (line " + std::to_string(n) + ": " + why +
                       "); repair or re-export the mesh");
     };
-    // A vertex (or vertex colour) line whose first three words are not numbers is one
-    // OpenMesh may skip: the vertex count, and with it every later check, would be wrong.
+    if (line.find('\0') != std::string::npos) bad("a NUL byte (an OBJ file is text: is this a binary file?)");
+    const size_t first = line.find_first_not_of(" \t\r\n");
+    if (first == std::string::npos || line[first] == '#' ||
+        std::isspace(static_cast<unsigned char>(line[first])))
+      continue;
+    std::istringstream words(line.substr(first, line.find_last_not_of(" \t\r\n") + 1 - first));
+    std::string key;
+    words >> key;
+    // A vertex (or vertex colour) line whose first three words OpenMesh does not read as
+    // numbers is one it skips: the vertex count, and with it every later check, would be wrong.
     auto three_numbers = [&] {
-      std::string w;
-      for (int k = 0; k < 3; ++k) {
-        char* end = nullptr;
-        if (!(words >> w) || (std::strtod(w.c_str(), &end), *end != '\0'))
-          bad("a '" + key + "' line needs three numbers");
-      }
+      float number;
+      for (int k = 0; k < 3; ++k)
+        if (!(words >> number)) bad("a '" + key + "' line needs three numbers (each within a float's range)");
     };
     if (key == "v") {
       three_numbers();

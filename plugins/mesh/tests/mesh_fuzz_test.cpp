@@ -133,7 +133,9 @@ TEST(MeshFuzz, ObjFacesThatAbortedOpenMeshAreClearErrors) {
   const std::string found = std::string(HFX_SOURCE_DIR) + "/fuzz/regressions/mesh/crash_obj_face_without_usable_vertices.obj";
   const std::string e = read_error(found);
   // (Its first vertex line is mangled: refused there, before its faces are reached.)
-  EXPECT_NE(e.find("' is malformed (line 1: a 'v' line needs three numbers)"), std::string::npos) << e;
+  EXPECT_NE(e.find("' is malformed (line 1: a 'v' line needs three numbers (each within a float's range))"),
+            std::string::npos)
+      << e;
   EXPECT_NE(e.find(found), std::string::npos) << e;
   const std::string path = ::testing::TempDir() + "hfx_mesh_fuzz_faces.obj";
   for (const auto& [text, why] : std::vector<std::pair<std::string, std::string>>{
@@ -150,5 +152,41 @@ TEST(MeshFuzz, ObjFacesThatAbortedOpenMeshAreClearErrors) {
   }
   std::ofstream(path, std::ios::binary) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1/1 -2//1 3/1\n";
   EXPECT_EQ(hfx::mesh::read_mesh(path).face_count(), 1u);
+  std::remove(path.c_str());
+}
+
+// Fuzz finding of CI's bounded run (heap_overflow_obj_vertex_line_with_nul.obj): a
+// 'v' line "v 11  0\0lvt ..." that the face check counted as a vertex (strtod stopped at the
+// NUL) and OpenMesh dropped (its float extraction fails there). A face then named the vertex
+// OpenMesh did not have, and OpenMesh wrote its colour past the vertex array (ASan:
+// heap-buffer-overflow in set_color). The check now reads lines as OpenMesh does.
+TEST(MeshFuzz, ObjVertexLinesOpenMeshWouldDropAreClearErrors) {
+  const std::string found = std::string(HFX_SOURCE_DIR) + "/fuzz/regressions/mesh/heap_overflow_obj_vertex_line_with_nul.obj";
+  const std::string e = read_error(found);
+  EXPECT_NE(e.find("' is malformed (line 2: a NUL byte (an OBJ file is text: is this a binary file?))"),
+            std::string::npos)
+      << e;
+  const std::string path = ::testing::TempDir() + "hfx_mesh_fuzz_dropped.obj";
+  // Two vertices, the third from the case, then two vertex colours (OpenMesh appends them to the first one's) and a face of all three.
+  const std::string head = "v 0 0 0 1 0 0\nv 1 0 0\n", tail = "vc 0 0 1\nvc 0 1 0\nf 1 2 3\n";
+  for (const auto& [vertex, why] : std::vector<std::pair<std::string, std::string>>{
+           // Beyond a float: the stream fails, so OpenMesh drops the vertex.
+           {"v 0 1e999 0\n", "line 3: a 'v' line needs three numbers (each within a float's range)"},
+           {"v nan 0 0\n", "line 3: a 'v' line needs three numbers"},
+           {std::string("v 0 1\0 0\n", 10), "line 3: a NUL byte"},
+           // OpenMesh skips a line that starts with white space it does not trim.
+           {"\vv 0 1 0\n", "line 6: the face refers to vertex 3 but only 2 are defined before it"}}) {
+    std::ofstream(path, std::ios::binary) << head << vertex << tail;
+    const std::string err = read_error(path);
+    EXPECT_NE(err.find(why), std::string::npos) << err;
+  }
+  // A number followed by letters is what OpenMesh reads too ("3abc" is 3): accepted, the
+  // vertex read, and the colours of the 'v' line and the 'vc' lines kept.
+  std::ofstream(path, std::ios::binary) << head << "v 0 1 3abc\n" << tail;
+  hfx::mesh::ReadInfo info;
+  const hfx::mesh::Mesh m = hfx::mesh::read_mesh(path, &info);
+  ASSERT_EQ(m.points.size(), 3u);
+  EXPECT_EQ(m.points[2][2], 3.0f);
+  EXPECT_TRUE(info.had_colors);
   std::remove(path.c_str());
 }
