@@ -10,7 +10,8 @@
 #
 # TSan needs the instrumented oneTBB: with Debian's libtbb it reports TBB's own task
 # hand-offs as races (the synchronisation happens inside libtbb.so, which TSan does not
-# see). docs/robustness.md ("Sanitizers") says what runs where and how long it takes.
+# see). scripts/tsan.supp covers the same for the parallel_for calls compiled into Debian's
+# libopenvdb.so (leaf functions of oneTBB's scheduler only; the file says why). docs/robustness.md ("Sanitizers") says what runs where and how long it takes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -49,7 +50,7 @@ for kind in "${kinds[@]}"; do
   # ASan: leaks are not failures (the JIT's code arena and the library's caches live as long
   # as the process, by design).
   if ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-     TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" \
+     TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/scripts/tsan.supp" \
      ctest --test-dir "$dir" -j2 --output-on-failure -R "$tests"; then
     echo "sanitize.sh $kind: passed (build ${built} s, tests $((SECONDS - start)) s)"
   else

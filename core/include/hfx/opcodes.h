@@ -93,15 +93,19 @@ enum class Op : uint8_t {
 #undef HFX_OP_ENUM
 };
 
+// The table's kind column (see above).
+enum class OpKind : uint8_t { Value, Check, Special };
+
 struct OpInfo {
   Op op;
   const char* name;
   int arity;
   unsigned flags;
+  OpKind kind;
 };
 
 inline constexpr OpInfo kOpInfo[] = {
-#define HFX_OP_INFO(e, n, ar, fl, kind) {Op::e, n, ar, fl},
+#define HFX_OP_INFO(e, n, ar, fl, kind) {Op::e, n, ar, fl, OpKind::kind},
     HFX_OPCODES(HFX_OP_INFO)
 #undef HFX_OP_INFO
 };

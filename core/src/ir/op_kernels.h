@@ -137,30 +137,34 @@ HFX_KERNEL V value(V a, V b, V c) {
   return V(0);
 }
 
-// The domain error op O raises at operands a, b (a static message), or nullptr.
+// The domain error op O raises at operands a, b (a static message), or nullptr. The ops
+// that have one are the table's kOpErr value ops; one flagged without its rule here fails
+// the static_assert, which names it.
 template <Op O, class V>
 HFX_KERNEL const char* domain_error(V a, V b) {
   const V eps = static_cast<V>(kEps);
-  switch (O) {
-    case Op::Sqrt: return a < 0 ? kSqrtOfNegative : nullptr;
-    case Op::Log: case Op::Logd: return a <= 0 ? "logarithm of a non-positive value" : nullptr;
-    case Op::Tan: return std::fabs(std::cos(a)) < eps ? "tangent of an odd multiple of pi/2" : nullptr;
-    case Op::Asin: return std::fabs(a) > 1 ? "asin of a value outside [-1, 1]" : nullptr;
-    case Op::Acos: return std::fabs(a) > 1 ? "acos of a value outside [-1, 1]" : nullptr;
-    case Op::Div: return std::fabs(b) < eps ? kDivisionByZero : nullptr;
-    case Op::Pow: return power_error(a, b);
-    case Op::Mod: return round_half_up(b) == 0 ? "mod by zero" : nullptr;
-    // No domain error.
-    case Op::Mov: case Op::Neg: case Op::Abs: case Op::Exp: case Op::Sin: case Op::Cos: case Op::Atan:
-    case Op::Sinh: case Op::Cosh: case Op::Tanh: case Op::Sign: case Op::Ceil: case Op::Floor: case Op::Int:
-    case Op::Frac: case Op::Square: case Op::SqrtRaw: case Op::Truth: case Op::Not: case Op::Add: case Op::Sub:
-    case Op::Mul: case Op::DivRaw: case Op::PowRaw: case Op::Max: case Op::Min: case Op::Atan2: case Op::Union:
-    case Op::Inter: case Op::Diff: case Op::UnionHypot: case Op::Lt: case Op::Gt: case Op::Le: case Op::Ge:
-    case Op::Eq: case Op::Ne: case Op::And: case Op::Or: case Op::Select:
-      return nullptr;
-    HFX_CHECK_OP_CASES HFX_SPECIAL_OP_CASES return nullptr;  // not arithmetic: each evaluator checks these itself
+  if constexpr ((op_info(O).flags & kOpErr) == 0 || op_info(O).kind != OpKind::Value) {
+    return nullptr;  // no domain error; checks and special ops: each evaluator runs these itself
+  } else if constexpr (O == Op::Sqrt) {
+    return a < 0 ? kSqrtOfNegative : nullptr;
+  } else if constexpr (O == Op::Log || O == Op::Logd) {
+    return a <= 0 ? "logarithm of a non-positive value" : nullptr;
+  } else if constexpr (O == Op::Tan) {
+    return std::fabs(std::cos(a)) < eps ? "tangent of an odd multiple of pi/2" : nullptr;
+  } else if constexpr (O == Op::Asin) {
+    return std::fabs(a) > 1 ? "asin of a value outside [-1, 1]" : nullptr;
+  } else if constexpr (O == Op::Acos) {
+    return std::fabs(a) > 1 ? "acos of a value outside [-1, 1]" : nullptr;
+  } else if constexpr (O == Op::Div) {
+    return std::fabs(b) < eps ? kDivisionByZero : nullptr;
+  } else if constexpr (O == Op::Pow) {
+    return power_error(a, b);
+  } else if constexpr (O == Op::Mod) {
+    return round_half_up(b) == 0 ? "mod by zero" : nullptr;
+  } else {
+    static_assert(kMissingForm<O>, "an op flagged kOpErr needs its domain error here");
+    return nullptr;
   }
-  return nullptr;
 }
 
 // The scalar value of op O, with its error in err; 0 where a kOpZeroOnError op raises it.
