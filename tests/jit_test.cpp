@@ -11,6 +11,7 @@
 #include <random>
 
 #include "eval/batch_jit.h"
+#include "eval/batch_jit_value.h"
 #include "hfx/batch.h"
 #include "hfx/sampler.h"
 #include "test_util.h"
@@ -208,6 +209,47 @@ TEST(Jit, CompilesTheOpsItClaims) {
   Compiled w = compile_text("m(x[3], a[1]) { i = 0; while (i < x[1]) loop i = i + 1; endloop; m = i - 3; }");
   ASSERT_TRUE(w.tape) << w.messages;
   EXPECT_EQ(jit::compile<float>(*w.tape), nullptr);
+}
+
+// The op kernels recorded as the JIT's steps (eval/batch_jit_value.h): what the JIT lacks
+// is not a constant expression, so a compiled op whose kernel calls it does not build.
+template <Op O>
+concept JitRecords = requires { typename std::integral_constant<int, jit::detail::jit_value::plan<O>().size>; };
+static_assert(JitRecords<Op::Union> && JitRecords<Op::Select> && JitRecords<Op::Sign> && JitRecords<Op::Or>);
+static_assert(!JitRecords<Op::Exp> && !JitRecords<Op::Pow> && !JitRecords<Op::Mod> && !JitRecords<Op::Atan2>);
+
+// The steps of each compiled op: one instruction each (Sign's: its four), the short forms of
+// select(a > b, a, b), select(m, 1, 0), select(m, 0, 1), -a and fabs(a) included.
+TEST(Jit, KernelStepsAreTheShortForms) {
+  using namespace jit::detail;
+  using jit_value::Kind, jit_value::kPlan;
+  struct Expected {
+    Op op;
+    int size, want;
+  };
+#define HFX_STEPS(op, n) {Op::op, kPlan<Op::op>.size, n}
+  const Expected steps[] = {
+      HFX_STEPS(Mov, 1),   HFX_STEPS(Neg, 1),   HFX_STEPS(Abs, 1),    HFX_STEPS(Sqrt, 2),  HFX_STEPS(SqrtRaw, 1),
+      HFX_STEPS(Square, 1), HFX_STEPS(Sign, 1), HFX_STEPS(Ceil, 1),   HFX_STEPS(Floor, 1), HFX_STEPS(Int, 1),
+      HFX_STEPS(Frac, 2),  HFX_STEPS(Truth, 3), HFX_STEPS(Not, 3),    HFX_STEPS(Add, 1),   HFX_STEPS(Sub, 1),
+      HFX_STEPS(Mul, 1),   HFX_STEPS(Div, 1),   HFX_STEPS(DivRaw, 1), HFX_STEPS(Max, 1),   HFX_STEPS(Min, 1),
+      HFX_STEPS(Union, 6), HFX_STEPS(Inter, 6), HFX_STEPS(Diff, 6),   HFX_STEPS(Lt, 2),    HFX_STEPS(Gt, 2),
+      HFX_STEPS(Le, 2),    HFX_STEPS(Ge, 2),    HFX_STEPS(Eq, 4),     HFX_STEPS(Ne, 4),    HFX_STEPS(And, 5),
+      HFX_STEPS(Or, 6),    HFX_STEPS(Select, 2)};
+#undef HFX_STEPS
+  for (const Expected& e : steps) EXPECT_EQ(e.size, e.want) << op_info(e.op).name;
+  EXPECT_EQ(kPlan<Op::Max>.steps[0].kind, Kind::Max);
+  EXPECT_EQ(kPlan<Op::Min>.steps[0].kind, Kind::Min);
+  EXPECT_EQ(kPlan<Op::Neg>.steps[0].kind, Kind::Neg);
+  EXPECT_EQ(kPlan<Op::Lt>.steps[1].kind, Kind::OneWhere);
+  EXPECT_EQ(kPlan<Op::Not>.steps[1].imm, kNgeUQ);  // one compare, the opposite of >=
+  EXPECT_EQ(kPlan<Op::Ne>.steps[2].imm, kNltUQ);
+  EXPECT_EQ(kPlan<Op::And>.steps[3].kw, 1);  // the second compare under the first's mask
+  // The result is written last, into D; the Rs' square root is computed first (two scratch
+  // registers, as Sethi-Ullman orders it).
+  const auto& u = kPlan<Op::Union>;
+  for (int i = 0; i < u.size; ++i) EXPECT_EQ(u.steps[i].d == jit_value::kD, i == u.size - 1) << i;
+  EXPECT_EQ(u.steps[3].kind, Kind::Sqrt);
 }
 
 TEST(Jit, RandomTapesBitIdenticalToLaneLoops) {

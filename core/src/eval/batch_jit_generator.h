@@ -29,17 +29,12 @@
 #define HFX_BATCH_NS batch_jit_math
 #include "vec_math.h"
 #undef HFX_BATCH_NS
+#include "batch_jit_value.h"  // the ops' kernels as steps; the vcmp predicates
 
 namespace hfx::jit::detail {
 
 // Whether the compiler handles op (batch_jit_ops.cpp).
 bool compiled_op(Op op, bool is_float);
-
-// vcmpps/vcmppd predicates (quiet: the lane loops' C++ comparisons never trap either).
-enum : uint8_t {
-  kEqOQ = 0x00, kUnordQ = 0x03, kNeqUQ = 0x04, kLtOQ = 0x11, kLeOQ = 0x12,
-  kNltUQ = 0x15, kNleUQ = 0x16, kNgeUQ = 0x19, kGeOQ = 0x1D, kGtOQ = 0x1E,
-};
 
 using Xbyak::Opmask;
 using Xbyak::Zmm;
@@ -153,12 +148,12 @@ class Generator : public Xbyak::CodeGenerator {
   void vsub(const Zmm& d, const Zmm& a, const Xbyak::Operand& b) { if constexpr (kFloat) vsubps(d, a, b); else vsubpd(d, a, b); }
   void vmul(const Zmm& d, const Zmm& a, const Xbyak::Operand& b) { if constexpr (kFloat) vmulps(d, a, b); else vmulpd(d, a, b); }
   void vdiv(const Zmm& d, const Zmm& a, const Xbyak::Operand& b) { if constexpr (kFloat) vdivps(d, a, b); else vdivpd(d, a, b); }
-  void vmax(const Zmm& d, const Zmm& a, const Zmm& b) { if constexpr (kFloat) vmaxps(d, a, b); else vmaxpd(d, a, b); }
-  void vmin(const Zmm& d, const Zmm& a, const Zmm& b) { if constexpr (kFloat) vminps(d, a, b); else vminpd(d, a, b); }
+  void vmax(const Zmm& d, const Zmm& a, const Xbyak::Operand& b) { if constexpr (kFloat) vmaxps(d, a, b); else vmaxpd(d, a, b); }
+  void vmin(const Zmm& d, const Zmm& a, const Xbyak::Operand& b) { if constexpr (kFloat) vminps(d, a, b); else vminpd(d, a, b); }
   void vsqrt(const Zmm& d, const Zmm& a) { if constexpr (kFloat) vsqrtps(d, a); else vsqrtpd(d, a); }
   void vround(const Zmm& d, const Zmm& a, uint8_t mode) { if constexpr (kFloat) vrndscaleps(d, a, mode); else vrndscalepd(d, a, mode); }
   void vcmp(const Opmask& k, const Zmm& a, const Xbyak::Operand& b, uint8_t p) { if constexpr (kFloat) vcmpps(k, a, b, p); else vcmppd(k, a, b, p); }
-  void vblend(const Zmm& d, const Zmm& a, const Zmm& b) { if constexpr (kFloat) vblendmps(d, a, b); else vblendmpd(d, a, b); }
+  void vblend(const Zmm& d, const Zmm& a, const Xbyak::Operand& b) { if constexpr (kFloat) vblendmps(d, a, b); else vblendmpd(d, a, b); }
   void vbits_and(const Zmm& d, const Zmm& a, const Xbyak::Operand& b) { if constexpr (kFloat) vpandd(d, a, b); else vpandq(d, a, b); }
   void vbits_xor(const Zmm& d, const Zmm& a, const Xbyak::Operand& b) { if constexpr (kFloat) vpxord(d, a, b); else vpxorq(d, a, b); }
   void vset(const Zmm& d, const Xbyak::Label& l) { if constexpr (kFloat) vbroadcastss(d, scalar(l)); else vbroadcastsd(d, scalar(l)); }
@@ -170,6 +165,17 @@ class Generator : public Xbyak::CodeGenerator {
   void emit(int pos);
   void emit_check(const Instr& in, int pc, const Zmm& A, const Zmm& B, const Zmm* guard);
   void emit_value(const Instr& in, const Zmm& D, const Zmm& A, const Zmm& B, const Zmm& C);
+  void emit_steps(const jit_value::Plan& plan, const Zmm& D, const Zmm& A, const Zmm& B, const Zmm& C);
+  // A constant of a kernel: its label if it has one of its own, else the pool's.
+  const Xbyak::Label& constant(double v) {
+    const uint64_t bits = std::bit_cast<uint64_t>(v);
+    if (v == 1) return one_;
+    if (v == -1) return minus_one_;
+    if (bits == 0) return zero_;
+    if (v == kEps) return eps_;
+    if constexpr (kFloat) return pooled(std::bit_cast<uint32_t>(static_cast<float>(v)), 4);
+    else return pooled(bits, 8);
+  }
   void emit_union_hypot(const Zmm& D, const Zmm& A, const Zmm& B);
   // Constants of the sin/cos code, one table entry each.
   const Xbyak::Label& pooled(uint64_t bits, int size) {

@@ -1,6 +1,9 @@
-// The JIT's instruction selection: one block of AVX-512 instructions per tape op, the lane
-// loops' expressions op for op (batch_run.h), domain checks first.
+// The JIT's instruction selection: one block of AVX-512 instructions per tape op, domain
+// checks first; an op's value is its kernel (op_kernels.h) recorded as steps
+// (batch_jit_value.h), the lane loops' expressions op for op (batch_run.h).
 #include "batch_jit_generator.h"
+
+#include <optional>
 
 #ifdef HFX_JIT
 namespace hfx::jit::detail {
@@ -63,6 +66,7 @@ void Generator<T>::emit(int pos) {
 
 // The domain check of an armed op: k1 = its failing lanes < n, recorded (zmm0 and k1 only).
 // The ops that have one are the table's (checked_op); check_message() gives their messages.
+// Written here: domain_error() gives a message per point, not a value to record.
 template <class T>
 void Generator<T>::emit_check(const Instr& in, int pc, const Zmm& A, const Zmm& B, const Zmm* guard) {
   const Zmm t0 = zmm0;
@@ -89,102 +93,66 @@ void Generator<T>::emit_check(const Instr& in, int pc, const Zmm& A, const Zmm& 
 
 // The ops emit_value() compiles: the arithmetic ops the table marks compiled (kOpJit,
 // kOpJitFloat) but for those compiled as vector math in loops of their own (kOpJitLoop,
-// emit_math_run).
+// emit_math_run: vec_math.h's polynomials, where their kernels call libm).
 constexpr bool emits_value(Op op) {
   const unsigned f = op_info(op).flags;
   return !is_check(op) && (f & (kOpJit | kOpJitFloat)) != 0 && (f & kOpJitLoop) == 0;
 }
 
-// D = the op's value from A, B, C: the lane loops' expressions, op for op (batch_run.h).
+// D = the op's value from A, B, C: its kernel's steps (batch_jit_value.h). A kernel that
+// calls what the JIT lacks fails to compile here, naming it.
 template <class T>
 void Generator<T>::emit_value(const Instr& in, const Zmm& D, const Zmm& A, const Zmm& B, const Zmm& C) {
-  const Zmm t0 = zmm0, t1 = zmm1;
   with_static_op(in.op, [&](auto op) {
     constexpr Op O = decltype(op)::value;
     if constexpr (!emits_value(O)) {
       throw Xbyak::Error(Xbyak::ERR_INTERNAL);  // compiled_op() admitted it
-    } else if constexpr (O == Op::Mov) {
-      if (D.getIdx() != A.getIdx()) vset_reg(D, A);
-    } else if constexpr (O == Op::Neg) {
-      vbits_xor(D, A, cst(sign_));
-    } else if constexpr (O == Op::Abs) {
-      vbits_and(D, A, cst(abs_));
-    } else if constexpr (O == Op::Sqrt) {
-      vbits_and(t0, A, cst(abs_)), vsqrt(D, t0);
-    } else if constexpr (O == Op::SqrtRaw) {
-      vsqrt(D, A);
-    } else if constexpr (O == Op::Square) {
-      vmul(D, A, A);
-    } else if constexpr (O == Op::Sign) {
-      vcmp(k1, A, cst(zero_), kGtOQ);
-      vcmp(k2, A, cst(zero_), kLtOQ);
-      one_where(D, k1);
-      vset(D | k2, minus_one_);
-    } else if constexpr (O == Op::Ceil) {
-      vround(D, A, 0x0A);
-    } else if constexpr (O == Op::Floor) {
-      vround(D, A, 0x09);
-    } else if constexpr (O == Op::Int) {
-      vround(D, A, 0x0B);
-    } else if constexpr (O == Op::Frac) {
-      vround(t0, A, 0x0B), vsub(D, A, t0);
-    } else if constexpr (O == Op::Truth) {
-      vbits_and(t0, A, cst(abs_)), vcmp(k1, t0, cst(eps_), kGeOQ), one_where(D, k1);
-    } else if constexpr (O == Op::Not) {
-      vbits_and(t0, A, cst(abs_)), vcmp(k1, t0, cst(eps_), kNgeUQ), one_where(D, k1);
-    } else if constexpr (O == Op::Add) {
-      vadd(D, A, B);
-    } else if constexpr (O == Op::Sub) {
-      vsub(D, A, B);
-    } else if constexpr (O == Op::Mul) {
-      vmul(D, A, B);
-    } else if constexpr (O == Op::Div || O == Op::DivRaw) {
-      vdiv(D, A, B);
-    } else if constexpr (O == Op::Max) {
-      vmax(D, A, B);  // (A > B ? A : B) exactly, NaN and -0 included
-    } else if constexpr (O == Op::Min) {
-      vmin(D, A, B);
-    } else if constexpr (O == Op::Union || O == Op::Inter || O == Op::Diff) {
-      vmul(t0, A, A);
-      vmul(t1, B, B);
-      vadd(t0, t0, t1);
-      vsqrt(t0, t0);
-      if (O == Op::Diff) vsub(t1, A, B);
-      else vadd(t1, A, B);
-      if (O == Op::Union) vadd(D, t1, t0);
-      else vsub(D, t1, t0);
-    } else if constexpr (O == Op::UnionHypot) {  // a + b + float(sqrt(double(a)^2 + double(b)^2)), in float only
+    } else if constexpr (O == Op::UnionHypot) {
+      // Its float kernel computes in double (a conversion the steps lack): by hand.
       if constexpr (kFloat) emit_union_hypot(D, A, B);
-    } else if constexpr (O == Op::Lt) {
-      vcmp(k1, A, B, kLtOQ), one_where(D, k1);
-    } else if constexpr (O == Op::Gt) {
-      vcmp(k1, A, B, kGtOQ), one_where(D, k1);
-    } else if constexpr (O == Op::Le) {
-      vcmp(k1, A, B, kLeOQ), one_where(D, k1);
-    } else if constexpr (O == Op::Ge) {
-      vcmp(k1, A, B, kGeOQ), one_where(D, k1);
-    } else if constexpr (O == Op::Eq || O == Op::Ne) {
-      vsub(t0, A, B);
-      vbits_and(t0, t0, cst(abs_));
-      vcmp(k1, t0, cst(eps_), O == Op::Eq ? kLtOQ : kNltUQ);
-      one_where(D, k1);
-    } else if constexpr (O == Op::And || O == Op::Or) {
-      vbits_and(t0, A, cst(abs_));
-      vbits_and(t1, B, cst(abs_));
-      vcmp(k1, t0, cst(eps_), kGeOQ);
-      if constexpr (O == Op::And) {
-        vcmp(k1 | k1, t1, cst(eps_), kGeOQ);
-      } else {
-        vcmp(k2, t1, cst(eps_), kGeOQ);
-        korw(k1, k1, k2);
-      }
-      one_where(D, k1);
-    } else if constexpr (O == Op::Select) {
-      vcmp(k1, A, cst(zero_), kNeqUQ), vblend(D | k1, C, B);
     } else {
-      static_assert(kMissingForm<O>, "an op the table marks compiled (kOpJit, kOpJitFloat) needs its instructions here");
+      emit_steps(jit_value::kPlan<O>, D, A, B, C);
     }
   });
+}
+
+// The instructions of a kernel's steps; zmm0 and zmm1 are its scratch registers.
+template <class T>
+void Generator<T>::emit_steps(const jit_value::Plan& plan, const Zmm& D, const Zmm& A, const Zmm& B, const Zmm& C) {
+  using jit_value::Kind;
+  const Zmm regs[] = {zmm0, zmm1, A, B, C, D};  // by jit_value::Loc
+  for (int i = 0; i < plan.size; ++i) {
+    const jit_value::Step& s = plan.steps[i];
+    const Zmm d = regs[s.d], x = regs[s.x];
+    const Opmask k(s.k);
+    std::optional<Xbyak::Address> memory;  // a constant y, broadcast
+    if (s.y == jit_value::kConst) memory = cst(constant(s.value));
+    const Xbyak::Operand& y = memory ? static_cast<const Xbyak::Operand&>(*memory) : regs[s.y];
+    switch (s.kind) {
+      case Kind::Copy: if (d.getIdx() != x.getIdx()) vset_reg(d, x); break;
+      case Kind::Set: vset(d, constant(s.value)); break;
+      case Kind::Neg: vbits_xor(d, x, cst(sign_)); break;
+      case Kind::Abs: vbits_and(d, x, cst(abs_)); break;
+      case Kind::Sqrt: vsqrt(d, x); break;
+      case Kind::Round: vround(d, x, s.imm); break;
+      case Kind::Add: vadd(d, x, y); break;
+      case Kind::Sub: vsub(d, x, y); break;
+      case Kind::Mul: vmul(d, x, y); break;
+      case Kind::Div: vdiv(d, x, y); break;
+      case Kind::Max: vmax(d, x, y); break;  // (x > y ? x : y) exactly, NaN and -0 included
+      case Kind::Min: vmin(d, x, y); break;
+      case Kind::Cmp: vcmp(s.kw ? k | Opmask(s.kw) : k, x, y, s.imm); break;
+      case Kind::Both: kandw(k, k, Opmask(s.k + 1)); break;
+      case Kind::Either: korw(k, k, Opmask(s.k + 1)); break;
+      case Kind::OneWhere: one_where(d, k); break;
+      case Kind::Sign:
+        vcmp(k1, x, cst(zero_), kGtOQ), vcmp(k2, x, cst(zero_), kLtOQ);
+        one_where(d, k1), vset(d | k2, minus_one_);
+        break;
+      case Kind::Select: vblend(d | k, x, y); break;
+      case Kind::A: case Kind::B: case Kind::C: case Kind::Const: break;  // nodes, not steps
+    }
+  }
 }
 
 // a + b + float(sqrt(double(a)^2 + double(b)^2)): UnionHypot in float (zmm0-3).
@@ -218,6 +186,8 @@ template void Generator<float>::emit_check(const Instr&, int, const Zmm&, const 
 template void Generator<double>::emit_check(const Instr&, int, const Zmm&, const Zmm&, const Zmm*);
 template void Generator<float>::emit_value(const Instr&, const Zmm&, const Zmm&, const Zmm&, const Zmm&);
 template void Generator<double>::emit_value(const Instr&, const Zmm&, const Zmm&, const Zmm&, const Zmm&);
+template void Generator<float>::emit_steps(const jit_value::Plan&, const Zmm&, const Zmm&, const Zmm&, const Zmm&);
+template void Generator<double>::emit_steps(const jit_value::Plan&, const Zmm&, const Zmm&, const Zmm&, const Zmm&);
 template void Generator<float>::emit_union_hypot(const Zmm&, const Zmm&, const Zmm&);
 template void Generator<double>::emit_union_hypot(const Zmm&, const Zmm&, const Zmm&);
 

@@ -3,7 +3,9 @@
 // constant folding instantiate them for double (kernels.h's apply), the batch lane loops for
 // float and double lanes (batch_run.h), so a folded value, a scalar value and a lane's value
 // are one expression; the POV-Ray SDL writer for a symbolic value that builds SDL text
-// (plugins/povray/src/sdl_value.h), hence the unqualified math calls and select(). The forms
+// (plugins/povray/src/sdl_value.h), hence the unqualified math calls and select(); the batch
+// JIT for one that records the op's instructions in a constant evaluation
+// (eval/batch_jit_value.h), hence value() is constexpr. The forms
 // an evaluator needs besides (interval ranges, the float lanes' and the JIT's vector math)
 // are that evaluator's entries, in switches that list every op.
 //
@@ -66,7 +68,7 @@ HFX_KERNEL V by_sign(V a, V neg, V zero, V pos) { return a > 0 ? pos : (a < 0 ? 
 // The value of op O at operands a, b, c (those past its arity are ignored). Ops that may
 // raise an error: the value where they do not (kOpZeroOnError ops give 0 where they do).
 template <Op O, class V>
-HFX_KERNEL V value(V a, V b, V c) {
+HFX_KERNEL constexpr V value(V a, V b, V c) {
   // Unqualified: a symbolic V brings its own math calls (argument-dependent lookup).
   using std::fabs, std::sqrt, std::exp, std::log, std::log10, std::sin, std::cos, std::tan, std::asin, std::acos,
       std::atan, std::sinh, std::cosh, std::tanh, std::ceil, std::floor, std::trunc, std::pow, std::atan2, std::fmod,
