@@ -173,24 +173,10 @@ constexpr Value by_sign(const Value& a, const Value& neg, const Value& zero, con
   void f##_is_not_a_jit_primitive(); \
   template <int = 0>                 \
   constexpr Value f(const Value& a, const Value&) { return f##_is_not_a_jit_primitive(), a; }
-HFX_JIT_LACKS_1(exp)
-HFX_JIT_LACKS_1(log)
-HFX_JIT_LACKS_1(log10)
-HFX_JIT_LACKS_1(sin)
-HFX_JIT_LACKS_1(cos)
-HFX_JIT_LACKS_1(tan)
-HFX_JIT_LACKS_1(asin)
-HFX_JIT_LACKS_1(acos)
-HFX_JIT_LACKS_1(atan)
-HFX_JIT_LACKS_1(sinh)
-HFX_JIT_LACKS_1(cosh)
-HFX_JIT_LACKS_1(tanh)
-HFX_JIT_LACKS_1(round_half_up)
-HFX_JIT_LACKS_2(pow)
-HFX_JIT_LACKS_2(atan2)
-HFX_JIT_LACKS_2(fmod)
-HFX_JIT_LACKS_2(hypot)
-HFX_JIT_LACKS_2(power_value)
+HFX_JIT_LACKS_1(exp) HFX_JIT_LACKS_1(log) HFX_JIT_LACKS_1(log10) HFX_JIT_LACKS_1(sin) HFX_JIT_LACKS_1(cos)
+HFX_JIT_LACKS_1(tan) HFX_JIT_LACKS_1(asin) HFX_JIT_LACKS_1(acos) HFX_JIT_LACKS_1(atan) HFX_JIT_LACKS_1(sinh)
+HFX_JIT_LACKS_1(cosh) HFX_JIT_LACKS_1(tanh) HFX_JIT_LACKS_1(round_half_up)
+HFX_JIT_LACKS_2(pow) HFX_JIT_LACKS_2(atan2) HFX_JIT_LACKS_2(fmod) HFX_JIT_LACKS_2(hypot) HFX_JIT_LACKS_2(power_value)
 #undef HFX_JIT_LACKS_1
 #undef HFX_JIT_LACKS_2
 
