@@ -165,7 +165,10 @@ class Generator : public Xbyak::CodeGenerator {
   void emit(int pos);
   void emit_check(const Instr& in, int pc, const Zmm& A, const Zmm& B, const Zmm* guard);
   void emit_value(const Instr& in, const Zmm& D, const Zmm& A, const Zmm& B, const Zmm& C);
-  void emit_steps(const jit_value::Plan& plan, const Zmm& D, const Zmm& A, const Zmm& B, const Zmm& C);
+  template <Op O>
+  void emit_steps(const Zmm& D, const Zmm& A, const Zmm& B, const Zmm& C);
+  template <Op O, int I>
+  void emit_step(const Zmm& D, const Zmm& A, const Zmm& B, const Zmm& C);
   // A constant of a kernel: its label if it has one of its own, else the pool's.
   const Xbyak::Label& constant(double v) {
     const uint64_t bits = std::bit_cast<uint64_t>(v);

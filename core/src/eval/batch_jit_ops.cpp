@@ -3,7 +3,7 @@
 // (batch_jit_value.h), the lane loops' expressions op for op (batch_run.h).
 #include "batch_jit_generator.h"
 
-#include <optional>
+#include <utility>
 
 #ifdef HFX_JIT
 namespace hfx::jit::detail {
@@ -111,47 +111,57 @@ void Generator<T>::emit_value(const Instr& in, const Zmm& D, const Zmm& A, const
       // Its float kernel computes in double (a conversion the steps lack): by hand.
       if constexpr (kFloat) emit_union_hypot(D, A, B);
     } else {
-      emit_steps(jit_value::kPlan<O>, D, A, B, C);
+      emit_steps<O>(D, A, B, C);
     }
   });
 }
 
-// The instructions of a kernel's steps; zmm0 and zmm1 are its scratch registers.
+// The instructions of op O's steps, each chosen at compile time (as if written out here:
+// compiling a tape costs no more); zmm0 and zmm1 are the steps' scratch registers.
 template <class T>
-void Generator<T>::emit_steps(const jit_value::Plan& plan, const Zmm& D, const Zmm& A, const Zmm& B, const Zmm& C) {
+template <Op O>
+void Generator<T>::emit_steps(const Zmm& D, const Zmm& A, const Zmm& B, const Zmm& C) {
+  [&]<int... I>(std::integer_sequence<int, I...>) {
+    (emit_step<O, I>(D, A, B, C), ...);
+  }(std::make_integer_sequence<int, jit_value::kPlan<O>.size>());
+}
+
+template <class T>
+template <Op O, int I>
+void Generator<T>::emit_step(const Zmm& D, const Zmm& A, const Zmm& B, const Zmm& C) {
   using jit_value::Kind;
-  const Zmm regs[] = {zmm0, zmm1, A, B, C, D};  // by jit_value::Loc
-  for (int i = 0; i < plan.size; ++i) {
-    const jit_value::Step& s = plan.steps[i];
-    const Zmm d = regs[s.d], x = regs[s.x];
-    const Opmask k(s.k);
-    std::optional<Xbyak::Address> memory;  // a constant y, broadcast
-    if (s.y == jit_value::kConst) memory = cst(constant(s.value));
-    const Xbyak::Operand& y = memory ? static_cast<const Xbyak::Operand&>(*memory) : regs[s.y];
-    switch (s.kind) {
-      case Kind::Copy: if (d.getIdx() != x.getIdx()) vset_reg(d, x); break;
-      case Kind::Set: vset(d, constant(s.value)); break;
-      case Kind::Neg: vbits_xor(d, x, cst(sign_)); break;
-      case Kind::Abs: vbits_and(d, x, cst(abs_)); break;
-      case Kind::Sqrt: vsqrt(d, x); break;
-      case Kind::Round: vround(d, x, s.imm); break;
-      case Kind::Add: vadd(d, x, y); break;
-      case Kind::Sub: vsub(d, x, y); break;
-      case Kind::Mul: vmul(d, x, y); break;
-      case Kind::Div: vdiv(d, x, y); break;
-      case Kind::Max: vmax(d, x, y); break;  // (x > y ? x : y) exactly, NaN and -0 included
-      case Kind::Min: vmin(d, x, y); break;
-      case Kind::Cmp: vcmp(s.kw ? k | Opmask(s.kw) : k, x, y, s.imm); break;
-      case Kind::Both: kandw(k, k, Opmask(s.k + 1)); break;
-      case Kind::Either: korw(k, k, Opmask(s.k + 1)); break;
-      case Kind::OneWhere: one_where(d, k); break;
-      case Kind::Sign:
-        vcmp(k1, x, cst(zero_), kGtOQ), vcmp(k2, x, cst(zero_), kLtOQ);
-        one_where(d, k1), vset(d | k2, minus_one_);
-        break;
-      case Kind::Select: vblend(d | k, x, y); break;
-      case Kind::A: case Kind::B: case Kind::C: case Kind::Const: break;  // nodes, not steps
-    }
+  constexpr jit_value::Step s = jit_value::kPlan<O>.steps[I];
+  const Zmm* const reg[] = {&zmm0, &zmm1, &A, &B, &C, &D};  // by jit_value::Loc
+  const Zmm &d = *reg[s.d], &x = *reg[s.x];
+  const Opmask k(s.k);
+  const auto y_operand = [&] {  // a constant y: broadcast from memory
+    if constexpr (s.y == jit_value::kConst) return cst(constant(s.value));
+    else return *reg[s.y];
+  }();
+  const Xbyak::Operand& y = y_operand;
+  switch (s.kind) {
+    case Kind::Copy: if (d.getIdx() != x.getIdx()) vset_reg(d, x); break;
+    case Kind::Set: vset(d, constant(s.value)); break;
+    case Kind::Neg: vbits_xor(d, x, cst(sign_)); break;
+    case Kind::Abs: vbits_and(d, x, cst(abs_)); break;
+    case Kind::Sqrt: vsqrt(d, x); break;
+    case Kind::Round: vround(d, x, s.imm); break;
+    case Kind::Add: vadd(d, x, y); break;
+    case Kind::Sub: vsub(d, x, y); break;
+    case Kind::Mul: vmul(d, x, y); break;
+    case Kind::Div: vdiv(d, x, y); break;
+    case Kind::Max: vmax(d, x, y); break;  // (x > y ? x : y) exactly, NaN and -0 included
+    case Kind::Min: vmin(d, x, y); break;
+    case Kind::Cmp: vcmp(s.kw ? k | Opmask(s.kw) : k, x, y, s.imm); break;
+    case Kind::Both: kandw(k, k, Opmask(s.k + 1)); break;
+    case Kind::Either: korw(k, k, Opmask(s.k + 1)); break;
+    case Kind::OneWhere: one_where(d, k); break;
+    case Kind::Sign:
+      vcmp(k1, x, cst(zero_), kGtOQ), vcmp(k2, x, cst(zero_), kLtOQ);
+      one_where(d, k1), vset(d | k2, minus_one_);
+      break;
+    case Kind::Select: vblend(d | k, x, y); break;
+    case Kind::A: case Kind::B: case Kind::C: case Kind::Const: break;  // nodes, not steps
   }
 }
 
@@ -186,8 +196,6 @@ template void Generator<float>::emit_check(const Instr&, int, const Zmm&, const 
 template void Generator<double>::emit_check(const Instr&, int, const Zmm&, const Zmm&, const Zmm*);
 template void Generator<float>::emit_value(const Instr&, const Zmm&, const Zmm&, const Zmm&, const Zmm&);
 template void Generator<double>::emit_value(const Instr&, const Zmm&, const Zmm&, const Zmm&, const Zmm&);
-template void Generator<float>::emit_steps(const jit_value::Plan&, const Zmm&, const Zmm&, const Zmm&, const Zmm&);
-template void Generator<double>::emit_steps(const jit_value::Plan&, const Zmm&, const Zmm&, const Zmm&, const Zmm&);
 template void Generator<float>::emit_union_hypot(const Zmm&, const Zmm&, const Zmm&);
 template void Generator<double>::emit_union_hypot(const Zmm&, const Zmm&, const Zmm&);
 
