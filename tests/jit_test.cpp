@@ -245,8 +245,8 @@ TEST(Jit, KernelStepsAreTheShortForms) {
   EXPECT_EQ(kPlan<Op::Not>.steps[1].imm, kNgeUQ);  // one compare, the opposite of >=
   EXPECT_EQ(kPlan<Op::Ne>.steps[2].imm, kNltUQ);
   EXPECT_EQ(kPlan<Op::And>.steps[3].kw, 1);  // the second compare under the first's mask
-  // The result is written last, into D; the Rs' square root is computed first (two scratch
-  // registers, as Sethi-Ullman orders it).
+  // The result is written last, into D; Union's square root first, the operand that needs
+  // both scratch registers (Sethi-Ullman).
   const auto& u = kPlan<Op::Union>;
   for (int i = 0; i < u.size; ++i) EXPECT_EQ(u.steps[i].d == jit_value::kD, i == u.size - 1) << i;
   EXPECT_EQ(u.steps[3].kind, Kind::Sqrt);
