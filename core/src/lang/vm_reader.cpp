@@ -9,6 +9,16 @@
 #include "frontend.h"
 
 namespace hfx {
+namespace {
+
+// The vm operations with operands: the tape op each is and its operand count.
+const std::unordered_map<std::string_view, std::pair<Op, int>> kOps = {
+    {"add", {Op::Add, 2}}, {"sub", {Op::Sub, 2}}, {"mul", {Op::Mul, 2}},       {"min", {Op::Min, 2}},
+    {"max", {Op::Max, 2}}, {"neg", {Op::Neg, 1}}, {"square", {Op::Square, 1}}, {"sqrt", {Op::SqrtRaw, 1}},
+    {"abs", {Op::Abs, 1}}, {"sin", {Op::Sin, 1}}, {"cos", {Op::Cos, 1}},       {"exp", {Op::Exp, 1}},
+};
+
+}  // namespace
 
 std::shared_ptr<Tape> read_vm_tape(const SourceFile& file, std::vector<Diagnostic>& diags) {
   Emitter em;
@@ -20,11 +30,6 @@ std::shared_ptr<Tape> read_vm_tape(const SourceFile& file, std::vector<Diagnosti
   std::string_view text = file.text();
   auto error = [&](int col, std::string msg, std::string hint = "") {
     if (++errors <= 50) diags.push_back({Severity::Error, {line_no, col}, std::move(msg), std::move(hint)});
-  };
-  static const std::unordered_map<std::string_view, std::pair<Op, int>> kOps = {
-      {"add", {Op::Add, 2}}, {"sub", {Op::Sub, 2}},     {"mul", {Op::Mul, 2}},   {"min", {Op::Min, 2}},
-      {"max", {Op::Max, 2}}, {"neg", {Op::Neg, 1}},     {"square", {Op::Square, 1}}, {"sqrt", {Op::SqrtRaw, 1}},
-      {"abs", {Op::Abs, 1}}, {"sin", {Op::Sin, 1}},     {"cos", {Op::Cos, 1}},   {"exp", {Op::Exp, 1}},
   };
   // Words of a line by hand: a stream per line cost more than the rest of hfx slice's parse.
   size_t pos = 0;

@@ -43,6 +43,39 @@ bool valid_box(const std::array<double, 6>& b) {
   return true;
 }
 
+// The union of the bounds found at every frame (req.at alone without frames); an object
+// intervals cannot bound stops the search (the fallback box, or the error), one empty at
+// every frame is the error.
+Bounds search_frames(const std::shared_ptr<const Tape>& tape, const RegionRequest& req, std::size_t& frames_searched) {
+  const std::vector<std::vector<double>> one = {req.at};
+  const std::vector<std::vector<double>>& frames = req.frames.empty() ? one : req.frames;
+  Bounds found;
+  found.status = Bounds::Empty;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    BoundsRequest br = req.search;
+    br.at = frames[f];
+    br.threads = req.threads;
+    Bounds b = find_bounds(tape, br);
+    ++frames_searched;
+    if (req.on_bounds) req.on_bounds(f, b);
+    if (b.status == Bounds::Unbounded) {
+      if (!req.fallback) throw RegionError(RegionError::Unbounded, message(req, req.messages.unbounded, f));
+      found = b;
+      break;
+    }
+    if (b.status == Bounds::Empty) continue;
+    if (found.status == Bounds::Empty) {
+      found = b;
+    } else {
+      for (int a = 0; a < 3; ++a)
+        found.lo[a] = std::min(found.lo[a], b.lo[a]), found.hi[a] = std::max(found.hi[a], b.hi[a]);
+    }
+  }
+  if (found.status == Bounds::Empty)
+    throw RegionError(RegionError::Empty, message(req, req.messages.empty, frames.size()));
+  return found;
+}
+
 }  // namespace
 
 BoxRequest Region::box() const {
@@ -73,32 +106,7 @@ Region resolve_region(const std::shared_ptr<const Tape>& tape, const RegionReque
                   r.hi[1], r.lo[2], r.hi[2]);
     r.description = buf;
   } else {
-    const std::vector<std::vector<double>> one = {req.at};
-    const std::vector<std::vector<double>>& frames = req.frames.empty() ? one : req.frames;
-    Bounds found;
-    found.status = Bounds::Empty;
-    for (std::size_t f = 0; f < frames.size(); ++f) {
-      BoundsRequest br = req.search;
-      br.at = frames[f];
-      br.threads = req.threads;
-      Bounds b = find_bounds(tape, br);
-      ++r.frames_searched;
-      if (req.on_bounds) req.on_bounds(f, b);
-      if (b.status == Bounds::Unbounded) {
-        if (!req.fallback) throw RegionError(RegionError::Unbounded, message(req, req.messages.unbounded, f));
-        found = b;
-        break;
-      }
-      if (b.status == Bounds::Empty) continue;
-      if (found.status == Bounds::Empty) {
-        found = b;
-      } else {
-        for (int a = 0; a < 3; ++a)
-          found.lo[a] = std::min(found.lo[a], b.lo[a]), found.hi[a] = std::max(found.hi[a], b.hi[a]);
-      }
-    }
-    if (found.status == Bounds::Empty)
-      throw RegionError(RegionError::Empty, message(req, req.messages.empty, frames.size()));
+    const Bounds found = search_frames(tape, req, r.frames_searched);
     r.bounds = found;
     if (found.status == Bounds::Unbounded) {
       r.source = Region::Fallback;

@@ -27,6 +27,28 @@ struct Worker {
   explicit Worker(const std::shared_ptr<const Tape>& t) : eval(t) {}
 };
 
+// One Newton step of a vertex at p towards F = 0, from f = F at p and at p + delta e1..e3:
+// p moves by at most max_step and stays within max_distance of origin. False (p unchanged)
+// where the vertex is done: no usable gradient, a step below the float precision of the
+// coordinates, or one that would leave max_distance.
+bool newton_step(const double* f, double delta, double max_step, double max_distance,
+                 const std::array<double, 3>& origin, std::array<double, 3>& p) {
+  double g[3] = {(f[1] - f[0]) / delta, (f[2] - f[0]) / delta, (f[3] - f[0]) / delta};
+  double g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
+  if (!(g2 > 0) || !std::isfinite(g2)) return false;
+  double step[3], len = 0;
+  for (int k = 0; k < 3; ++k) step[k] = -f[0] * g[k] / g2, len += step[k] * step[k];
+  len = std::sqrt(len);
+  if (len < max_step * 1e-6) return false;
+  double scale = len > max_step ? max_step / len : 1.0;
+  std::array<double, 3> q;
+  double dist = 0;
+  for (int k = 0; k < 3; ++k) q[k] = p[k] + scale * step[k], dist += (q[k] - origin[k]) * (q[k] - origin[k]);
+  if (std::sqrt(dist) > max_distance) return false;
+  p = q;
+  return true;
+}
+
 }  // namespace
 
 ProjectResult project_to_surface(const std::shared_ptr<const Tape>& tape, std::vector<std::array<float, 3>>& points,
@@ -68,7 +90,6 @@ ProjectResult project_to_surface(const std::shared_ptr<const Tape>& tape, std::v
     // p, p + delta e1, p + delta e2, p + delta e3).
     std::vector<size_t> live(m);
     for (size_t i = 0; i < m; ++i) live[i] = i;
-    const double converged = req.max_step * 1e-6;
     for (int it = 0; it <= req.iterations && !live.empty(); ++it) {
       for (size_t j = 0; j < live.size(); ++j)
         for (int c = 0; c < 4; ++c)
@@ -89,20 +110,7 @@ ProjectResult project_to_surface(const std::shared_ptr<const Tape>& tape, std::v
         last_f[i] = std::fabs(f[0]);
         last_p[i] = p[i];
         if (it == req.iterations || f[0] == 0) continue;
-        double g[3] = {(f[1] - f[0]) / delta, (f[2] - f[0]) / delta, (f[3] - f[0]) / delta};
-        double g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
-        if (!(g2 > 0) || !std::isfinite(g2)) continue;
-        double step[3], len = 0;
-        for (int k = 0; k < 3; ++k) step[k] = -f[0] * g[k] / g2, len += step[k] * step[k];
-        len = std::sqrt(len);
-        if (len < converged) continue;  // below float precision of the coordinates: done
-        double scale = len > req.max_step ? req.max_step / len : 1.0;
-        std::array<double, 3> q;
-        double dist = 0;
-        for (int k = 0; k < 3; ++k)
-          q[k] = p[i][k] + scale * step[k], dist += (q[k] - origin[i][k]) * (q[k] - origin[i][k]);
-        if (std::sqrt(dist) > max_distance) continue;
-        p[i] = q;
+        if (!newton_step(f, delta, req.max_step, max_distance, origin[i], p[i])) continue;
         live[kept++] = i;
       }
       live.resize(kept);

@@ -148,30 +148,10 @@ openvdb::GridBase::Ptr merge_grid(const std::vector<Part>& parts, size_t g) {
   return out;
 }
 
-}  // namespace
-
-MergeResult merge_tiles(const std::vector<std::string>& paths, const std::string& output, const Progress& progress,
-                        bool space_check) {
-  auto t0 = Clock::now();
-  MergeResult result;
-  if (paths.empty()) throw refused("no tiles given; usage: hfx vdb-merge PARTS... -o out.vdb");
-  if (output.empty()) throw refused("no output file; add -o out.vdb");
-  try {
-    check_output(output, paths);
-  } catch (const FileError& e) {
-    throw refused(e.what());
-  }
-  openvdb::initialize();
-  progress.check();
-  std::vector<Part> parts;
-  for (size_t i = 0; i < paths.size(); ++i) {
-    parts.push_back(read_part(paths[i]));
-    progress(0.5 * double(i + 1) / double(paths.size()), "reading");
-    progress.check();
-  }
-  result.read_ms = ms_since(t0);
-
-  // One bake, every tile once.
+// The parts are the tiles of one bake, each once, their owned ranges disjoint and covering
+// the grid, with the same grids: else the error says which parts differ and how. The
+// tiles by index.
+std::map<int, const Part*> check_one_bake(const std::vector<Part>& parts) {
   const Part& ref = parts[0];
   std::map<int, const Part*> by_index;
   for (const Part& p : parts) {
@@ -225,6 +205,34 @@ MergeResult merge_tiles(const std::vector<std::string>& paths, const std::string
   for (const Part& p : parts)
     if (names(p) != names(ref))
       throw refused("'" + p.path + "' has the grids " + names(p) + " but '" + ref.path + "' has " + names(ref));
+  return by_index;
+}
+
+}  // namespace
+
+MergeResult merge_tiles(const std::vector<std::string>& paths, const std::string& output, const Progress& progress,
+                        bool space_check) {
+  auto t0 = Clock::now();
+  MergeResult result;
+  if (paths.empty()) throw refused("no tiles given; usage: hfx vdb-merge PARTS... -o out.vdb");
+  if (output.empty()) throw refused("no output file; add -o out.vdb");
+  try {
+    check_output(output, paths);
+  } catch (const FileError& e) {
+    throw refused(e.what());
+  }
+  openvdb::initialize();
+  progress.check();
+  std::vector<Part> parts;
+  for (size_t i = 0; i < paths.size(); ++i) {
+    parts.push_back(read_part(paths[i]));
+    progress(0.5 * double(i + 1) / double(paths.size()), "reading");
+    progress.check();
+  }
+  result.read_ms = ms_since(t0);
+
+  const Part& ref = parts[0];
+  const std::map<int, const Part*> by_index = check_one_bake(parts);
 
   // Tiles in index order (the order does not change the result: they are disjoint).
   std::vector<Part> ordered;
