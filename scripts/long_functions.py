@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Lists the C++ functions longer than a limit (default 100 lines), longest first.
 
-Usage: scripts/long_functions.py [--limit N] [DIR...]   (default: core/src plugins cli capi)
+Usage: scripts/long_functions.py [--limit N] [--check] [DIR...]   (default: core/src plugins cli capi)
+--check: exit 1 when it lists any (ctest lint.function_length runs it so).
 
 A function is a brace block opened at namespace or class scope after a ')' (its lambdas and
 local classes count as its lines); its length runs from the line of its name to its closing
@@ -86,6 +87,7 @@ def functions(path):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--limit", type=int, default=100)
+    ap.add_argument("--check", action="store_true", help="exit 1 when any function is longer")
     ap.add_argument("dirs", nargs="*", default=["core/src", "plugins", "cli", "capi"])
     args = ap.parse_args()
     rows = []
@@ -97,6 +99,9 @@ def main():
                     rows += [(n, p, line, name) for n, line, name in functions(p) if n > args.limit]
     for n, p, line, name in sorted(rows, reverse=True):
         print(f"{n:5d}  {p}:{line}  {name}")
+    if args.check and rows:
+        print(f"long_functions.py: {len(rows)} function(s) over {args.limit} lines: split them along their phases")
+        return 1
     return 0
 
 

@@ -94,6 +94,9 @@ add_test(NAME simd.level_objects_share_no_code
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simd_symbols.sh "$<TARGET_OBJECTS:hfx_core>")
 
 # The Python package (python/hfx over libhfx.so) with Debian's python3-pytest.
+# No function over 100 lines in the project's C++ (scripts/long_functions.py).
+add_test(NAME lint.function_length COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/long_functions.py --check
+         WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 add_test(NAME python.pytest COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/python/tests)
 set_tests_properties(python.pytest PROPERTIES ENVIRONMENT
                      "HFX_LIBRARY=$<TARGET_FILE:hfx>;HFX_CLI=$<TARGET_FILE:hfx_cli>;HFX_BINARY=$<TARGET_FILE:hfx_cli>")
