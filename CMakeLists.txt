@@ -40,7 +40,9 @@ if(HFX_SANITIZE)
   # vptr is left out: the libraries hide their symbols (libhfx.so, the CLI module), so a
   # class's type_info can exist once per library and UBSan's dynamic type check would
   # report calls that are correct.
-  add_compile_options(-fsanitize=${HFX_SANITIZE} -fno-sanitize=vptr -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  # -g1: line tables, all a report's file:line stack needs (full -g takes half as long again to
+  # compile the OpenVDB files, and more memory).
+  add_compile_options(-fsanitize=${HFX_SANITIZE} -fno-sanitize=vptr -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=${HFX_SANITIZE} -fno-sanitize=vptr)
 endif()
 

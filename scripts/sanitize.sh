@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The tests under sanitizers, each in a build folder of its own (GCC, -O1 -g1):
+# The tests under sanitizers, each in a build folder of its own (GCC, -Og -g1):
 #
 #   scripts/sanitize.sh asan   # build-asan: ASan + UBSan (every finding fatal) over the core's
 #                              # tests (core.*), the C API, colour and POV-Ray tests (host.*),
@@ -39,10 +39,11 @@ for kind in "${kinds[@]}"; do
     extra=(-DTBB_DIR="$tbb/lib/cmake/TBB" -DTBB_ROOT="$tbb" -DTBB_INCLUDEDIR="$tbb/include"
            -DTBB_LIBRARYDIR="$tbb/lib" -U 'Tbb_*')
   fi
-  # -O1 -g1 (line tables): the reports keep their file:line stacks, and the OpenVDB
-  # translation units compile faster than with RelWithDebInfo's -O2 -g.
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-    -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DHFX_WERROR=ON -DHFX_BUILD_BENCH=OFF \
+  # -Og -g1 (line tables): the reports keep their file:line stacks. -Og compiles in about
+  # 0.55 of -O1's CPU time (an OpenVDB file, vdb_file.cpp: 74 s against 135 s) and runs the
+  # tests at nearly -O1's speed; -O0 compiles in a third but runs the OpenVDB tests 3-5x slower.
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-Og -g1 -DNDEBUG" \
+    -DCMAKE_C_FLAGS_RELWITHDEBINFO="-Og -g1 -DNDEBUG" -DHFX_WERROR=ON -DHFX_BUILD_BENCH=OFF \
     -DHFX_SANITIZE="$sanitize" "${launcher[@]}" "${extra[@]}" >/dev/null
   cmake --build "$dir" -j2 --target "${targets[@]}"
   built=$((SECONDS - start))
