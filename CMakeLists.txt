@@ -44,6 +44,9 @@ if(HFX_SANITIZE)
   # compile the OpenVDB files, and more memory).
   add_compile_options(-fsanitize=${HFX_SANITIZE} -fno-sanitize=vptr -fno-sanitize-recover=all -fno-omit-frame-pointer -g1)
   add_link_options(-fsanitize=${HFX_SANITIZE} -fno-sanitize=vptr)
+  if(HFX_SANITIZE MATCHES "thread")
+    add_compile_options("$<$<COMPILE_LANGUAGE:CXX>:SHELL:-include ${CMAKE_SOURCE_DIR}/cmake/tsan_openvdb_templates.h>")
+  endif()
 endif()
 
 # Where the conformance corpus and benchmark inputs live (beside the project).

@@ -10,8 +10,10 @@
 #
 # TSan needs the instrumented oneTBB: with Debian's libtbb it reports TBB's own task
 # hand-offs as races (the synchronisation happens inside libtbb.so, which TSan does not
-# see). scripts/tsan.supp covers the same for the parallel_for calls compiled into Debian's
-# libopenvdb.so (leaf functions of oneTBB's scheduler only; the file says why). docs/robustness.md ("Sanitizers") says what runs where and how long it takes.
+# see). For the same reason the TSan build compiles OpenVDB's tools itself
+# (cmake/tsan_openvdb_templates.h) rather than taking Debian's libopenvdb.so's; scripts/tsan.supp
+# suppresses the one harmless race that shows in OpenVDB's own code (the file says why).
+# docs/robustness.md ("Sanitizers") says what runs where and how long it takes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
